@@ -1,0 +1,100 @@
+// SPDX-License-Identifier: MIT
+// cli.hpp: the small command-line layer shared by chat-bench subcommands (host only). Arguments are
+// `--key value` pairs and bare `--flag`s; every value is checked where it is read, and a bad one stops
+// the program with a one-line error and exit code 2 (UsageError, caught in main).
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+#include <cerrno>
+#include <cstdlib>
+#include <map>
+#include <set>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace chatrl::bench {
+
+/// A usage or input error: main prints "chat-bench: error: <what>" and exits with 2.
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+class Args {
+ public:
+  /// Parses argv[first..]; `flags` names the options that take no value.
+  Args(int argc, char** argv, int first, std::set<std::string> flags) : flags_(std::move(flags)) {
+    for (int i = first; i < argc; ++i) {
+      std::string a = argv[i];
+      if (a.rfind("--", 0) != 0 || a.size() < 3) throw UsageError("unexpected argument '" + a + "'");
+      std::string key = a.substr(2);
+      if (flags_.count(key) != 0) {
+        values_[key] = "1";
+        continue;
+      }
+      if (i + 1 >= argc) throw UsageError("option --" + key + " needs a value");
+      if (values_.count(key) != 0) throw UsageError("option --" + key + " given twice");
+      values_[key] = argv[++i];
+    }
+  }
+
+  bool has(const std::string& key) const {
+    used_.insert(key);
+    return values_.count(key) != 0;
+  }
+  std::string str(const std::string& key, const std::string& fallback) const {
+    used_.insert(key);
+    auto it = values_.find(key);
+    return it == values_.end() ? fallback : it->second;
+  }
+  std::string choice(const std::string& key, const std::string& fallback, const std::vector<std::string>& allowed) const {
+    std::string v = str(key, fallback);
+    for (const auto& a : allowed)
+      if (a == v) return v;
+    std::string list;
+    for (const auto& a : allowed) list += (list.empty() ? "" : "|") + a;
+    throw UsageError("--" + key + " must be one of " + list + ", got '" + v + "'");
+  }
+  std::int64_t integer(const std::string& key, std::int64_t fallback, std::int64_t lo, std::int64_t hi) const {
+    used_.insert(key);
+    auto it = values_.find(key);
+    if (it == values_.end()) return fallback;
+    char* end = nullptr;
+    errno = 0;
+    const long long v = std::strtoll(it->second.c_str(), &end, 10);
+    if (end == it->second.c_str() || *end != '\0' || errno != 0)
+      throw UsageError("--" + key + " expects an integer, got '" + it->second + "'");
+    if (v < lo || v > hi)
+      throw UsageError("--" + key + " must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " +
+                       it->second);
+    return v;
+  }
+  double real(const std::string& key, double fallback, double lo, double hi) const {
+    used_.insert(key);
+    auto it = values_.find(key);
+    if (it == values_.end()) return fallback;
+    char* end = nullptr;
+    const double v = std::strtod(it->second.c_str(), &end);
+    if (end == it->second.c_str() || *end != '\0' || !std::isfinite(v))
+      throw UsageError("--" + key + " expects a finite number, got '" + it->second + "'");
+    if (v < lo || v > hi)
+      throw UsageError("--" + key + " must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " +
+                       it->second);
+    return v;
+  }
+  bool flag(const std::string& key) const { return has(key); }
+
+  /// Call after reading every option: an option nobody read is a typo, and an error.
+  void reject_unused() const {
+    for (const auto& kv : values_)
+      if (used_.count(kv.first) == 0) throw UsageError("unknown option --" + kv.first);
+  }
+
+ private:
+  std::set<std::string> flags_;
+  std::map<std::string, std::string> values_;
+  mutable std::set<std::string> used_;
+};
+
+}  // namespace chatrl::bench

@@ -1,0 +1,14 @@
+// SPDX-License-Identifier: MIT
+// commands.hpp: the chat-bench subcommands, one function per (subcommand, domain). Each returns the
+// process exit code and throws UsageError for bad arguments; main dispatches on argv[1] and --domain.
+#pragma once
+
+#include "cli.hpp"
+
+namespace chatrl::bench {
+
+int mountain_car_learn(const Args& args);  // mountain_car_commands.cpp
+int keepaway_eval(const Args& args);       // keepaway_commands.cpp
+int keepaway_learn(const Args& args);      // keepaway_commands.cpp
+
+}  // namespace chatrl::bench

@@ -1,0 +1,152 @@
+// SPDX-License-Identifier: MIT
+// mountain_car_commands.cpp: `chat-bench learn --domain mountain-car` (and `chat-bench demo`): Sutton &
+// Barto's SARSA over 8 tilings of 8x8 on Mountain Car, trials in parallel, for the fixed-point agent (Q8.24
+// state, Q16.16 weights) and the double reference; prints steps per episode by block and the totals.
+#include "commands.hpp"
+#include "report.hpp"
+
+#include "chatrl/domains/mountain_car/agent.hpp"
+#include "chatrl/host/real.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <climits>
+#include <memory>
+#include <cstdio>
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace chatrl::bench {
+namespace {
+
+namespace mc = chatrl::domains::mountain_car;
+
+struct Options {
+  std::int64_t episodes, trials, block, threads;
+  std::uint64_t seed;
+  double alpha, lambda, epsilon;
+};
+
+/// One trial: steps per episode. Trial t draws from Pcg32(seed, t), so trials are independent streams.
+template <class S, class W>
+std::vector<double> run_trial(const Options& o, std::int64_t trial) {
+  using Agent = mc::Agent<S, W>;
+  using Unit = typename Agent::Unit;
+  auto params = Agent::default_params();
+  params.alpha = Unit::from_double(o.alpha);
+  params.lambda = Unit::from_double(o.lambda);
+  auto agent = std::make_unique<Agent>(params, Unit::from_double(o.epsilon));  // 70 KB: not on a thread's stack
+  mc::MountainCar<S> car;
+  Pcg32 rng(o.seed, static_cast<std::uint64_t>(trial));
+  std::vector<double> steps;
+  for (std::int64_t e = 0; e < o.episodes; ++e) {
+    car.reset(rng);
+    steps.push_back(agent->run_episode(car, rng));
+  }
+  return steps;
+}
+
+template <class S, class W>
+std::vector<std::vector<double>> run_all(const Options& o, const char* label) {
+  std::vector<std::vector<double>> curves(static_cast<std::size_t>(o.trials));
+  std::atomic<std::int64_t> next{0}, done{0};
+  Progress progress(std::string("mountain-car ") + label + " trials", static_cast<std::size_t>(o.trials));
+  auto worker = [&] {
+    for (std::int64_t t = next++; t < o.trials; t = next++) {
+      curves[static_cast<std::size_t>(t)] = run_trial<S, W>(o, t);
+      ++done;
+    }
+  };
+  std::vector<std::thread> pool;
+  for (std::int64_t i = 0; i < o.threads; ++i) pool.emplace_back(worker);
+  for (auto& th : pool) th.join();
+  progress.tick(static_cast<std::size_t>(done.load()));
+  return curves;
+}
+
+/// Mean over trials of the mean steps in each block of episodes.
+std::vector<double> block_means(const std::vector<std::vector<double>>& curves, std::int64_t block) {
+  std::vector<double> out;
+  const std::size_t n = curves.empty() ? 0 : curves[0].size();
+  for (std::size_t b = 0; b < n; b += static_cast<std::size_t>(block)) {
+    double sum = 0;
+    std::size_t count = 0;
+    for (const auto& c : curves)
+      for (std::size_t e = b; e < n && e < b + static_cast<std::size_t>(block); ++e, ++count) sum += c[e];
+    out.push_back(count ? sum / static_cast<double>(count) : 0.0);
+  }
+  return out;
+}
+
+double total_steps(const std::vector<std::vector<double>>& curves) {
+  double sum = 0;
+  for (const auto& c : curves)
+    for (double s : c) sum += s;
+  return curves.empty() ? 0.0 : sum / static_cast<double>(curves.size());
+}
+
+std::string curves_json(const std::vector<std::vector<double>>& curves) {
+  std::string s = "[";
+  for (std::size_t i = 0; i < curves.size(); ++i) s += (i ? ", " : "") + json_array(curves[i]);
+  return s + "]";
+}
+
+}  // namespace
+
+int mountain_car_learn(const Args& args) {
+  if (args.flag("help")) {
+    std::printf(
+        "usage: chat-bench learn --domain mountain-car [--episodes N=300] [--trials K=10] [--seed S=1]\n"
+        "         [--scalar fixed|float|both=both] [--block B=25] [--alpha A=0.5] [--lambda L=0]\n"
+        "         [--epsilon E=0] [--threads T=2] [--json]\n"
+        "SARSA over 8 tilings of 8x8 (Sutton & Barto Fig. 10.2); alpha is divided by the 8 active tiles.\n");
+    return 0;
+  }
+  Options o{};
+  o.episodes = args.integer("episodes", 300, 1, 1000000);
+  o.trials = args.integer("trials", 10, 1, 100000);
+  o.seed = static_cast<std::uint64_t>(args.integer("seed", 1, 0, INT64_MAX));
+  o.block = args.integer("block", 25, 1, 1000000);
+  o.threads = args.integer("threads", 2, 1, 256);
+  o.alpha = args.real("alpha", 0.5, 0.0, 1.99);
+  o.lambda = args.real("lambda", 0.0, 0.0, 1.0);
+  o.epsilon = args.real("epsilon", 0.0, 0.0, 1.0);
+  const std::string scalar = args.choice("scalar", "both", {"fixed", "float", "both"});
+  const bool json = args.flag("json");
+  args.reject_unused();
+
+  std::vector<std::vector<double>> fixed, real;
+  if (scalar != "float") fixed = run_all<Fixed<std::int32_t, 24>, Q16_16>(o, "fixed");
+  if (scalar != "fixed") real = run_all<RealD, RealD>(o, "float");
+
+  const auto fb = block_means(fixed, o.block), rb = block_means(real, o.block);
+  const double ft = total_steps(fixed), rt = total_steps(real);
+  if (json) {
+    std::printf("{\"domain\": \"mountain-car\", \"episodes\": %lld, \"trials\": %lld, \"seed\": %llu, \"block\": %lld,\n",
+                static_cast<long long>(o.episodes), static_cast<long long>(o.trials),
+                static_cast<unsigned long long>(o.seed), static_cast<long long>(o.block));
+    std::printf(" \"fixed\": {\"total_steps\": %s, \"block_mean_steps\": %s, \"curves\": %s},\n",
+                json_number(ft).c_str(), json_array(fb).c_str(), curves_json(fixed).c_str());
+    std::printf(" \"float\": {\"total_steps\": %s, \"block_mean_steps\": %s, \"curves\": %s}}\n",
+                json_number(rt).c_str(), json_array(rb).c_str(), curves_json(real).c_str());
+    return 0;
+  }
+  std::printf("Mountain Car, SARSA, 8 tilings of 8x8, alpha %.3g/8, lambda %.3g, epsilon %.3g: mean steps per "
+              "episode over %lld trials\n\n",
+              o.alpha, o.lambda, o.epsilon, static_cast<long long>(o.trials));
+  std::printf("| episodes | fixed (Q8.24 state, Q16.16 weights) | float (double) |\n|---|---|---|\n");
+  const std::size_t rows = fb.size() > rb.size() ? fb.size() : rb.size();
+  for (std::size_t i = 0; i < rows; ++i) {
+    const auto first = static_cast<long long>(i) * o.block + 1;
+    const long long last = std::min<long long>(first + o.block - 1, o.episodes);
+    std::printf("| %lld-%lld | %s | %s |\n", first, last, i < fb.size() ? json_number(fb[i]).c_str() : "-",
+                i < rb.size() ? json_number(rb[i]).c_str() : "-");
+  }
+  std::printf("\ntotal steps per trial: fixed %.0f, float %.0f", ft, rt);
+  if (ft > 0 && rt > 0) std::printf(" (fixed / float = %.4f)", ft / rt);
+  std::printf("\n");
+  return 0;
+}
+
+}  // namespace chatrl::bench

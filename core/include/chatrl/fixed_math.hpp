@@ -1,0 +1,226 @@
+// SPDX-License-Identifier: MIT
+// fixed_math.hpp: exp, log, sqrt, sin, cos and atan2 on Fixed, integer-only and bit-exact on every target.
+// Internals run in Q30 (or Q32) inside int64_t: exp reduces x = k ln2 + r, |r| <= ln2/2, and evaluates a
+// degree-8 Taylor polynomial; log normalises to m in [1/sqrt2, sqrt2) and sums the atanh series of
+// (m-1)/(m+1); sqrt is a rounded integer square root; sin, cos and atan2 are 30-step CORDIC.
+// Accuracy: exp within 1 LSB of the correctly rounded value on [-16, 0] (checked exhaustively for Q16.16),
+// relative error below 2^-25 elsewhere; log, sin, cos, atan2 within 2 LSB; sqrt correctly rounded.
+// Domain edges are total: exp saturates, log(x <= 0) = min(), sqrt(x < 0) = 0, atan2(0, 0) = 0.
+// Cost (Q16.16): exp ~ 10 multiplies; log one 64-bit divide + 7 multiplies; sin/cos/atan2 ~ 30 shift-adds.
+#pragma once
+
+#include "chatrl/fixed.hpp"
+
+#include <cstdint>
+
+namespace chatrl {
+namespace detail {
+
+inline constexpr std::int64_t LOG2E_Q30 = 1549082005;  // log2(e) * 2^30
+inline constexpr std::int64_t LN2_Q32 = 2977044472;    // ln(2) * 2^32
+inline constexpr std::int64_t LN2_Q30 = 744261118;     // ln(2) * 2^30
+inline constexpr std::int64_t SQRT2_Q32 = 6074001000;  // sqrt(2) * 2^32
+inline constexpr std::int64_t PI_Q30 = 3373259426;
+inline constexpr std::int64_t HALF_PI_Q30 = 1686629713;
+inline constexpr std::int64_t TWO_PI_Q30 = 6746518852;
+inline constexpr std::int64_t CORDIC_GAIN_INV_Q30 = 652032874;  // prod 1/sqrt(1 + 2^-2i), i < 30
+inline constexpr int CORDIC_STEPS = 30;
+inline constexpr std::int64_t ATAN_POW2_Q30[CORDIC_STEPS] = {  // atan(2^-i) * 2^30
+    843314857, 497837829, 263043837, 133525159, 67021687, 33543516, 16775851, 8388437, 4194283, 2097149,
+    1048576,   524288,    262144,    131072,    65536,    32768,    16384,    8192,    4096,    2048,
+    1024,      512,       256,       128,       64,       32,       16,       8,       4,       2};
+inline constexpr std::int64_t INV_FACTORIAL_Q30[9] = {  // 2^30 / n!
+    1073741824, 1073741824, 536870912, 178956971, 44739243, 8947849, 1491308, 213044, 26631};
+inline constexpr std::int64_t INV_ODD_Q30[6] = {  // 2^30 / (2n + 1)
+    1073741824, 357913941, 214748365, 153391689, 119304647, 97612893};
+
+constexpr std::int64_t mul_q30(std::int64_t a, std::int64_t b) noexcept {
+  return shift_round<round_nearest>(a * b, 30);
+}
+
+/// Index of the highest set bit of v > 0.
+constexpr int msb_index(std::uint64_t v) noexcept {
+  int n = -1;
+  while (v != 0) {
+    v >>= 1;
+    ++n;
+  }
+  return n;
+}
+
+/// Q30 value v scaled to FracBits and narrowed.
+template <class F>
+constexpr F from_q30(std::int64_t v) noexcept {
+  if constexpr (F::FRAC_BITS <= 30) {
+    return F::from_wide_raw(shift_round<typename F::rounding>(v, 30 - F::FRAC_BITS));
+  } else {
+    return F::from_wide_raw(v * (std::int64_t{1} << (F::FRAC_BITS - 30)));
+  }
+}
+
+/// CORDIC rotation of (K, 0) by angle a (Q30, |a| <= pi/2): returns cos in c, sin in s (Q30).
+constexpr void cordic_rotate(std::int64_t a, std::int64_t& c, std::int64_t& s) noexcept {
+  std::int64_t x = CORDIC_GAIN_INV_Q30, y = 0, z = a;
+  for (int i = 0; i < CORDIC_STEPS; ++i) {
+    const std::int64_t dx = y >> i, dy = x >> i;
+    if (z >= 0) {
+      x -= dx;
+      y += dy;
+      z -= ATAN_POW2_Q30[i];
+    } else {
+      x += dx;
+      y -= dy;
+      z += ATAN_POW2_Q30[i];
+    }
+  }
+  c = x;
+  s = y;
+}
+
+/// sin and cos of a Fixed angle in radians, Q30.
+template <class R, int Fr, class O, class Rd>
+constexpr void sin_cos_q30(Fixed<R, Fr, O, Rd> angle, std::int64_t& s, std::int64_t& c) noexcept {
+  static_assert(Fr <= 30, "sin/cos reduce the angle in Q30");
+  std::int64_t a = std::int64_t{angle.raw()} * (std::int64_t{1} << (30 - Fr));
+  // Reduce to [-pi, pi): one 64-bit floor division, exact in Q30.
+  std::int64_t turns = (a + PI_Q30) / TWO_PI_Q30;
+  if ((a + PI_Q30) % TWO_PI_Q30 != 0 && a + PI_Q30 < 0) --turns;
+  a -= turns * TWO_PI_Q30;
+  bool negate = false;
+  if (a > HALF_PI_Q30) {
+    a -= PI_Q30;
+    negate = true;
+  } else if (a < -HALF_PI_Q30) {
+    a += PI_Q30;
+    negate = true;
+  }
+  cordic_rotate(a, c, s);
+  if (negate) {
+    c = -c;
+    s = -s;
+  }
+}
+
+}  // namespace detail
+
+/// e^x. Saturates to max() when the result does not fit, 0 when it is below half an LSB.
+template <class R, int F, class O, class Rd>
+constexpr Fixed<R, F, O, Rd> exp(Fixed<R, F, O, Rd> x) noexcept {
+  using Fx = Fixed<R, F, O, Rd>;
+  static_assert(F <= 30, "exp works in Q30 internally");
+  const std::int64_t raw = x.raw();
+  const std::int64_t k = detail::shift_round<round_nearest>(raw * detail::LOG2E_Q30, F + 30);
+  if (k > Fx::INT_BITS) return Fx::max();  // e^x >= 2^(k - 1/2) > max
+  if (k < -(F + 2)) return Fx{};           // e^x < 2^(-F - 3/2): rounds to 0
+  // r = x - k ln2 in Q32, then Q30; |r| <= ln2/2 + 2^-F.
+  const std::int64_t r32 = raw * (std::int64_t{1} << (32 - F)) - k * detail::LN2_Q32;
+  const std::int64_t r = detail::shift_round<round_nearest>(r32, 2);
+  std::int64_t p = detail::INV_FACTORIAL_Q30[8];
+  for (int n = 7; n >= 0; --n) p = detail::INV_FACTORIAL_Q30[n] + detail::mul_q30(p, r);
+  // result = p * 2^k, p in Q30.
+  const std::int64_t shift = 30 - F - k;
+  if (shift > 0) return Fx::from_wide_raw(detail::shift_round<Rd>(p, static_cast<int>(shift)));
+  return Fx::from_wide_raw(p * (std::int64_t{1} << (-shift)));
+}
+
+/// Natural logarithm. log(x <= 0) saturates to min() (log 0 = -inf).
+template <class R, int F, class O, class Rd>
+constexpr Fixed<R, F, O, Rd> log(Fixed<R, F, O, Rd> x) noexcept {
+  using Fx = Fixed<R, F, O, Rd>;
+  static_assert(F <= 30, "log works in Q30 internally");
+  if (x.raw() <= 0) return Fx::min();
+  const auto raw = static_cast<std::uint64_t>(x.raw());
+  const int p = detail::msb_index(raw);
+  std::int64_t e = p - F;
+  std::int64_t m32 = static_cast<std::int64_t>(raw << (32 - p));  // m in [1, 2), Q32 (low bits zero)
+  if (m32 > detail::SQRT2_Q32) {
+    m32 >>= 1;  // exact: raw << (32 - p) has at least two zero low bits
+    ++e;
+  }
+  constexpr std::int64_t one32 = std::int64_t{1} << 32;
+  const std::int64_t s = detail::div_round<round_nearest>((m32 - one32) * (std::int64_t{1} << 30), m32 + one32);
+  const std::int64_t s2 = detail::mul_q30(s, s);
+  std::int64_t q = detail::INV_ODD_Q30[5];
+  for (int n = 4; n >= 0; --n) q = detail::INV_ODD_Q30[n] + detail::mul_q30(q, s2);
+  const std::int64_t ln_m = 2 * detail::mul_q30(s, q);
+  return detail::from_q30<Fx>(e * detail::LN2_Q30 + ln_m);
+}
+
+/// Square root, correctly rounded to nearest; sqrt(x < 0) = 0.
+template <class R, int F, class O, class Rd>
+constexpr Fixed<R, F, O, Rd> sqrt(Fixed<R, F, O, Rd> x) noexcept {
+  using Fx = Fixed<R, F, O, Rd>;
+  if (x.raw() <= 0) return Fx{};
+  const std::uint64_t v = static_cast<std::uint64_t>(x.raw()) << F;  // sqrt(raw * 2^F) is the result raw
+  std::uint64_t rem = v, root = 0;
+  std::uint64_t bit = std::uint64_t{1} << 62;
+  while (bit > rem) bit >>= 2;
+  while (bit != 0) {
+    if (rem >= root + bit) {
+      rem -= root + bit;
+      root = (root >> 1) + bit;
+    } else {
+      root >>= 1;
+    }
+    bit >>= 2;
+  }
+  if (rem > root) ++root;  // v > r^2 + r  <=>  v > (r + 1/2)^2
+  return Fx::from_wide_raw(static_cast<std::int64_t>(root));
+}
+
+/// Sine of an angle in radians.
+template <class R, int F, class O, class Rd>
+constexpr Fixed<R, F, O, Rd> sin(Fixed<R, F, O, Rd> angle) noexcept {
+  std::int64_t s = 0, c = 0;
+  detail::sin_cos_q30(angle, s, c);
+  return detail::from_q30<Fixed<R, F, O, Rd>>(s);
+}
+
+/// Cosine of an angle in radians.
+template <class R, int F, class O, class Rd>
+constexpr Fixed<R, F, O, Rd> cos(Fixed<R, F, O, Rd> angle) noexcept {
+  std::int64_t s = 0, c = 0;
+  detail::sin_cos_q30(angle, s, c);
+  return detail::from_q30<Fixed<R, F, O, Rd>>(c);
+}
+
+/// Angle of (x, y) in radians, in (-pi, pi]; atan2(0, 0) = 0.
+template <class R, int F, class O, class Rd>
+constexpr Fixed<R, F, O, Rd> atan2(Fixed<R, F, O, Rd> y, Fixed<R, F, O, Rd> x) noexcept {
+  using Fx = Fixed<R, F, O, Rd>;
+  std::int64_t X = x.raw(), Y = y.raw();
+  if (X == 0 && Y == 0) return Fx{};
+  std::int64_t z = 0;
+  if (X < 0) {
+    z = Y >= 0 ? detail::PI_Q30 : -detail::PI_Q30;
+    X = -X;
+    Y = -Y;
+  }
+  // Scale so the larger magnitude has its top bit at 30: CORDIC's gain (1.65) then stays far below int64.
+  const std::int64_t ax = X, ay = Y < 0 ? -Y : Y;
+  const int top = detail::msb_index(static_cast<std::uint64_t>(ax > ay ? ax : ay));
+  if (top < 30) {
+    X *= std::int64_t{1} << (30 - top);
+    Y *= std::int64_t{1} << (30 - top);
+  } else {
+    X >>= (top - 30);
+    Y >>= (top - 30);
+  }
+  for (int i = 0; i < detail::CORDIC_STEPS; ++i) {
+    const std::int64_t dx = Y >> i, dy = X >> i;
+    if (Y > 0) {
+      X += dx;
+      Y -= dy;
+      z += detail::ATAN_POW2_Q30[i];
+    } else {
+      X -= dx;
+      Y += dy;
+      z -= detail::ATAN_POW2_Q30[i];
+    }
+  }
+  if (z > detail::PI_Q30) z = detail::PI_Q30;
+  if (z <= -detail::PI_Q30) z = detail::PI_Q30;  // (-pi, pi]
+  return detail::from_q30<Fx>(z);
+}
+
+}  // namespace chatrl

@@ -1,0 +1,460 @@
+// SPDX-License-Identifier: MIT
+// keepaway/players.hpp: the keepers' and takers' skills and per-cycle behaviour of the keepaway framework
+// (KA KeepawayPlayer.cc, BasicPlayer.cc, WorldModel*.cc; research notes 3-4), on the exact state.
+// Every cycle each player picks one body command from the pre-move world:
+//   keeper: ball kickable -> SMDP decision (Hold / Pass k, with follow-through of multi-kick passes);
+//           else fastest keeper to the ball -> intercept; else GetOpen (5 x 5 grid, congestion, pass cone).
+//   taker:  ball kickable and closest taker -> holdBall(0.3); other taker has the ball -> face it; else intercept.
+// Interception times use the framework's turn-then-dash estimate against the noise-free ball roll-out
+// (t <= 30 cycles). Cost per cycle: 5 x 31 interception tests, 2 x 25 GetOpen points; no heap.
+#pragma once
+
+#include "chatrl/domains/keepaway/features.hpp"
+#include "chatrl/domains/keepaway/sim.hpp"
+#include "chatrl/domains/keepaway/spec.hpp"
+#include "chatrl/domains/keepaway/state.hpp"
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+
+namespace chatrl::domains::keepaway {
+
+/// Closed-form kinematics tables (noise off), built at compile time.
+template <class S>
+struct Kinematics {
+  static constexpr int N = 64;
+  /// Ball roll-out: distance factor after t cycles, (1 - 0.94^t) / 0.06.
+  static constexpr std::array<S, N> BALL_ROLL = [] {
+    std::array<S, N> a{};
+    double p = 1.0;
+    for (int t = 0; t < N; ++t) {
+      a[static_cast<std::size_t>(t)] = S::from_double((1.0 - p) / 0.06);
+      p *= 0.94;
+    }
+    return a;
+  }();
+  /// Player drift: (1 - 0.4^t) / 0.6.
+  static constexpr std::array<S, N> PLAYER_ROLL = [] {
+    std::array<S, N> a{};
+    double p = 1.0;
+    for (int t = 0; t < N; ++t) {
+      a[static_cast<std::size_t>(t)] = S::from_double((1.0 - p) / 0.6);
+      p *= 0.4;
+    }
+    return a;
+  }();
+  /// Distance after n full dashes from rest: sum_{k=1..n} (1 - 0.4^k) = 0.6, 1.44, 2.376, 3.350, ...
+  static constexpr std::array<S, N> DASH_DIST = [] {
+    std::array<S, N> a{};
+    double p = 0.4, d = 0.0;
+    for (int n = 1; n < N; ++n) {
+      d += 1.0 - p;
+      p *= 0.4;
+      a[static_cast<std::size_t>(n)] = S::from_double(d);
+    }
+    return a;
+  }();
+  /// (1/0.94)^k: pass speeds for the geometric-series kickTo.
+  static constexpr std::array<S, N> INV_DECAY_POW = [] {
+    std::array<S, N> a{};
+    double p = 1.0;
+    for (int k = 0; k < N; ++k) {
+      a[static_cast<std::size_t>(k)] = S::from_double(p < 30000.0 ? p : 30000.0);
+      p /= 0.94;
+    }
+    return a;
+  }();
+  static constexpr S INV_LN_INV_DECAY = S::from_double(16.161533965);  // 1 / ln(1/0.94)
+  static constexpr S INV_DECAY_M1 = S::from_double(0.0638297872340);   // 1/0.94 - 1
+};
+
+/// Per-player interception estimate of this cycle.
+template <class S>
+struct Intercept {
+  int cycles = 0;     ///< estimated cycles to reach the ball (31+ when beyond the horizon)
+  Vec2<S> point{};    ///< predicted ball position at that time
+};
+
+/// Shared facts of one cycle, computed once from the pre-move world.
+template <class S>
+struct CycleInfo {
+  std::array<Intercept<S>, NUM_PLAYERS> icpt{};
+  std::array<S, NUM_PLAYERS> ball_d2{};  ///< squared distance to the ball
+  int fastest_keeper = 0;
+};
+
+/// The framework's keeper SMDP bookkeeping (WorldModelKeepaway setLastAction / keeperReward).
+struct KeeperMemory {
+  bool acted = false;               ///< has made a decision this episode
+  int last_action = 0;              ///< 0 Hold, k = Pass to the k-th closest teammate
+  std::int32_t last_action_time = 0;
+};
+
+template <class S>
+class Players {
+  using P = Phys<S>;
+  using K = Skill<S>;
+  using Kin = Kinematics<S>;
+
+ public:
+  /// Interception estimate of player i (predictNrCyclesToPoint over the ball roll-out): the first t <= 30 at
+  /// which turning (0-3 turns by the inertia rule) and then dashing from the drifted position covers the
+  /// distance to b(t) less the reach radius.
+  static Intercept<S> intercept_of(const World<S>& w, std::size_t i) noexcept {
+    const Body<S>& p = w.players[i];
+    const Vec2<S> dir = polar(S::one(), p.angle);
+    const S speed = norm(p.vel);
+    const S five = P::INERTIA_MOMENT;
+    const S cap1 = P::PI / (S::one() + five * speed);
+    const S cap2 = cap1 + P::PI / (S::one() + five * speed * P::PLAYER_DECAY);
+    const S c0 = cos(K::WHEN_TO_TURN_RAD);
+    const S c1 = cos(min(cap1, P::PI)), c2 = cos(min(cap2, P::PI));
+    const S reach = reach_m();
+    Intercept<S> r{};
+    for (int t = 0; t <= K::INTERCEPT_HORIZON; ++t) {
+      const auto ti = static_cast<std::size_t>(t);
+      const Vec2<S> b = w.ball.pos + w.ball.vel * Kin::BALL_ROLL[ti];
+      const Vec2<S> me = p.pos + p.vel * Kin::PLAYER_ROLL[ti];
+      const Vec2<S> d = b - me;
+      const S dd = norm(d);
+      if (dd <= reach) return {t, b};
+      const S cb = dot(dir, d) / dd;
+      const int turns = cb >= c0 ? 0 : (cb >= c1 ? 1 : (cb >= c2 ? 2 : 3));
+      const int n = t - turns;
+      if (n >= 1 && Kin::DASH_DIST[static_cast<std::size_t>(n)] >= dd - reach) return {t, b};
+    }
+    const auto h = static_cast<std::size_t>(K::INTERCEPT_HORIZON);
+    const Vec2<S> b = w.ball.pos + w.ball.vel * Kin::BALL_ROLL[h];
+    r.point = b;
+    r.cycles = K::INTERCEPT_HORIZON + 1 + min(norm(b - p.pos), S::from_int(200)).to_int();
+    return r;
+  }
+
+  /// The distance at which a moving player counts as having reached the ball: inside the kickable area
+  /// with a margin for the noise of its last step.
+  static constexpr S reach_m() noexcept { return P::PLAYER_SIZE_M + P::KICKABLE_MARGIN_M; }
+
+  static CycleInfo<S> cycle_info(const World<S>& w) noexcept {
+    CycleInfo<S> c{};
+    for (std::size_t i = 0; i < NUM_PLAYERS; ++i) {
+      c.icpt[i] = intercept_of(w, i);
+      c.ball_d2[i] = norm2(w.players[i].pos - w.ball.pos);
+    }
+    int best = 0;
+    for (int i = 1; i < NUM_KEEPERS; ++i) {
+      const auto a = static_cast<std::size_t>(i), b = static_cast<std::size_t>(best);
+      if (c.icpt[a].cycles < c.icpt[b].cycles ||
+          (c.icpt[a].cycles == c.icpt[b].cycles && c.ball_d2[a] < c.ball_d2[b]))
+        best = i;
+    }
+    c.fastest_keeper = best;
+    return c;
+  }
+
+  static bool kickable(const World<S>& w, std::size_t i) noexcept {
+    return norm(w.players[i].pos - w.ball.pos) <= P::KICKABLE_AREA_M;
+  }
+
+  // ---- movement skills ----
+
+  /// Turn command that points the body along `target - pos`, compensating the inertia divisor.
+  static Command<S> turn_to(const Body<S>& p, Vec2<S> target) noexcept {
+    const S bearing = wrap_angle(heading(target - p.pos) - p.angle);
+    return Command<S>::turn(clamp(bearing * (S::one() + P::INERTIA_MOMENT * norm(p.vel)), -P::PI, P::PI));
+  }
+
+  /// moveToPos (BasicPlayer): seen from the rolled-out position, dash if the bearing is within 7 deg (power to
+  /// cover min(distance, 1.2) this cycle); else turn if one or two turns suffice; else a braking dash.
+  static Command<S> move_to(const Body<S>& p, Vec2<S> target) noexcept {
+    const Vec2<S> rolled = p.pos + p.vel * Kin::PLAYER_ROLL[Kin::N - 1] * P::PLAYER_DECAY;
+    const S bearing = wrap_angle(heading(target - rolled) - p.angle);
+    const Vec2<S> dir = polar(S::one(), p.angle);
+    const S fwd = dot(dir, p.vel);
+    if (abs(bearing) <= K::WHEN_TO_TURN_RAD) {
+      const S along = min(dot(dir, target - p.pos), K::MOVE_MAX_STEP_M);
+      return Command<S>::dash(clamp((along - fwd) / P::DASH_POWER_RATE, -P::MAX_POWER, P::MAX_POWER));
+    }
+    const S speed = norm(p.vel);
+    const S cap = P::PI / (S::one() + P::INERTIA_MOMENT * speed) +
+                  P::PI / (S::one() + P::INERTIA_MOMENT * speed * P::PLAYER_DECAY);
+    if (abs(bearing) <= cap) {
+      return Command<S>::turn(clamp(bearing * (S::one() + P::INERTIA_MOMENT * speed), -P::PI, P::PI));
+    }
+    return Command<S>::dash(clamp(-fwd / P::DASH_POWER_RATE, -P::MAX_POWER, P::MAX_POWER));
+  }
+
+  /// intercept (BasicPlayer): turn when the interception point lies off the body line (drawn through the
+  /// position rolled out min(t, 4) cycles) by more than 0.9, 2 or 3 kickable radii (target within 10 m,
+  /// 10-20 m, beyond), or behind and over 2.5 m away, and its bearing exceeds 7 deg; else dash toward it.
+  static Command<S> intercept(const Body<S>& p, const Intercept<S>& ic) noexcept {
+    const int roll = ic.cycles < 4 ? ic.cycles : 4;
+    const Vec2<S> rolled = p.pos + p.vel * Kin::PLAYER_ROLL[static_cast<std::size_t>(roll)];
+    const Vec2<S> dir = polar(S::one(), p.angle);
+    const Vec2<S> d = ic.point - rolled;
+    const S dd = norm(d);
+    const S perp = abs(cross(dir, d));
+    const S ka = P::KICKABLE_AREA_M;
+    const S thr = dd <= S::from_int(10) ? ka * S::from_double(0.9) : (dd <= S::from_int(20) ? ka * 2 : ka * 3);
+    const bool behind = dot(dir, d) < S{} && dd > S::from_double(2.5);
+    const S bearing = wrap_angle(heading(d) - p.angle);
+    if ((perp > thr || behind) && abs(bearing) > K::WHEN_TO_TURN_RAD) {
+      return Command<S>::turn(clamp(bearing * (S::one() + P::INERTIA_MOMENT * norm(p.vel)), -P::PI, P::PI));
+    }
+    const S along = dot(dir, ic.point - p.pos);
+    const S fwd = dot(dir, p.vel);
+    return Command<S>::dash(clamp((along - fwd) / P::DASH_POWER_RATE, -P::MAX_POWER, P::MAX_POWER));
+  }
+
+  // ---- ball skills ----
+
+  /// Kick command giving the ball the acceleration `accel` (clipped to full power), or none if out of reach.
+  static Command<S> kick_accel(const Body<S>& p, const Body<S>& ball, Vec2<S> accel, S* power_needed = nullptr) noexcept {
+    const S eff = kick_effectiveness(p.pos, p.angle, ball.pos) * P::KICK_POWER_RATE;
+    if (eff <= S{}) return {};
+    const S power = norm(accel) / eff;
+    if (power_needed != nullptr) *power_needed = power;
+    return Command<S>::kick(min(power, P::MAX_POWER), wrap_angle(heading(accel) - p.angle));
+  }
+
+  /// kickBallCloseToBody: put the ball at `spot` next cycle; if that needs more than full power, freeze a
+  /// moving ball (cancel its velocity) or kick a still one at full power toward the spot.
+  static Command<S> kick_to_spot(const Body<S>& p, const Body<S>& ball, Vec2<S> spot) noexcept {
+    const Vec2<S> accel = spot - ball.pos - ball.vel;
+    S need{};
+    const Command<S> c = kick_accel(p, ball, accel, &need);
+    if (c.type == CommandType::kick && need > P::MAX_POWER && norm(ball.vel) > K::FREEZE_SPEED)
+      return kick_accel(p, ball, -ball.vel);
+    return c;
+  }
+
+  /// holdBall(ratio): keep the ball at 0.385 + 0.7 ratio m from the body, on the side away from the nearest
+  /// opponent (rotated 45 deg away from where it faces) when it is within 5 m of the ball; turn toward the
+  /// far goal instead when the ball already sits there and stays in reach.
+  static Command<S> hold_ball(const World<S>& w, std::size_t i, S ratio) noexcept {
+    const Body<S>& h = w.players[i];
+    const Body<S>& ball = w.ball;
+    const bool keeper = i < NUM_KEEPERS;
+    std::size_t opp = keeper ? NUM_KEEPERS : 0;
+    const std::size_t lo = keeper ? NUM_KEEPERS : 0, hi = keeper ? NUM_PLAYERS : NUM_KEEPERS;
+    for (std::size_t j = lo; j < hi; ++j)
+      if (norm2(w.players[j].pos - ball.pos) < norm2(w.players[opp].pos - ball.pos)) opp = j;
+    const Body<S>& o = w.players[opp];
+    S dir = h.angle;
+    if (norm2(o.pos - ball.pos) < K::HOLD_TAKER_NEAR_M * K::HOLD_TAKER_NEAR_M) {
+      const S away = heading(h.pos - o.pos);
+      const S facing = wrap_angle(o.angle - away);
+      dir = wrap_angle(facing > S{} ? away - K::HOLD_ROTATE_RAD : away + K::HOLD_ROTATE_RAD);
+    }
+    const S spot_dist = P::BALL_PLAYER_MIN_M + ratio * P::KICKABLE_MARGIN_M;
+    const Vec2<S> next = h.pos + h.vel;
+    const Vec2<S> spot = next + polar(spot_dist, dir);
+    const Vec2<S> near = h.pos + polar(ratio, dir);
+    if (norm(ball.pos - near) < K::HOLD_TURN_TOL_M && norm(ball.pos + ball.vel - next) < K::HOLD_STAY_M)
+      return turn_to(h, Vec2<S>{K::GOAL_X_M, S{}});
+    return kick_to_spot(h, ball, spot);
+  }
+
+  /// Ball speed for a pass of d metres that arrives at 1.2 m/cycle (kickTo): 1.2 (1/0.94)^round(n),
+  /// n = ln(1 + d (1/0.94 - 1) / 1.2) / ln(1/0.94).
+  static S pass_speed(S d) noexcept {
+    const S n = log(S::one() + d * Kin::INV_DECAY_M1 / K::PASS_END_SPEED) * Kin::INV_LN_INV_DECAY;
+    int k = n.round_to_int();
+    if (k < 0) k = 0;
+    if (k >= Kin::N) k = Kin::N - 1;
+    return K::PASS_END_SPEED * Kin::INV_DECAY_POW[static_cast<std::size_t>(k)];
+  }
+
+  /// directPass / kickTo(target, end speed 1.2): one kick if the needed power is within 105 % (130 % with a
+  /// taker within 2 m); an unreachable speed kicks at full power if that gives >= 0.85 x 2.7 m/cycle; otherwise
+  /// a repositioning kick puts the ball 0.497 m in front of the body for a later cycle.
+  static Command<S> pass_to(const World<S>& w, std::size_t i, Vec2<S> target, const Rules<S>& rules) noexcept {
+    const Body<S>& k = w.players[i];
+    const Body<S>& ball = w.ball;
+    const Vec2<S> to = target - ball.pos;
+    const S d = norm(to);
+    if (d <= S{}) return hold_ball(w, i, K::KEEPER_HOLD_RATIO);
+    const Vec2<S> u = to * (S::one() / d);
+    const S v0 = pass_speed(d);
+    const S eff = kick_effectiveness(k.pos, k.angle, ball.pos) * P::KICK_POWER_RATE;
+    if (eff <= S{}) return {};
+    if (v0 > rules.ball_speed_max) {
+      const Vec2<S> out = ball.vel + u * (P::MAX_POWER * eff);
+      if (norm(out) >= K::MAX_KICK_FRACTION * P::BALL_ACCEL_MAX)
+        return Command<S>::kick(P::MAX_POWER, wrap_angle(heading(u) - k.angle));
+      return reposition(k, ball);
+    }
+    S need{};
+    const Command<S> c = kick_accel(k, ball, u * v0 - ball.vel, &need);
+    bool pressed = false;
+    for (std::size_t j = NUM_KEEPERS; j < NUM_PLAYERS; ++j)
+      if (norm2(w.players[j].pos - k.pos) < K::PASS_PRESSED_M * K::PASS_PRESSED_M) pressed = true;
+    const S slack = pressed ? K::PASS_POWER_SLACK_PRESSED : K::PASS_POWER_SLACK;
+    if (need <= slack * P::MAX_POWER) return c;
+    return reposition(k, ball);
+  }
+
+  static Command<S> reposition(const Body<S>& k, const Body<S>& ball) noexcept {
+    const S spot_dist = P::BALL_PLAYER_MIN_M + K::REPOSITION_RATIO * P::KICKABLE_MARGIN_M;
+    return kick_to_spot(k, ball, k.pos + k.vel + polar(spot_dist, k.angle));
+  }
+
+  /// getOpenForPassFromInRectangle: the least congested point of the 5 x 5 grid with no taker in the pass cone
+  /// from the fastest keeper's interception point; the centre if none is open.
+  static Vec2<S> get_open_point(const World<S>& w, std::size_t i, Vec2<S> from) noexcept {
+    Vec2<S> best{};
+    S best_c = S::max();
+    bool found = false;
+    const S g = K::GETOPEN_GRID_M;
+    for (int gx = -2; gx <= 2; ++gx) {
+      for (int gy = -2; gy <= 2; ++gy) {
+        const Vec2<S> c{g * gx, g * gy};
+        const Vec2<S> v = c - from;
+        const S vv = norm2(v);
+        bool open = true;
+        for (std::size_t j = NUM_KEEPERS; j < NUM_PLAYERS && open; ++j) {
+          const Vec2<S> o = w.players[j].pos - from;
+          const S along = dot(o, v);  // |v| x foot-point distance
+          if (along <= S{} || along >= vv) continue;
+          if (norm2(o) >= vv) continue;
+          if (abs(cross(v, o)) < K::GETOPEN_CONE_RATIO * along) open = false;
+        }
+        if (!open) continue;
+        S cong{};
+        for (std::size_t j = 0; j < NUM_PLAYERS; ++j) {
+          if (j == i) continue;
+          S dj = norm(w.players[j].pos - c);
+          if (dj < S::from_double(0.01)) dj = S::from_double(0.01);
+          cong += S::one() / dj;
+        }
+        if (cong < best_c) {
+          best_c = cong;
+          best = c;
+          found = true;
+        }
+      }
+    }
+    return found ? best : Vec2<S>{};
+  }
+
+  static Command<S> get_open(const World<S>& w, std::size_t i, const CycleInfo<S>& ci) noexcept {
+    const Vec2<S> from = ci.icpt[static_cast<std::size_t>(ci.fastest_keeper)].point;
+    const Vec2<S> target = get_open_point(w, i, from);
+    const Body<S>& p = w.players[i];
+    if (norm2(target - p.pos) < K::GETOPEN_DEADBAND_M * K::GETOPEN_DEADBAND_M) return turn_to(p, w.ball.pos);
+    return move_to(p, target);
+  }
+
+  /// Teammate receiving Pass k (k = 1, 2): the k-th closest other keeper to keeper i.
+  static std::size_t pass_receiver(const World<S>& w, std::size_t i, int k) noexcept {
+    std::array<std::size_t, 2> o{};
+    std::size_t n = 0;
+    for (std::size_t j = 0; j < NUM_KEEPERS; ++j)
+      if (j != i) o[n++] = j;
+    const Vec2<S> p = w.players[i].pos;
+    if (norm2(w.players[o[1]].pos - p) < norm2(w.players[o[0]].pos - p)) {
+      const std::size_t t = o[0];
+      o[0] = o[1];
+      o[1] = t;
+    }
+    return o[k >= 2 ? 1 : 0];
+  }
+
+  /// Executes macro action a (0 Hold, 1-2 Pass) for keeper i.
+  static Command<S> keeper_action(const World<S>& w, std::size_t i, int a, const Rules<S>& rules) noexcept {
+    if (a <= 0) return hold_ball(w, i, K::KEEPER_HOLD_RATIO);
+    return pass_to(w, i, w.players[pass_receiver(w, i, a)].pos, rules);
+  }
+
+  /// Taker policy "hand" (KA KeepawayPlayer::taker) for 3v2.
+  static Command<S> taker(const World<S>& w, std::size_t i, const CycleInfo<S>& ci) noexcept {
+    const std::size_t other = i == NUM_KEEPERS ? NUM_KEEPERS + 1 : NUM_KEEPERS;
+    const bool closest_taker = !(ci.ball_d2[other] < ci.ball_d2[i]);
+    if (kickable(w, i) && closest_taker) return hold_ball(w, i, K::TAKER_HOLD_RATIO);
+    std::size_t closest = 0;
+    for (std::size_t j = 1; j < NUM_PLAYERS; ++j)
+      if (ci.ball_d2[j] < ci.ball_d2[closest]) closest = j;
+    if (closest == other && kickable(w, other)) return turn_to(w.players[i], w.ball.pos);
+    return intercept(w.players[i], ci.icpt[i]);
+  }
+
+  /// Commands of all players for this cycle. `brain` decides for keepers with the ball (start / step) and
+  /// memories hold each keeper's SMDP bookkeeping; follow-through cycles of a pass call no brain.
+  template <class Brain>
+  static void decide(const World<S>& w, const Rules<S>& rules, Brain& brain, std::array<KeeperMemory, NUM_KEEPERS>& mem,
+                     Commands<S>& out) noexcept {
+    const CycleInfo<S> ci = cycle_info(w);
+    bool have_features = false;
+    Features<S> f{};
+    for (std::size_t i = 0; i < NUM_KEEPERS; ++i) {
+      KeeperMemory& m = mem[i];
+      if (kickable(w, i)) {
+        if (!have_features) {
+          f = features_of(w);
+          have_features = true;
+        }
+        int a = 0;
+        const auto k = static_cast<int>(i);
+        if (!m.acted) {
+          a = static_cast<int>(brain.start(k, f));
+        } else if (m.last_action > 0 && m.last_action_time == w.time - 1) {
+          a = m.last_action;  // follow-through of a multi-kick pass: no decision, no reward
+        } else {
+          a = static_cast<int>(brain.step(k, w.time - m.last_action_time, f));
+        }
+        m.acted = true;
+        m.last_action = a;
+        m.last_action_time = w.time;
+        out[i] = keeper_action(w, i, a, rules);
+      } else if (static_cast<int>(i) == ci.fastest_keeper) {
+        out[i] = intercept(w.players[i], ci.icpt[i]);
+      } else {
+        out[i] = get_open(w, i, ci);
+      }
+    }
+    for (std::size_t i = NUM_KEEPERS; i < NUM_PLAYERS; ++i) out[i] = taker(w, i, ci);
+  }
+
+  /// Episode end: each keeper that acted gets its last SMDP reward (cycles since its last action).
+  template <class Brain>
+  static void end_episode(std::int32_t end_time, Brain& brain, std::array<KeeperMemory, NUM_KEEPERS>& mem) noexcept {
+    for (std::size_t i = 0; i < NUM_KEEPERS; ++i) {
+      if (mem[i].acted) brain.end(static_cast<int>(i), end_time - mem[i].last_action_time);
+      mem[i] = KeeperMemory{};
+    }
+  }
+};
+
+/// A run: simulator + keeper bookkeeping. cycle() advances one 100 ms step with `brain` deciding for the keepers.
+template <class S>
+class Game {
+ public:
+  Game(Era era, std::uint64_t seed) noexcept : sim_(era, seed) {}
+
+  template <class Brain>
+  EndCause cycle(Brain& brain) noexcept {
+    Commands<S> cmds{};
+    Players<S>::decide(sim_.world(), sim_.rules(), brain, mem_, cmds);
+    const EndCause c = sim_.step(cmds);
+    if (c != EndCause::none) Players<S>::end_episode(sim_.last_episode().end, brain, mem_);
+    return c;
+  }
+
+  /// Runs until the current episode ends (at most max_cycles); returns its record.
+  template <class Brain>
+  EpisodeRecord episode(Brain& brain, std::int32_t max_cycles = 1000000) noexcept {
+    for (std::int32_t n = 0; n < max_cycles; ++n)
+      if (cycle(brain) != EndCause::none) return sim_.last_episode();
+    return EpisodeRecord{};
+  }
+
+  const Sim<S>& sim() const noexcept { return sim_; }
+  Sim<S>& sim() noexcept { return sim_; }
+  const World<S>& world() const noexcept { return sim_.world(); }
+
+ private:
+  Sim<S> sim_;
+  std::array<KeeperMemory, NUM_KEEPERS> mem_{};
+};
+
+}  // namespace chatrl::domains::keepaway

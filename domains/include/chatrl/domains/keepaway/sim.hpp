@@ -1,0 +1,267 @@
+// SPDX-License-Identifier: MIT
+// keepaway/sim.hpp: soccer-server kinematics and the KeepawayRef referee for 3v2 Keepaway (research notes 1-2;
+// rcssserver object.cpp MPObject::_inc, player.cpp dash/turn/kick, stadium collisions, referee.cpp KeepawayRef).
+// One step() is one 100 ms cycle, in the server's order: apply every body command (turns at once, dashes and
+// kicks as accelerations; kick legality on pre-move positions; kicks add up), move every object (accel and
+// speed limits, speed-proportional noise, decay), resolve collisions, advance time, then the referee: ball out
+// -> `o`; else taker possession >= turnover_cycles -> `t`; else update the possession count. An ended episode
+// is recorded and the field reset at once (KeepawayRef::resetField). Randomness: physics noise and resets use
+// their own Pcg32 streams of the run seed. Cost per cycle: ~6 norms and 6 sin/cos pairs; no heap.
+#pragma once
+
+#include "chatrl/domains/keepaway/spec.hpp"
+#include "chatrl/domains/keepaway/state.hpp"
+#include "chatrl/rng.hpp"
+
+#include <array>
+#include <cstdint>
+
+namespace chatrl::domains::keepaway {
+
+inline constexpr std::uint64_t PHYSICS_STREAM = 0x6b77793170687973ULL;  // "kwy1phys"
+inline constexpr std::uint64_t RESET_STREAM = 0x6b77793272657374ULL;    // "kwy2rest"
+
+enum class CommandType : std::uint8_t { none, dash, turn, kick };
+
+/// One body command. dash: power in [-100, 100]; turn: power = moment in radians, [-pi, pi];
+/// kick: power in [-100, 100], dir in radians relative to the body.
+template <class S>
+struct Command {
+  CommandType type = CommandType::none;
+  S power{};
+  S dir{};
+  static constexpr Command dash(S p) noexcept { return {CommandType::dash, p, S{}}; }
+  static constexpr Command turn(S moment) noexcept { return {CommandType::turn, moment, S{}}; }
+  static constexpr Command kick(S p, S d) noexcept { return {CommandType::kick, p, d}; }
+};
+
+template <class S>
+using Commands = std::array<Command<S>, NUM_PLAYERS>;
+
+/// A finished episode, as a .kwy line holds it.
+struct EpisodeRecord {
+  std::int32_t episode = 0, start = 0, end = 0;
+  EndCause cause = EndCause::none;
+  constexpr std::int32_t duration() const noexcept { return end - start; }
+};
+
+template <class S>
+constexpr S clamp(S x, S lo, S hi) noexcept {
+  return x < lo ? lo : (hi < x ? hi : x);
+}
+
+/// Kick power rate factor of the server (player.cpp kick): 1 - 0.25 dir_diff/180 - 0.25 dist_gap/margin,
+/// for the ball at `ball` and a kicker at `pos` facing `angle`. Returns 0 when the ball is out of reach.
+template <class S>
+constexpr S kick_effectiveness(Vec2<S> pos, S angle, Vec2<S> ball) noexcept {
+  using P = Phys<S>;
+  const Vec2<S> d = ball - pos;
+  const S dd = norm(d);
+  if (dd > P::KICKABLE_AREA_M) return S{};
+  const S dir_diff = abs(wrap_angle(heading(d) - angle));
+  S gap = dd - P::BALL_PLAYER_MIN_M;
+  if (gap < S{}) gap = S{};
+  const S quarter = S::from_double(0.25);
+  return S::one() - quarter * (dir_diff / P::PI) - quarter * (gap / P::KICKABLE_MARGIN_M);
+}
+
+template <class S>
+class Sim {
+  using P = Phys<S>;
+
+ public:
+  Sim(Era era, std::uint64_t seed) noexcept
+      : rules_(Rules<S>::make(era)), noise_(seed, PHYSICS_STREAM), reset_rng_(seed, RESET_STREAM) {
+    reset_field();
+    // Body angles persist across episodes (Player::place keeps them); start every player facing the centre.
+    for (auto& p : world_.players) p.angle = heading(-p.pos);
+  }
+
+  const World<S>& world() const noexcept { return world_; }
+  World<S>& world_mut() noexcept { return world_; }
+  const Rules<S>& rules() const noexcept { return rules_; }
+  const EpisodeRecord& last_episode() const noexcept { return last_; }
+
+  /// One cycle. Returns the end cause of the episode that ended this cycle (none if play goes on); on an end
+  /// the record is in last_episode() and the field has already been reset for the next episode.
+  EndCause step(const Commands<S>& cmds) noexcept {
+    apply_commands(cmds);
+    move(world_.ball, P::BALL_ACCEL_MAX, rules_.ball_speed_max, P::BALL_RAND, P::BALL_DECAY);
+    for (auto& p : world_.players) move(p, P::PLAYER_ACCEL_MAX, rules_.player_speed_max, P::PLAYER_RAND, P::PLAYER_DECAY);
+    collide();
+    ++world_.time;
+    const EndCause c = referee();
+    if (c != EndCause::none) {
+      last_ = EpisodeRecord{world_.episode, world_.episode_start, world_.time, c};
+      ++world_.episode;
+      world_.episode_start = world_.time;
+      reset_field();
+    }
+    return c;
+  }
+
+  /// KeepawayRef::resetField: keepers to three corner boxes in a random rotation, both takers to the fourth,
+  /// ball at (-6, -6) at rest; velocities zeroed, body angles kept; take_time zeroed.
+  void reset_field() noexcept {
+    const S three = S::from_int(3), ten = P::HALF_REGION_M;
+    const auto k0 = static_cast<int>(reset_rng_.below(NUM_KEEPERS));
+    for (int i = 0; i < NUM_KEEPERS; ++i) {
+      const int corner = (k0 + i) % NUM_KEEPERS;
+      const S ux = reset_rng_.uniform(S{}, three), uy = reset_rng_.uniform(S{}, three);
+      Vec2<S> p{};
+      if (corner == 0) p = {-ten + ux, -ten + uy};
+      if (corner == 1) p = {ten - ux, -ten + uy};
+      if (corner == 2) p = {ten - ux, ten - uy};
+      place(world_.players[static_cast<std::size_t>(i)], p);
+    }
+    for (int i = NUM_KEEPERS; i < NUM_PLAYERS; ++i) {
+      const S ux = reset_rng_.uniform(S{}, three), uy = reset_rng_.uniform(S{}, three);
+      place(world_.players[static_cast<std::size_t>(i)], {-ten + ux, ten - uy});
+    }
+    world_.ball.pos = {S::from_int(-6), S::from_int(-6)};
+    world_.ball.vel = {};
+    world_.ball.acc = {};
+    world_.take_time = 0;
+  }
+
+ private:
+  static void place(Body<S>& b, Vec2<S> p) noexcept {
+    b.pos = p;
+    b.vel = {};
+    b.acc = {};
+  }
+
+  void apply_commands(const Commands<S>& cmds) noexcept {
+    const Vec2<S> ball = world_.ball.pos;  // kick legality and power on pre-move positions
+    for (std::size_t i = 0; i < NUM_PLAYERS; ++i) {
+      Body<S>& p = world_.players[i];
+      const Command<S>& c = cmds[i];
+      switch (c.type) {
+        case CommandType::none: break;
+        case CommandType::dash: {
+          const S power = clamp(c.power, -P::MAX_POWER, P::MAX_POWER);
+          p.acc += polar(power * P::DASH_POWER_RATE, p.angle);  // effort 1: stamina never runs out (notes 2.5)
+          break;
+        }
+        case CommandType::turn: {
+          const S moment = clamp(c.power, -P::PI, P::PI);
+          const S r = noise_.uniform(-P::PLAYER_RAND, P::PLAYER_RAND);
+          p.angle = wrap_angle(p.angle + moment * (S::one() + r) / (S::one() + P::INERTIA_MOMENT * norm(p.vel)));
+          break;
+        }
+        case CommandType::kick: {
+          const S eff = kick_effectiveness(p.pos, p.angle, ball);
+          if (eff <= S{}) break;  // out of reach: the server ignores the kick
+          const S power = clamp(c.power, -P::MAX_POWER, P::MAX_POWER);
+          const S dir = clamp(c.dir, -P::PI, P::PI);
+          world_.ball.acc += polar(power * P::KICK_POWER_RATE * eff, wrap_angle(p.angle + dir));
+          if (rules_.kick_rand > S{}) kick_noise(p, ball, power);
+          break;
+        }
+      }
+    }
+  }
+
+  /// rcssserver 12+ Player::kick noise: a vector of length U[0, m] in a uniform direction, with
+  /// m = kick_rand * power/100 * (1 + 0.25 (dir_diff/pi + dist_gap/margin) + 0.5 |v_ball| / (speed_max decay)).
+  void kick_noise(const Body<S>& p, Vec2<S> ball, S power) noexcept {
+    const Vec2<S> d = ball - p.pos;
+    const S dir_diff = abs(wrap_angle(heading(d) - p.angle));
+    S gap = norm(d) - P::BALL_PLAYER_MIN_M;
+    if (gap < S{}) gap = S{};
+    const S quarter = S::from_double(0.25), half = S::from_double(0.5);
+    const S speed_term = norm(world_.ball.vel) / (rules_.ball_speed_max * P::BALL_DECAY);
+    const S m = rules_.kick_rand * (abs(power) / P::MAX_POWER) *
+                (S::one() + quarter * (dir_diff / P::PI + gap / P::KICKABLE_MARGIN_M) + half * speed_term);
+    const S len = noise_.uniform(S{}, m);
+    const S ang = noise_.uniform(-P::PI, P::PI);
+    world_.ball.acc += polar(len, ang);
+  }
+
+  /// MPObject::_inc: accel and speed limits, speed-proportional noise, integrate, decay.
+  void move(Body<S>& b, S accel_max, S speed_max, S rand, S decay) noexcept {
+    b.vel += limit(b.acc, accel_max);
+    b.vel = limit(b.vel, speed_max);
+    const S r = rand * norm(b.vel);
+    if (r > S{}) {
+      if (rules_.polar_noise) {
+        const S len = noise_.uniform(S{}, r);
+        const S ang = noise_.uniform(-P::PI, P::PI);
+        b.vel += polar(len, ang);
+      } else {
+        const S nx = noise_.uniform(-r, r), ny = noise_.uniform(-r, r);
+        b.vel += Vec2<S>{nx, ny};
+      }
+    }
+    b.pos += b.vel;
+    b.vel = b.vel * decay;
+    b.acc = {};
+  }
+
+  /// Stadium::collisions: up to 10 passes; every overlapping pair is pushed apart symmetrically (an object
+  /// in several pairs moves by the mean of its pushes); collided objects then get v *= -0.1.
+  void collide() noexcept {
+    constexpr int N = NUM_PLAYERS + 1;  // index 0 = ball
+    std::array<bool, N> hit{};
+    for (int pass = 0; pass < 10; ++pass) {
+      std::array<Vec2<S>, N> push{};
+      std::array<std::int32_t, N> count{};
+      bool any = false;
+      for (int i = 0; i < N; ++i) {
+        for (int j = i + 1; j < N; ++j) {
+          const S min_d = i == 0 ? P::BALL_PLAYER_MIN_M : P::PLAYER_PLAYER_MIN_M;
+          const Vec2<S> d = body(j).pos - body(i).pos;
+          const S dd = norm(d);
+          if (dd >= min_d) continue;
+          // direction i -> j; coincident centres separate along x.
+          const Vec2<S> u = dd > S{} ? d * (S::one() / dd) : Vec2<S>{S::one(), S{}};
+          const S half = (min_d + P::COLLISION_EPS_M - dd) * S::from_double(0.5);
+          push[static_cast<std::size_t>(i)] -= u * half;
+          push[static_cast<std::size_t>(j)] += u * half;
+          ++count[static_cast<std::size_t>(i)];
+          ++count[static_cast<std::size_t>(j)];
+          hit[static_cast<std::size_t>(i)] = hit[static_cast<std::size_t>(j)] = true;
+          any = true;
+        }
+      }
+      if (!any) break;
+      for (int i = 0; i < N; ++i) {
+        const auto k = static_cast<std::size_t>(i);
+        if (count[k] > 0) body(i).pos += push[k] * (S::one() / S::from_int(count[k]));
+      }
+    }
+    for (int i = 0; i < N; ++i)
+      if (hit[static_cast<std::size_t>(i)]) body(i).vel = body(i).vel * P::COLLISION_BOUNCE;
+  }
+
+  Body<S>& body(int i) noexcept { return i == 0 ? world_.ball : world_.players[static_cast<std::size_t>(i - 1)]; }
+
+  /// KeepawayRef::analyse, after movement: out (centre not strictly inside) -> `o`; taker possession for
+  /// turnover_cycles counted cycles -> `t` (tested before this cycle's count, so declared one cycle later);
+  /// a taker within the radius counts up, else a keeper within it resets, else the count is kept.
+  EndCause referee() noexcept {
+    const Vec2<S> b = world_.ball.pos;
+    const S h = P::HALF_REGION_M;
+    if (!(abs(b.x) < h && abs(b.y) < h)) return EndCause::out;
+    if (world_.take_time >= rules_.turnover_cycles) return EndCause::taken;
+    const S r2 = rules_.possession_radius_m * rules_.possession_radius_m;
+    bool taker = false, keeper = false;
+    for (int i = 0; i < NUM_PLAYERS; ++i) {
+      if (norm2(world_.players[static_cast<std::size_t>(i)].pos - b) <= r2) (i < NUM_KEEPERS ? keeper : taker) = true;
+    }
+    if (taker) {
+      ++world_.take_time;
+    } else if (keeper) {
+      world_.take_time = 0;
+    }
+    return EndCause::none;
+  }
+
+  Rules<S> rules_;
+  Pcg32 noise_;
+  Pcg32 reset_rng_;
+  World<S> world_{};
+  EpisodeRecord last_{};
+};
+
+}  // namespace chatrl::domains::keepaway

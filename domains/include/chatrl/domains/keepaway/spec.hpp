@@ -1,0 +1,111 @@
+// SPDX-License-Identifier: MIT
+// keepaway/spec.hpp: the constants of 3v2 Keepaway on a 20 m x 20 m region (Stone, Kuhlmann, Taylor & Liu 2006),
+// with the RoboCup soccer server's physics of the two rule sets chatrl reproduces: `v19` (rcssserver 19.0.0
+// defaults, the configuration of every real-system measurement in the research notes) and `y2003` (server
+// 9.4.5, the CHAT paper's). Units: metres, cycles of 100 ms, radians inside the simulator, degrees in the
+// state variables. Every constant cites its source; all are constexpr, so a Fixed build holds no float code.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+namespace chatrl::domains::keepaway {
+
+inline constexpr int NUM_KEEPERS = 3;
+inline constexpr int NUM_TAKERS = 2;
+inline constexpr int NUM_PLAYERS = NUM_KEEPERS + NUM_TAKERS;  ///< players 0..2 keepers, 3..4 takers
+inline constexpr std::size_t NUM_ACTIONS = 3;                 ///< Hold, Pass1, Pass2 (KA KeepawayPlayer.cc)
+inline constexpr std::size_t NUM_STATE_VARS = 13;             ///< KA WorldModel::keeperStateVars for 3v2
+inline constexpr int CYCLES_PER_SECOND = 10;                  ///< rcssserver simulator_step 100 ms
+inline constexpr std::int64_t CYCLES_PER_HOUR = 36000;
+
+/// Rule set: `v19` = rcssserver 19 defaults (project default), `y2003` = rcssserver 9.4.5 (CHAT paper).
+enum class Era : std::uint8_t { v19, y2003 };
+
+constexpr const char* to_string(Era e) noexcept {
+  switch (e) {
+    case Era::v19: return "v19";
+    case Era::y2003: return "2003";
+  }
+  return "invalid era";
+}
+
+/// Physical constants shared by both eras (rcssserver param.h / serverparam.cpp; research notes 2.1), as S.
+template <class S>
+struct Phys {
+  static constexpr S PI = S::from_double(3.14159265358979323846);
+  static constexpr S TWO_PI = S::from_double(6.28318530717958647692);
+  static constexpr S DEG_PER_RAD = S::from_double(57.295779513082320877);
+  static constexpr S RAD_PER_DEG = S::from_double(0.017453292519943295769);
+
+  static constexpr S HALF_REGION_M = S::from_int(10);           // KA keepaway.sh ka_length = ka_width = 20
+  static constexpr S PLAYER_SIZE_M = S::from_double(0.3);       // server player_size
+  static constexpr S BALL_SIZE_M = S::from_double(0.085);       // server ball_size
+  static constexpr S KICKABLE_MARGIN_M = S::from_double(0.7);   // server kickable_margin
+  static constexpr S KICKABLE_AREA_M = S::from_double(1.085);   // player_size + ball_size + kickable_margin
+  static constexpr S PLAYER_DECAY = S::from_double(0.4);        // server player_decay
+  static constexpr S BALL_DECAY = S::from_double(0.94);         // server ball_decay
+  static constexpr S DASH_POWER_RATE = S::from_double(0.006);   // server dash_power_rate
+  static constexpr S KICK_POWER_RATE = S::from_double(0.027);   // server kick_power_rate
+  static constexpr S MAX_POWER = S::from_int(100);              // server maxpower (minpower -100)
+  static constexpr S PLAYER_ACCEL_MAX = S::from_double(1.0);    // server player_accel_max
+  static constexpr S BALL_ACCEL_MAX = S::from_double(2.7);      // server ball_accel_max
+  static constexpr S PLAYER_RAND = S::from_double(0.1);         // server player_rand (movement and turn noise)
+  static constexpr S BALL_RAND = S::from_double(0.05);          // server ball_rand
+  static constexpr S INERTIA_MOMENT = S::from_double(5.0);      // server inertia_moment
+  static constexpr S BALL_PLAYER_MIN_M = S::from_double(0.385); // ball_size + player_size: collision distance
+  static constexpr S PLAYER_PLAYER_MIN_M = S::from_double(0.6); // 2 * player_size
+  static constexpr S COLLISION_EPS_M = S::from_double(0.001);   // separation slack after a collision push
+  static constexpr S COLLISION_BOUNCE = S::from_double(-0.1);   // rcssserver: v *= -0.1 after a collision
+};
+
+/// The rule set in force: the values that differ between rcssserver 9.4.5 and 19 (research notes 1, 2.1).
+template <class S>
+struct Rules {
+  Era era;
+  S ball_speed_max;       ///< m/cycle: 2.7 (9.4.5) / 3.0 (v12+, NEWS [12.0.0])
+  S player_speed_max;     ///< m/cycle: 1.2 (9.4.5) / 1.05 (v13+); never binding (top speed 1.0)
+  S kick_rand;            ///< kick noise: 0 (9.4.5) / 0.1 (v12+)
+  bool polar_noise;       ///< movement noise: rectangular (9.4.5) / polar (v12+)
+  int turnover_cycles;    ///< taker-possession cycles for `t`: 5 (9.4.5) / 4 (v10.0.4+)
+  S possession_radius_m;  ///< referee's possession radius: see README (9.4.5 value not recoverable)
+
+  static constexpr Rules make(Era e) noexcept {
+    if (e == Era::y2003) {
+      // NEWS [10.0.4]: before the fix the referee's possession radius was "too small"; chatrl takes
+      // player_size + kickable_margin = 1.0 m (the ball radius left out), see domains/keepaway/README.md.
+      return Rules{e, S::from_double(2.7), S::from_double(1.2), S{}, false, 5, S::from_double(1.0)};
+    }
+    return Rules{e, S::from_double(3.0), S::from_double(1.05), S::from_double(0.1), true, 4, Phys<S>::KICKABLE_AREA_M};
+  }
+};
+
+/// Keeper and taker skill constants of the framework (KA PlayerSettings.cc compiled defaults, BasicPlayer.cc).
+template <class S>
+struct Skill {
+  static constexpr S PASS_END_SPEED = S::from_double(1.2);         // PlayerSettings pass_end_speed, m/cycle
+  static constexpr S WHEN_TO_TURN_RAD = S::from_double(0.12217304763960307);  // player_when_to_turn 7 deg
+  static constexpr int INTERCEPT_HORIZON = 30;                     // player_when_to_intercept, cycles
+  static constexpr S KEEPER_HOLD_RATIO = S::from_double(0.7);      // holdBall(0.7): spot 0.875 m
+  static constexpr S TAKER_HOLD_RATIO = S::from_double(0.3);       // holdBall(0.3): spot 0.595 m
+  static constexpr S REPOSITION_RATIO = S::from_double(0.16);      // kickTo reposition: 0.497 m
+  static constexpr S HOLD_TAKER_NEAR_M = S::from_int(5);           // holdBall: taker within 5 m
+  static constexpr S HOLD_ROTATE_RAD = S::from_double(0.78539816339744830962);  // +-45 deg
+  static constexpr S HOLD_TURN_TOL_M = S::from_double(0.3);
+  static constexpr S HOLD_STAY_M = S::from_double(0.92225);        // 0.85 * 1.085
+  static constexpr S PASS_POWER_SLACK = S::from_double(1.05);      // one-kick pass if power <= 105 %
+  static constexpr S PASS_POWER_SLACK_PRESSED = S::from_double(1.3);  // ... or 130 % with a taker within 2 m
+  static constexpr S PASS_PRESSED_M = S::from_int(2);
+  static constexpr S MAX_KICK_FRACTION = S::from_double(0.85);     // max-power kick if it gives >= 0.85 * 2.7
+  static constexpr S FREEZE_SPEED = S::from_double(0.1);           // kickBallCloseToBody: freeze above 0.1
+  static constexpr S GOAL_X_M = S::from_double(52.5);              // holdBall turns toward the far goal
+  static constexpr S GETOPEN_GRID_M = S::from_double(3.5);         // 5 x 5 grid, region minus 15 % border
+  static constexpr S GETOPEN_CONE_RATIO = S::from_double(0.3);     // pass-cone half-width ratio
+  static constexpr S GETOPEN_DEADBAND_M = S::from_double(1.5);
+  static constexpr S MOVE_MAX_STEP_M = S::from_double(1.2);        // moveToPos: along distance capped at 1.2
+  static constexpr S HAND_HOLD_DIST_M = S::from_int(5);            // hand-coded: hold if T1 > 5 m
+  static constexpr S HAND_HOLD_SCORE = S::from_int(90);            // alpha
+  static constexpr std::int32_t HAND_DIST_WEIGHT = 4;              // beta
+};
+
+}  // namespace chatrl::domains::keepaway

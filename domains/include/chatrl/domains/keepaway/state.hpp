@@ -1,0 +1,129 @@
+// SPDX-License-Identifier: MIT
+// keepaway/state.hpp: the simulator's state. Vec2 (metres or m/cycle), a moving Body (position, velocity,
+// pending acceleration, body angle in radians), and World: the ball, 5 players (0..2 keepers, 3..4 takers),
+// the cycle counter and the referee's bookkeeping. Geometry helpers are exact for Real and, for Fixed,
+// compute norms from the raw squares in 64-bit integers (a Q16.16 square of 0.001 m would round to zero).
+// RAM: World<Q16_16> is 6 bodies x 28 bytes + 20 bytes.
+#pragma once
+
+#include "chatrl/domains/keepaway/spec.hpp"
+#include "chatrl/fixed.hpp"
+#include "chatrl/fixed_math.hpp"
+
+#include <array>
+#include <cstdint>
+
+namespace chatrl::domains::keepaway {
+
+template <class S>
+struct Vec2 {
+  S x{}, y{};
+  friend constexpr Vec2 operator+(Vec2 a, Vec2 b) noexcept { return {a.x + b.x, a.y + b.y}; }
+  friend constexpr Vec2 operator-(Vec2 a, Vec2 b) noexcept { return {a.x - b.x, a.y - b.y}; }
+  friend constexpr Vec2 operator-(Vec2 a) noexcept { return {-a.x, -a.y}; }
+  friend constexpr Vec2 operator*(Vec2 a, S k) noexcept { return {a.x * k, a.y * k}; }
+  friend constexpr bool operator==(Vec2 a, Vec2 b) noexcept { return a.x == b.x && a.y == b.y; }
+  constexpr Vec2& operator+=(Vec2 b) noexcept { return *this = *this + b; }
+  constexpr Vec2& operator-=(Vec2 b) noexcept { return *this = *this - b; }
+};
+
+template <class S>
+constexpr S dot(Vec2<S> a, Vec2<S> b) noexcept { return a.x * b.x + a.y * b.y; }
+template <class S>
+constexpr S cross(Vec2<S> a, Vec2<S> b) noexcept { return a.x * b.y - a.y * b.x; }
+
+namespace detail {
+/// floor(sqrt(v)) + rounding to nearest, for v < 2^64.
+constexpr std::uint64_t isqrt_round(std::uint64_t v) noexcept {
+  std::uint64_t rem = v, root = 0, bit = std::uint64_t{1} << 62;
+  while (bit > rem) bit >>= 2;
+  while (bit != 0) {
+    if (rem >= root + bit) {
+      rem -= root + bit;
+      root = (root >> 1) + bit;
+    } else {
+      root >>= 1;
+    }
+    bit >>= 2;
+  }
+  if (rem > root) ++root;
+  return root;
+}
+}  // namespace detail
+
+/// |v|. For Fixed, from the exact 64-bit sum of raw squares (correctly rounded).
+template <class S>
+constexpr S norm(Vec2<S> v) noexcept {
+  if constexpr (is_fixed_v<S>) {
+    const std::int64_t x = v.x.raw(), y = v.y.raw();
+    const std::uint64_t s = static_cast<std::uint64_t>(x * x) + static_cast<std::uint64_t>(y * y);
+    return S::from_wide_raw(static_cast<std::int64_t>(detail::isqrt_round(s)));
+  } else {
+    using chatrl::sqrt;
+    return sqrt(v.x * v.x + v.y * v.y);
+  }
+}
+/// |v|^2 (Fixed: rounded once; distances here stay below 181 m, so it never saturates).
+template <class S>
+constexpr S norm2(Vec2<S> v) noexcept { return dot(v, v); }
+template <class S>
+constexpr S dist(Vec2<S> a, Vec2<S> b) noexcept { return norm(a - b); }
+
+/// Angle of v in radians, (-pi, pi].
+template <class S>
+constexpr S heading(Vec2<S> v) noexcept {
+  using chatrl::atan2;
+  return atan2(v.y, v.x);
+}
+/// Unit vector at angle a (radians) scaled by r.
+template <class S>
+constexpr Vec2<S> polar(S r, S a) noexcept {
+  using chatrl::cos;
+  using chatrl::sin;
+  return {r * cos(a), r * sin(a)};
+}
+/// a wrapped into (-pi, pi].
+template <class S>
+constexpr S wrap_angle(S a) noexcept {
+  for (int i = 0; i < 4 && a > Phys<S>::PI; ++i) a -= Phys<S>::TWO_PI;
+  for (int i = 0; i < 4 && a <= -Phys<S>::PI; ++i) a += Phys<S>::TWO_PI;
+  return a;
+}
+/// v with its length limited to max_len.
+template <class S>
+constexpr Vec2<S> limit(Vec2<S> v, S max_len) noexcept {
+  const S n = norm(v);
+  if (n > max_len && n > S{}) return v * (max_len / n);
+  return v;
+}
+
+template <class S>
+struct Body {
+  Vec2<S> pos{}, vel{}, acc{};
+  S angle{};  ///< body direction, radians (players only)
+};
+
+enum class EndCause : std::uint8_t { none, out, taken };
+
+constexpr char end_code(EndCause c) noexcept {
+  switch (c) {
+    case EndCause::none: return '-';
+    case EndCause::out: return 'o';
+    case EndCause::taken: return 't';
+  }
+  return '?';
+}
+
+template <class S>
+struct World {
+  Body<S> ball{};
+  std::array<Body<S>, NUM_PLAYERS> players{};
+  std::int32_t time = 0;           ///< cycles since the start of the run
+  std::int32_t episode_start = 0;  ///< cycle at which the current episode began
+  std::int32_t take_time = 0;      ///< referee: consecutive taker-possession cycles
+  std::int32_t episode = 1;        ///< current episode number, from 1 (the .kwy numbering)
+
+  static constexpr bool is_keeper(int i) noexcept { return i < NUM_KEEPERS; }
+};
+
+}  // namespace chatrl::domains::keepaway

@@ -1,0 +1,125 @@
+// SPDX-License-Identifier: MIT
+// Tests for core/include/chatrl/fixed_math.hpp: exp exhaustively on [-16, 0] against the correctly rounded
+// value, log/sqrt/sin/cos/atan2 against long double libm with stated LSB bounds, and the domain edges.
+#include "chatrl/fixed_math.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <cstdint>
+
+#include "chatrl/rng.hpp"
+
+using chatrl::Fixed;
+using chatrl::Q16_16;
+
+namespace {
+template <class F>
+long double lsb_error(F got, long double exact) {
+  return std::fabs(static_cast<long double>(got.raw()) - exact * static_cast<long double>(F::ONE_RAW));
+}
+}  // namespace
+
+TEST_CASE("fixed_math: exp is within 1 LSB of the correctly rounded value on every Q16.16 input in [-16, 0]",
+          "[fixed_math]") {
+  std::int64_t worst = 0, at = 0, off_by_one = 0;
+  for (std::int32_t raw = -16 * 65536; raw <= 0; ++raw) {
+    const auto x = Q16_16::from_raw(raw);
+    const long double exact = std::exp(static_cast<long double>(raw) / 65536.0L);
+    const auto rounded = static_cast<std::int64_t>(std::llround(exact * 65536.0L));
+    const std::int64_t err = std::abs(static_cast<std::int64_t>(chatrl::exp(x).raw()) - rounded);
+    if (err > worst) {
+      worst = err;
+      at = raw;
+    }
+    if (err != 0) ++off_by_one;
+  }
+  CAPTURE(worst, at, off_by_one);
+  REQUIRE(worst <= 1);
+  // The polynomial is good to ~2^-27, so an error needs a value within 2^-11 LSB of a rounding tie.
+  CHECK(off_by_one < 100);
+}
+
+TEST_CASE("fixed_math: exp saturates above the range and underflows to 0", "[fixed_math]") {
+  CHECK(chatrl::exp(Q16_16::from_int(11)) == Q16_16::max());  // e^11 = 59874 > 32768
+  CHECK(chatrl::exp(Q16_16::max()) == Q16_16::max());
+  CHECK(chatrl::exp(Q16_16::from_int(-12)).raw() == 0);         // e^-12 * 65536 = 0.40
+  CHECK(chatrl::exp(Q16_16::from_int(-11)).raw() == 1);         // 1.099
+  CHECK(chatrl::exp(Q16_16::min()).raw() == 0);
+  CHECK(chatrl::exp(Q16_16{}) == Q16_16::one());
+  const auto e10 = chatrl::exp(Q16_16::from_int(10));  // relative accuracy holds for large results too
+  CHECK(std::fabs(e10.to_double() - std::exp(10.0)) / std::exp(10.0) < 1e-6);
+}
+
+TEST_CASE("fixed_math: exp in Q8.24 and Q1.30 formats", "[fixed_math]") {
+  using Q8_24 = chatrl::Q8_24;
+  for (int k = -40; k <= 40; ++k) {
+    const auto x = Q8_24::from_ratio(k, 10);
+    CAPTURE(k);
+    CHECK(lsb_error(chatrl::exp(x), std::exp(static_cast<long double>(x.to_double()))) <= 1.0L);
+  }
+  using Q1_30 = Fixed<std::int32_t, 30>;
+  const auto y = chatrl::exp(Q1_30::from_ratio(-1, 2));
+  CHECK(lsb_error(y, std::exp(-0.5L)) <= 8.0L);  // Q30 output: the polynomial's own 2^-27 shows
+}
+
+TEST_CASE("fixed_math: log is within 2 LSB over the positive Q16.16 range", "[fixed_math]") {
+  chatrl::Pcg32 rng(3, 3);
+  long double worst = 0;
+  for (int i = 0; i < 200000; ++i) {
+    const auto raw = static_cast<std::int32_t>(rng.next_u32() >> (1 + rng.below(31)));
+    if (raw <= 0) continue;
+    const auto x = Q16_16::from_raw(raw);
+    const long double err = lsb_error(chatrl::log(x), std::log(static_cast<long double>(raw) / 65536.0L));
+    if (err > worst) worst = err;
+  }
+  CAPTURE(worst);
+  CHECK(worst <= 2.0L);
+  CHECK(chatrl::log(Q16_16{}) == Q16_16::min());
+  CHECK(chatrl::log(Q16_16::from_int(-3)) == Q16_16::min());
+  CHECK(chatrl::log(Q16_16::one()) == Q16_16{});
+}
+
+TEST_CASE("fixed_math: sqrt is correctly rounded", "[fixed_math]") {
+  for (std::int32_t raw = 0; raw < (1 << 20); ++raw) {
+    const long double exact = std::sqrt(static_cast<long double>(raw) * 65536.0L);
+    REQUIRE(static_cast<std::int64_t>(chatrl::sqrt(Q16_16::from_raw(raw)).raw()) == std::llround(exact));
+  }
+  chatrl::Pcg32 rng(5, 5);
+  for (int i = 0; i < 100000; ++i) {
+    const auto raw = static_cast<std::int32_t>(rng.next_u32() >> 1);
+    const long double exact = std::sqrt(static_cast<long double>(raw) * 65536.0L);
+    CAPTURE(raw);
+    REQUIRE(static_cast<std::int64_t>(chatrl::sqrt(Q16_16::from_raw(raw)).raw()) == std::llround(exact));
+  }
+  CHECK(chatrl::sqrt(Q16_16::from_int(-4)) == Q16_16{});
+}
+
+TEST_CASE("fixed_math: sin and cos are within 2 LSB on [-100, 100] rad", "[fixed_math]") {
+  long double worst = 0;
+  for (std::int32_t raw = -100 * 65536; raw <= 100 * 65536; raw += 37) {
+    const auto x = Q16_16::from_raw(raw);
+    const long double a = static_cast<long double>(raw) / 65536.0L;
+    worst = std::fmax(worst, lsb_error(chatrl::sin(x), std::sin(a)));
+    worst = std::fmax(worst, lsb_error(chatrl::cos(x), std::cos(a)));
+  }
+  CAPTURE(worst);
+  CHECK(worst <= 2.0L);
+}
+
+TEST_CASE("fixed_math: atan2 is within 2 LSB in every quadrant", "[fixed_math]") {
+  chatrl::Pcg32 rng(11, 2);
+  long double worst = 0;
+  for (int i = 0; i < 200000; ++i) {
+    const auto y = Q16_16::from_raw(static_cast<std::int32_t>(rng.next_u32()) >> rng.below(24));
+    const auto x = Q16_16::from_raw(static_cast<std::int32_t>(rng.next_u32()) >> rng.below(24));
+    if (x.raw() == 0 && y.raw() == 0) continue;
+    const long double exact = std::atan2(static_cast<long double>(y.raw()), static_cast<long double>(x.raw()));
+    worst = std::fmax(worst, lsb_error(chatrl::atan2(y, x), exact));
+  }
+  CAPTURE(worst);
+  CHECK(worst <= 2.0L);
+  CHECK(chatrl::atan2(Q16_16{}, Q16_16{}) == Q16_16{});
+  CHECK(std::fabs(chatrl::atan2(Q16_16{}, Q16_16::from_int(-1)).to_double() - M_PI) < 2.0 / 65536);
+  CHECK(std::fabs(chatrl::atan2(Q16_16::from_int(-1), Q16_16{}).to_double() + M_PI / 2) < 2.0 / 65536);
+}

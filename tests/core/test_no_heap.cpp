@@ -1,0 +1,90 @@
+// SPDX-License-Identifier: MIT
+// The allocation-free promise, checked at run time on the host: 10^5 agent steps (tile coding, PPR with a
+// confidence model, SARSA updates, Mountain Car physics) with every operator new counted and glibc's
+// allocated-bytes figure compared before and after. (The MCU link enforces the same with --wrap.)
+#include <catch2/catch.hpp>
+
+#include <atomic>
+#include <cstdlib>
+#include <memory>
+#include <new>
+
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
+
+#include "chatrl/confidence/model.hpp"
+#include "chatrl/domains/mountain_car/agent.hpp"
+#include "chatrl/ppr.hpp"
+
+namespace {
+std::atomic<std::uint64_t> g_news{0};
+}
+
+void* operator new(std::size_t n) {
+  ++g_news;
+  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t n) {
+  ++g_news;
+  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+
+namespace mc = chatrl::domains::mountain_car;
+
+TEST_CASE("no_heap: 10^5 agent steps with PPR and SARSA allocate nothing", "[no_heap]") {
+  using Agent = mc::FixedAgent;
+  using Coder = Agent::Coder;
+  using P = chatrl::Probability;
+  auto agent = std::make_unique<Agent>();  // the agent itself may live anywhere; the steps must not allocate
+  const chatrl::confidence::StumpModel<P, 2, 3, 1> model(chatrl::Q16_16{}, 0, P::from_double(0.95), 2,
+                                                          P::from_double(0.95));
+  chatrl::Ppr<P, P> ppr({P::from_double(0.9999), P::from_double(0.9999), P::from_double(0.9), 1,
+                         P::from_double(0.1)});
+  mc::MountainCar<chatrl::Fixed<std::int32_t, 24>> car;
+  chatrl::Pcg32 rng(5, 5);
+
+#if defined(__GLIBC__)
+  const auto bytes_before = mallinfo2().uordblks;
+#endif
+  const auto news_before = g_news.load();
+  std::uint64_t steps = 0, episodes = 0;
+  Coder::Tiles tiles{};
+  Agent::Learner::Values q{};
+  chatrl::PprBranch branch{};
+  while (steps < 100000) {
+    car.reset(rng);
+    Coder::active_tiles(car.observation(), tiles);
+    agent->learner.values(tiles, q);
+    auto a = ppr.select(model, car.observation(), q, rng, branch);
+    agent->learner.start(tiles, a);
+    for (;;) {
+      ++steps;
+      if (car.step(a)) {
+        agent->learner.end(chatrl::Q16_16::from_int(-1));
+        break;
+      }
+      Coder::active_tiles(car.observation(), tiles);
+      agent->learner.values(tiles, q);
+      a = ppr.select(model, car.observation(), q, rng, branch);
+      agent->learner.step(chatrl::Q16_16::from_int(-1), Agent::Unit::one(), tiles, a);
+      if (car.steps() >= 5000) break;
+    }
+    ++episodes;
+  }
+  const auto news = g_news.load() - news_before;
+#if defined(__GLIBC__)
+  const auto bytes_after = mallinfo2().uordblks;  // read before CAPTURE, which allocates
+  CHECK(bytes_after == bytes_before);
+#endif
+  CAPTURE(steps, episodes, ppr.counts().model, ppr.counts().exploit);
+  CHECK(news == 0);
+  CHECK(ppr.counts().total() >= steps);  // one decision per step, plus one at each start
+  CHECK(ppr.counts().total() <= steps + episodes);
+}
