@@ -12,3 +12,9 @@ target_include_directories(chatrl-tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PR
 target_link_libraries(chatrl-tests PRIVATE chatrl::core chatrl::domains Catch2::Catch2WithMain chatrl_warnings)
 catch_discover_tests(chatrl-tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
                      PROPERTIES TIMEOUT 300)
+
+# find_package(chatrl CONFIG) after cmake --install, and add_subdirectory, both from a user's project.
+add_test(NAME install:find_package_and_add_subdirectory
+         COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DBUILD_DIR=${PROJECT_BINARY_DIR}
+                 -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install-check -P ${CMAKE_CURRENT_SOURCE_DIR}/install/check.cmake)
+set_tests_properties(install:find_package_and_add_subdirectory PROPERTIES TIMEOUT 300)
