@@ -140,8 +140,12 @@ int mountain_car_learn(const Args& args) {
   for (std::size_t i = 0; i < rows; ++i) {
     const auto first = static_cast<long long>(i) * o.block + 1;
     const long long last = std::min<long long>(first + o.block - 1, o.episodes);
-    std::printf("| %lld-%lld | %s | %s |\n", first, last, i < fb.size() ? json_number(fb[i]).c_str() : "-",
-                i < rb.size() ? json_number(rb[i]).c_str() : "-");
+    auto cell = [](const std::vector<double>& v, std::size_t k) {
+      char buf[32];
+      std::snprintf(buf, sizeof buf, "%.1f", k < v.size() ? v[k] : 0.0);
+      return k < v.size() ? std::string(buf) : std::string("-");
+    };
+    std::printf("| %lld-%lld | %s | %s |\n", first, last, cell(fb, i).c_str(), cell(rb, i).c_str());
   }
   std::printf("\ntotal steps per trial: fixed %.0f, float %.0f", ft, rt);
   if (ft > 0 && rt > 0) std::printf(" (fixed / float = %.4f)", ft / rt);

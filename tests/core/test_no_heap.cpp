@@ -21,6 +21,10 @@ namespace {
 std::atomic<std::uint64_t> g_news{0};
 }
 
+// ASan replaces operator new itself and reports a replacement that frees with free() as a mismatch, so
+// the counting replacement exists only in builds without it (Release and Clang in CI run it).
+#if !defined(__SANITIZE_ADDRESS__)
+
 void* operator new(std::size_t n) {
   ++g_news;
   if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
@@ -35,6 +39,7 @@ void operator delete(void* p) noexcept { std::free(p); }
 void operator delete[](void* p) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+#endif
 
 namespace mc = chatrl::domains::mountain_car;
 

@@ -33,7 +33,7 @@ TEST_CASE("ppr: branch frequencies match phi, epsilon and the threshold", "[ppr]
   chatrl::Pcg32 rng(17, 4);
   const std::array<Q16_16, 3> q = {Q16_16::from_int(1), Q16_16::from_int(3), Q16_16::from_int(2)};
   const std::uint64_t n = 100000;
-  std::uint64_t confident_states = 0, greedy_taken = 0, exploit = 0;
+  std::uint64_t confident_states = 0, exploit = 0;
   for (std::uint64_t i = 0; i < n; ++i) {
     const bool confident = rng.below(2) == 0;
     confident_states += confident;
@@ -46,7 +46,6 @@ TEST_CASE("ppr: branch frequencies match phi, epsilon and the threshold", "[ppr]
       REQUIRE(a == 1);
       ++exploit;
     }
-    greedy_taken += a == 1;
   }
   const auto& c = ppr.counts();
   CAPTURE(phi, c.model, c.default_action, c.explore, c.exploit);
