@@ -3,7 +3,10 @@
 // Barto's SARSA over 8 tilings of 8x8 on Mountain Car, trials in parallel, for the fixed-point agent (Q8.24
 // state, Q16.16 weights) and the double reference; prints steps per episode by block and the totals.
 #include "commands.hpp"
+#include "io.hpp"
 #include "report.hpp"
+#include "stats.hpp"
+#include "svg.hpp"
 
 #include "chatrl/domains/mountain_car/agent.hpp"
 #include "chatrl/host/real.hpp"
@@ -99,7 +102,7 @@ int mountain_car_learn(const Args& args) {
     std::printf(
         "usage: chat-bench learn --domain mountain-car [--episodes N=300] [--trials K=10] [--seed S=1]\n"
         "         [--scalar fixed|float|both=both] [--block B=25] [--alpha A=0.5] [--lambda L=0]\n"
-        "         [--epsilon E=0] [--threads T=2] [--json]\n"
+        "         [--epsilon E=0] [--threads T=2] [--json] [--csv FILE] [--svg FILE]\n"
         "SARSA over 8 tilings of 8x8 (Sutton & Barto Fig. 10.2); alpha is divided by the 8 active tiles.\n");
     return 0;
   }
@@ -114,6 +117,7 @@ int mountain_car_learn(const Args& args) {
   o.epsilon = args.real("epsilon", 0.0, 0.0, 1.0);
   const std::string scalar = args.choice("scalar", "both", {"fixed", "float", "both"});
   const bool json = args.flag("json");
+  const std::string csv_path = args.str("csv", ""), svg_path = args.str("svg", "");
   args.reject_unused();
 
   std::vector<std::vector<double>> fixed, real;
@@ -122,6 +126,40 @@ int mountain_car_learn(const Args& args) {
 
   const auto fb = block_means(fixed, o.block), rb = block_means(real, o.block);
   const double ft = total_steps(fixed), rt = total_steps(real);
+  if (!csv_path.empty()) {
+    std::string csv = "scalar,trial,episode,steps\n";
+    for (const auto* curves : {&fixed, &real})
+      for (std::size_t t = 0; t < curves->size(); ++t)
+        for (std::size_t e = 0; e < (*curves)[t].size(); ++e)
+          csv += std::string(curves == &fixed ? "fixed" : "float") + "," + std::to_string(t) + "," +
+                 std::to_string(e + 1) + "," + json_number((*curves)[t][e]) + "\n";
+    write_file_atomic(csv_path, csv);
+  }
+  if (!svg_path.empty()) {
+    Plot plot{"Mountain Car: SARSA, 8 tilings of 8x8 (mean of " + std::to_string(o.trials) + " trials, 95 % CI)",
+              "episode (block of " + std::to_string(o.block) + ")", "steps per episode", {}};
+    for (const auto* curves : {&fixed, &real}) {
+      if (curves->empty()) continue;
+      Series s{curves == &fixed ? "fixed (Q16.16)" : "float (double)", {}, {}, {}, {}};
+      const std::size_t n = (*curves)[0].size();
+      for (std::size_t b = 0; b < n; b += static_cast<std::size_t>(o.block)) {
+        std::vector<double> per_trial;
+        for (const auto& c : *curves) {
+          double sum = 0;
+          std::size_t k = 0;
+          for (std::size_t e = b; e < n && e < b + static_cast<std::size_t>(o.block); ++e, ++k) sum += c[e];
+          per_trial.push_back(sum / static_cast<double>(k));
+        }
+        const double m = stats::mean(per_trial), h = per_trial.size() > 1 ? stats::ci95_halfwidth(per_trial) : 0.0;
+        s.x.push_back(static_cast<double>(b) + static_cast<double>(o.block) / 2);
+        s.y.push_back(m);
+        s.lo.push_back(m - h);
+        s.hi.push_back(m + h);
+      }
+      plot.series.push_back(s);
+    }
+    write_file_atomic(svg_path, render_svg(plot));
+  }
   if (json) {
     std::printf("{\"domain\": \"mountain-car\", \"episodes\": %lld, \"trials\": %lld, \"seed\": %llu, \"block\": %lld,\n",
                 static_cast<long long>(o.episodes), static_cast<long long>(o.trials),

@@ -1,0 +1,102 @@
+#!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
+# size-report.sh: flash and RAM of every chatrl MCU program, and of each component by difference between
+# programs (arm-none-eabi-size, Berkeley format: flash = text + data, static RAM = data + bss; the stack,
+# __stack_size in port/mcu/sections.ld, comes on top). The baseline program (chatrl-empty: start-up code and
+# semihosting only) is subtracted to give what each program adds; COMPONENTS below names program pairs whose
+# difference is one component. Run by the host build's mcu:size-report test; prints a table, optionally JSON.
+# Usage: size-report.sh [--size <arm-none-eabi-size>] [--baseline <program>] [--json <file>] <cpu>=<build-dir>...
+set -euo pipefail
+
+size_tool=arm-none-eabi-size
+baseline=chatrl-empty
+json=""
+builds=()
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --size) size_tool="$2"; shift 2 ;;
+    --baseline) baseline="$2"; shift 2 ;;
+    --json) json="$2"; shift 2 ;;
+    --help|-h) sed -n '3,9p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    *=*) builds+=("$1"); shift ;;
+    *) echo "size-report.sh: error: unexpected argument '$1' (see --help)" >&2; exit 2 ;;
+  esac
+done
+if [ "${#builds[@]}" -eq 0 ]; then
+  echo "size-report.sh: error: no <cpu>=<build-dir> given (see --help)" >&2; exit 2
+fi
+
+# component|program|reference program: component size = size(program) - size(reference)
+COMPONENTS=(
+  "start-up + semihosting I/O|chatrl-empty|"
+  "console write + formatting (Line, decimal)|chatrl-hello|chatrl-empty"
+  "mountain car simulator|mountain-car-sim|chatrl-hello"
+  "agent: CMAC + Q + SARSA + eps-greedy, weights|mountain-car-demo|mountain-car-sim"
+)
+
+declare -A text data bss
+rows=()
+for build in "${builds[@]}"; do
+  cpu="${build%%=*}"
+  dir="${build#*=}/programs"
+  if ! compgen -G "$dir/*.elf" >/dev/null; then
+    echo "size-report.sh: error: $dir: no .elf files (build the MCU programs first)" >&2; exit 1
+  fi
+  for elf in "$dir"/*.elf; do
+    program="$(basename "$elf" .elf)"
+    read -r t d b _ < <("$size_tool" "$elf" | awk 'NR == 2 { print $1, $2, $3 }')
+    text["$cpu/$program"]=$t; data["$cpu/$program"]=$d; bss["$cpu/$program"]=$b
+    rows+=("$cpu/$program")
+  done
+done
+
+printf '%-4s %-24s %8s %6s %8s %8s %8s %10s %8s\n' cpu program text data bss flash RAM "+flash" "+RAM"
+for key in "${rows[@]}"; do
+  cpu="${key%%/*}"; program="${key#*/}"
+  t=${text[$key]}; d=${data[$key]}; b=${bss[$key]}
+  flash=$((t + d)); ram=$((d + b))
+  base="$cpu/$baseline"
+  if [ -n "${text[$base]:-}" ]; then
+    dflash=$((flash - text[$base] - data[$base])); dram=$((ram - data[$base] - bss[$base]))
+  else
+    dflash="-"; dram="-"
+  fi
+  printf '%-4s %-24s %8d %6d %8d %8d %8d %10s %8s\n' "$cpu" "$program" "$t" "$d" "$b" "$flash" "$ram" "$dflash" "$dram"
+done
+echo "(bytes; flash = text + data, RAM = data + bss without the stack; +flash/+RAM: minus $baseline)"
+
+echo
+printf '%-4s %-44s %8s %8s\n' cpu component flash RAM
+components_json=()
+for build in "${builds[@]}"; do
+  cpu="${build%%=*}"
+  for entry in "${COMPONENTS[@]}"; do
+    IFS='|' read -r name program reference <<<"$entry"
+    key="$cpu/$program"
+    [ -n "${text[$key]:-}" ] || continue
+    flash=$((text[$key] + data[$key])); ram=$((data[$key] + bss[$key]))
+    if [ -n "$reference" ]; then
+      ref="$cpu/$reference"
+      [ -n "${text[$ref]:-}" ] || continue
+      flash=$((flash - text[$ref] - data[$ref])); ram=$((ram - data[$ref] - bss[$ref]))
+    fi
+    printf '%-4s %-44s %8d %8d\n' "$cpu" "$name" "$flash" "$ram"
+    components_json+=("{\"cpu\":\"$cpu\",\"component\":\"$name\",\"flash\":$flash,\"ram\":$ram}")
+  done
+done
+
+if [ -n "$json" ]; then
+  {
+    echo '{"programs":['
+    sep=""
+    for key in "${rows[@]}"; do
+      printf '%s{"cpu":"%s","program":"%s","text":%d,"data":%d,"bss":%d}' "$sep" "${key%%/*}" "${key#*/}" \
+        "${text[$key]}" "${data[$key]}" "${bss[$key]}"
+      sep=$',\n'
+    done
+    printf '\n],"components":[\n'
+    (IFS=$'\n'; sed 's/}$/},/;$ s/},$/}/' <<<"${components_json[*]}")
+    echo ']}'
+  } >"$json.tmp"
+  mv "$json.tmp" "$json"
+fi
