@@ -67,8 +67,8 @@ for build in "${builds[@]}"; do
   log="$work_dir/$cpu-$program.insns"
   rm -f "$log"
   if ! timeout 120 "$qemu" -M "$board" -nographic -monitor none -semihosting-config enable=on,target=native \
-      -plugin "$plugin,begin=$begin,end=$end" -d plugin -D "$log" -kernel "$elf" </dev/null >"$out"; then
-    echo "insn-count.sh: error: $elf: QEMU run failed (output in $out)" >&2; exit 1
+      -plugin "$plugin,begin=$begin,end=$end" -d plugin -D "$log" -kernel "$elf" </dev/null >"$out" 2>"$out.err"; then
+    echo "insn-count.sh: error: $elf: QEMU run failed (output in $out, $out.err)" >&2; exit 1
   fi
   # Pair the i-th "bench <label>" line with the i-th window; subtract the smallest "empty" window.
   while IFS= read -r row; do results+=("$row"); done < <(awk -v cpu="$cpu" '

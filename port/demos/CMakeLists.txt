@@ -1,0 +1,21 @@
+# SPDX-License-Identifier: MIT
+# port/demos: the programs that run unchanged on the host and on Cortex-M under QEMU. Each prints integers
+# only, so the host-vs-MCU tests can require byte-identical output. chatrl-empty is the size baseline,
+# chatrl-hello the port smoke test; mountain-car-sim the simulator alone; mountain-car-demo learns and prints one
+# line per episode; mountain-car-bench is the instruction-count harness (bench/mcu/insn-count.sh).
+chatrl_add_program(chatrl-empty SOURCES empty.cpp)
+chatrl_add_program(chatrl-hello SOURCES hello.cpp)
+chatrl_add_program(mountain-car-sim SOURCES mountain_car_sim.cpp)
+chatrl_add_program(mountain-car-demo SOURCES mountain_car_demo.cpp)
+chatrl_add_program(mountain-car-bench SOURCES mountain_car_bench.cpp)
+
+if(CMAKE_CROSSCOMPILING)
+  # Must fail to link (see heap_canary.cpp); only the heap-link-fails test builds it.
+  add_executable(chatrl-heap-canary EXCLUDE_FROM_ALL heap_canary.cpp)
+  target_link_libraries(chatrl-heap-canary PRIVATE chatrl::port)
+  set_target_properties(chatrl-heap-canary PROPERTIES SUFFIX .elf RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/programs)
+  add_test(NAME heap-link-fails
+           COMMAND ${CMAKE_COMMAND} --build ${PROJECT_BINARY_DIR} --target chatrl-heap-canary)
+  set_tests_properties(heap-link-fails PROPERTIES
+    PASS_REGULAR_EXPRESSION "undefined reference to `__wrap_(malloc|_malloc_r)'" TIMEOUT 120 LABELS mcu)
+endif()

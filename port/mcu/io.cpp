@@ -1,0 +1,69 @@
+// SPDX-License-Identifier: MIT
+// io.cpp (MCU): chatrl::port over raw Arm semihosting (`bkpt 0xab`, operation in r0, argument block in r1), so
+// no newlib stdio or syscalls are linked and the heap stays unreachable. Console output opens ":tt" once
+// (SYS_OPEN, mode 4 = "w") and uses SYS_WRITE with a length, so any byte sequence goes out unchanged; exit uses
+// SYS_EXIT_EXTENDED (QEMU returns the code as its own exit status). Without a debugger or emulator attached,
+// bkpt faults: a real board needs a probe with semihosting, or a UART version of this file.
+#include <chatrl/port/io.hpp>
+
+#include <cstdint>
+
+namespace {
+
+constexpr std::uintptr_t SYS_OPEN = 0x01;
+constexpr std::uintptr_t SYS_WRITE = 0x05;
+constexpr std::uintptr_t SYS_EXIT_EXTENDED = 0x20;
+constexpr std::uintptr_t OPEN_MODE_W = 4;  // fopen mode "w"
+constexpr std::uintptr_t ADP_STOPPED_APPLICATION_EXIT = 0x20026;
+
+// Handle 0 is a valid semihosting handle, so a flag (not a sentinel value) says whether ":tt" is open yet.
+bool console_open = false;
+std::uintptr_t console_handle = 0;
+
+}  // namespace
+
+/// One semihosting call: operation `op`, argument block `block`; returns r0. Also used by startup.c.
+extern "C" std::uintptr_t chatrl_semihost(std::uintptr_t op, const void* block) noexcept {
+  std::uintptr_t result = 0;
+  // The moves pin r0/r1 without C++17-removed `register` variables; "memory": the host reads the block.
+  __asm__ volatile("mov r0, %1\n\tmov r1, %2\n\tbkpt 0xab\n\tmov %0, r0"
+                   : "=r"(result)
+                   : "r"(op), "r"(block)
+                   : "r0", "r1", "memory");
+  return result;
+}
+
+/// Ends the run with `code` through SYS_EXIT_EXTENDED. Also used by startup.c after main returns.
+extern "C" [[noreturn]] void chatrl_port_exit(int code) noexcept {
+  const std::uintptr_t exit_block[2] = {ADP_STOPPED_APPLICATION_EXIT, static_cast<std::uintptr_t>(code)};
+  static_cast<void>(chatrl_semihost(SYS_EXIT_EXTENDED, exit_block));
+  for (;;) {  // only reached without a semihosting host: stay here rather than run off the end
+    __asm__ volatile("wfi");
+  }
+}
+
+namespace chatrl::port {
+
+void write(const char* data, std::size_t n) noexcept {
+  if (n == 0) return;
+  if (!console_open) {
+    static constexpr char TT[] = ":tt";
+    const std::uintptr_t open_block[3] = {reinterpret_cast<std::uintptr_t>(TT), OPEN_MODE_W, sizeof(TT) - 1};
+    console_handle = chatrl_semihost(SYS_OPEN, open_block);
+    console_open = true;
+  }
+  const std::uintptr_t write_block[3] = {console_handle, reinterpret_cast<std::uintptr_t>(data), n};
+  static_cast<void>(chatrl_semihost(SYS_WRITE, write_block));  // returns bytes not written: nowhere to retry
+}
+
+void exit(int code) noexcept { chatrl_port_exit(code); }
+
+}  // namespace chatrl::port
+
+// noipa keeps GCC's identical-code folding from merging the two markers into one address.
+extern "C" __attribute__((noinline, noipa, used)) void chatrl_bench_begin(void) noexcept {
+  __asm__ volatile("" ::: "memory");
+}
+extern "C" __attribute__((noinline, noipa, used)) void chatrl_bench_end(void) noexcept {
+  __asm__ volatile("" ::: "memory");
+}
