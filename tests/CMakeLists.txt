@@ -3,6 +3,11 @@
 find_package(Catch2 2 REQUIRED)
 include(Catch)
 
+option(CHATRL_FUZZ "Build the libFuzzer targets in tests/fuzz (Clang)" OFF)
+if(CHATRL_FUZZ)
+  add_subdirectory(fuzz)
+endif()
+
 file(GLOB_RECURSE CHATRL_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/test_*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/*/*/test_*.cpp)
 list(REMOVE_DUPLICATES CHATRL_TEST_SOURCES)

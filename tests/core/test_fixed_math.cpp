@@ -123,3 +123,10 @@ TEST_CASE("fixed_math: atan2 is within 2 LSB in every quadrant", "[fixed_math]")
   CHECK(std::fabs(chatrl::atan2(Q16_16{}, Q16_16::from_int(-1)).to_double() - M_PI) < 2.0 / 65536);
   CHECK(std::fabs(chatrl::atan2(Q16_16::from_int(-1), Q16_16{}).to_double() + M_PI / 2) < 2.0 / 65536);
 }
+
+TEST_CASE("fixed_math: results saturate under the wrap policy too", "[fixed_math]") {
+  using W = Fixed<std::int32_t, 16, chatrl::wrap, chatrl::truncate>;
+  CHECK(chatrl::exp(W::from_double(10.5)) == W::max());  // e^10.5 = 36316 does not fit: no wrap to negative
+  using W30 = Fixed<std::int32_t, 30, chatrl::wrap>;
+  CHECK(chatrl::atan2(W30{}, W30::from_ratio(-1, 2)) == W30::max());  // pi > 2: saturates
+}

@@ -19,7 +19,7 @@ TEST_CASE("rng: PCG32 matches the reference pcg32-demo vector for seed 42, strea
   for (auto e : expected) CHECK(rng.next_u32() == e);
 }
 
-TEST_CASE("rng: same seed and stream give the same sequence; other streams differ", "[rng]") {
+TEST_CASE("rng: same seed and stream give the same sequence, other streams differ", "[rng]") {
   chatrl::Pcg32 a(1, 2), b(1, 2), c(1, 3);
   int same = 0;
   for (int i = 0; i < 1000; ++i) {

@@ -96,7 +96,7 @@ TEST_CASE("sarsa: an SMDP step uses r + gamma^tau Q(s', a') - Q(s, a)", "[sarsa]
   CHECK(learner.q().value(s2, 0).value() == Approx(10.0));
 }
 
-TEST_CASE("sarsa: lambda spreads the TD error back along the traces; Q-learning cuts them", "[sarsa]") {
+TEST_CASE("sarsa: lambda spreads the TD error back along the traces, Q-learning cuts them", "[sarsa]") {
   using U = chatrl::RealD;
   using L = chatrl::LinearLearner<U, 2, 16, 1, 64>;
   using LQ = chatrl::LinearLearner<U, 2, 16, 1, 64, chatrl::LearnerKind::q_learning>;

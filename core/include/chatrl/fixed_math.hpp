@@ -5,7 +5,7 @@
 // (m-1)/(m+1); sqrt is a rounded integer square root; sin, cos and atan2 are 30-step CORDIC.
 // Accuracy: exp within 1 LSB of the correctly rounded value on [-16, 0] (checked exhaustively for Q16.16),
 // relative error below 2^-25 elsewhere; log, sin, cos, atan2 within 2 LSB; sqrt correctly rounded.
-// Domain edges are total: exp saturates, log(x <= 0) = min(), sqrt(x < 0) = 0, atan2(0, 0) = 0.
+// Domain edges are total: results saturate under either overflow policy, exp saturates, log(x <= 0) = min(), sqrt(x < 0) = 0, atan2(0, 0) = 0.
 // Cost (Q16.16): exp ~ 10 multiplies; log one 64-bit divide + 7 multiplies; sin/cos/atan2 ~ 30 shift-adds.
 #pragma once
 
@@ -48,13 +48,19 @@ constexpr int msb_index(std::uint64_t v) noexcept {
   return n;
 }
 
+/// Math results saturate under either overflow policy: a wrapped e^x or pi has no meaning.
+template <class F>
+constexpr F saturated(std::int64_t raw) noexcept {
+  return F::from_raw(narrow<typename F::rep, saturate>(raw));
+}
+
 /// Q30 value v scaled to FracBits and narrowed.
 template <class F>
 constexpr F from_q30(std::int64_t v) noexcept {
   if constexpr (F::FRAC_BITS <= 30) {
-    return F::from_wide_raw(shift_round<typename F::rounding>(v, 30 - F::FRAC_BITS));
+    return saturated<F>(shift_round<typename F::rounding>(v, 30 - F::FRAC_BITS));
   } else {
-    return F::from_wide_raw(v * (std::int64_t{1} << (F::FRAC_BITS - 30)));
+    return saturated<F>(v * (std::int64_t{1} << (F::FRAC_BITS - 30)));
   }
 }
 
@@ -119,8 +125,8 @@ constexpr Fixed<R, F, O, Rd> exp(Fixed<R, F, O, Rd> x) noexcept {
   for (int n = 7; n >= 0; --n) p = detail::INV_FACTORIAL_Q30[n] + detail::mul_q30(p, r);
   // result = p * 2^k, p in Q30.
   const std::int64_t shift = 30 - F - k;
-  if (shift > 0) return Fx::from_wide_raw(detail::shift_round<Rd>(p, static_cast<int>(shift)));
-  return Fx::from_wide_raw(p * (std::int64_t{1} << (-shift)));
+  if (shift > 0) return detail::saturated<Fx>(detail::shift_round<Rd>(p, static_cast<int>(shift)));
+  return detail::saturated<Fx>(p * (std::int64_t{1} << (-shift)));
 }
 
 /// Natural logarithm. log(x <= 0) saturates to min() (log 0 = -inf).
@@ -165,7 +171,7 @@ constexpr Fixed<R, F, O, Rd> sqrt(Fixed<R, F, O, Rd> x) noexcept {
     bit >>= 2;
   }
   if (rem > root) ++root;  // v > r^2 + r  <=>  v > (r + 1/2)^2
-  return Fx::from_wide_raw(static_cast<std::int64_t>(root));
+  return detail::saturated<Fx>(static_cast<std::int64_t>(root));
 }
 
 /// Sine of an angle in radians.
