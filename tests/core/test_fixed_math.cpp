@@ -95,16 +95,25 @@ TEST_CASE("fixed_math: sqrt is correctly rounded", "[fixed_math]") {
   CHECK(chatrl::sqrt(Q16_16::from_int(-4)) == Q16_16{});
 }
 
-TEST_CASE("fixed_math: sin and cos are within 2 LSB on [-100, 100] rad", "[fixed_math]") {
-  long double worst = 0;
-  for (std::int32_t raw = -100 * 65536; raw <= 100 * 65536; raw += 37) {
-    const auto x = Q16_16::from_raw(raw);
-    const long double a = static_cast<long double>(raw) / 65536.0L;
-    worst = std::fmax(worst, lsb_error(chatrl::sin(x), std::sin(a)));
-    worst = std::fmax(worst, lsb_error(chatrl::cos(x), std::cos(a)));
-  }
-  CAPTURE(worst);
-  CHECK(worst <= 2.0L);
+TEST_CASE("fixed_math: sin and cos are within 1 LSB over the whole Q16.16 and Q8.24 ranges", "[fixed_math]") {
+  auto worst = [](auto tag, std::int64_t step) {
+    using F = decltype(tag);
+    long double w = 0;
+    for (std::int64_t raw = INT32_MIN; raw <= INT32_MAX; raw += step) {
+      const auto x = F::from_raw(static_cast<std::int32_t>(raw));
+      const long double a = static_cast<long double>(raw) / static_cast<long double>(F::ONE_RAW);
+      w = std::fmax(w, lsb_error(chatrl::sin(x), std::sin(a)));
+      w = std::fmax(w, lsb_error(chatrl::cos(x), std::cos(a)));
+    }
+    return w;
+  };
+  const long double q16 = worst(Q16_16{}, 4099), q24 = worst(chatrl::Q8_24{}, 4099);
+  const long double q30 = worst(Fixed<std::int32_t, 30>{}, 4099), q4 = worst(Fixed<std::int32_t, 4>{}, 65537);
+  CAPTURE(q16, q24, q30, q4);
+  CHECK(q16 <= 1.0L);  // measured 0.50: the reduction and polynomials are good to ~2^-29
+  CHECK(q24 <= 1.0L);
+  CHECK(q30 <= 2.0L);  // Q30 output: the internal 2^-29 shows
+  CHECK(q4 <= 1.0L);   // |x| up to 2^27 rad: the division path
 }
 
 TEST_CASE("fixed_math: atan2 is within 2 LSB in every quadrant", "[fixed_math]") {

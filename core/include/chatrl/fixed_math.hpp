@@ -2,11 +2,15 @@
 // fixed_math.hpp: exp, log, sqrt, sin, cos and atan2 on Fixed, integer-only and bit-exact on every target.
 // Internals run in Q30 (or Q32) inside int64_t: exp reduces x = k ln2 + r, |r| <= ln2/2, and evaluates a
 // degree-8 Taylor polynomial; log normalises to m in [1/sqrt2, sqrt2) and sums the atanh series of
-// (m-1)/(m+1); sqrt is a rounded integer square root; sin, cos and atan2 are 30-step CORDIC.
+// (m-1)/(m+1); sqrt is a rounded integer square root; sin and cos reduce by multiples of pi/2 and evaluate
+// Taylor polynomials; atan2 is 30-step CORDIC vectoring.
 // Accuracy: exp within 1 LSB of the correctly rounded value on [-16, 0] (checked exhaustively for Q16.16),
-// relative error below 2^-25 elsewhere; log, sin, cos, atan2 within 2 LSB; sqrt correctly rounded.
-// Domain edges are total: results saturate under either overflow policy, exp saturates, log(x <= 0) = min(), sqrt(x < 0) = 0, atan2(0, 0) = 0.
-// Cost (Q16.16): exp ~ 10 multiplies; log one 64-bit divide + 7 multiplies; sin/cos/atan2 ~ 30 shift-adds.
+// relative error below 2^-25 elsewhere; sin and cos within 1 LSB (Q16.16, Q8.24: 0.5 measured); log and
+// atan2 within 2 LSB; sqrt correctly rounded.
+// Domain edges are total: results saturate under either overflow policy, log(x <= 0) = min(),
+// sqrt(x < 0) = 0, atan2(0, 0) = 0.
+// Cost (Q16.16): exp ~ 10 multiplies; log one 64-bit divide + 7 multiplies; sin/cos ~ 16 multiplies;
+// atan2 ~ 30 shift-adds.
 #pragma once
 
 #include "chatrl/fixed.hpp"
@@ -23,7 +27,12 @@ inline constexpr std::int64_t SQRT2_Q32 = 6074001000;  // sqrt(2) * 2^32
 inline constexpr std::int64_t PI_Q30 = 3373259426;
 inline constexpr std::int64_t HALF_PI_Q30 = 1686629713;
 inline constexpr std::int64_t TWO_PI_Q30 = 6746518852;
-inline constexpr std::int64_t CORDIC_GAIN_INV_Q30 = 652032874;  // prod 1/sqrt(1 + 2^-2i), i < 30
+inline constexpr std::int64_t TWO_OVER_PI_Q32 = 2734261102;  // 2/pi * 2^32
+inline constexpr std::int64_t HALF_PI_Q40 = 1727108826179;   // pi/2 * 2^40
+inline constexpr std::int64_t SIN_TAYLOR_Q30[7] = {  // (-1)^k / (2k+1)! * 2^30
+    1073741824, -178956971, 8947849, -213044, 2959, -27, 0};
+inline constexpr std::int64_t COS_TAYLOR_Q30[8] = {  // (-1)^k / (2k)! * 2^30
+    1073741824, -536870912, 44739243, -1491308, 26631, -296, 2, 0};
 inline constexpr int CORDIC_STEPS = 30;
 inline constexpr std::int64_t ATAN_POW2_Q30[CORDIC_STEPS] = {  // atan(2^-i) * 2^30
     843314857, 497837829, 263043837, 133525159, 67021687, 33543516, 16775851, 8388437, 4194283, 2097149,
@@ -64,46 +73,40 @@ constexpr F from_q30(std::int64_t v) noexcept {
   }
 }
 
-/// CORDIC rotation of (K, 0) by angle a (Q30, |a| <= pi/2): returns cos in c, sin in s (Q30).
-constexpr void cordic_rotate(std::int64_t a, std::int64_t& c, std::int64_t& s) noexcept {
-  std::int64_t x = CORDIC_GAIN_INV_Q30, y = 0, z = a;
-  for (int i = 0; i < CORDIC_STEPS; ++i) {
-    const std::int64_t dx = y >> i, dy = x >> i;
-    if (z >= 0) {
-      x -= dx;
-      y += dy;
-      z -= ATAN_POW2_Q30[i];
-    } else {
-      x += dx;
-      y -= dy;
-      z += ATAN_POW2_Q30[i];
-    }
-  }
-  c = x;
-  s = y;
-}
-
-/// sin and cos of a Fixed angle in radians, Q30.
+/// sin and cos of a Fixed angle in radians, Q30. Reduction x = q pi/2 + r with |r| <= pi/4 by one multiply
+/// with 2/pi (no division while |x| < 32768 rad), r in Q40 against a Q40 pi/2 so the reduction error stays
+/// below 2^-25 rad at the top of the range; then Taylor polynomials of degree 11 (sin) and 12 (cos) in r^2,
+/// whose truncation error at pi/4 is below 2^-29.
 template <class R, int Fr, class O, class Rd>
 constexpr void sin_cos_q30(Fixed<R, Fr, O, Rd> angle, std::int64_t& s, std::int64_t& c) noexcept {
   static_assert(Fr <= 30, "sin/cos reduce the angle in Q30");
-  std::int64_t a = std::int64_t{angle.raw()} * (std::int64_t{1} << (30 - Fr));
-  // Reduce to [-pi, pi): one 64-bit floor division, exact in Q30.
-  std::int64_t turns = (a + PI_Q30) / TWO_PI_Q30;
-  if ((a + PI_Q30) % TWO_PI_Q30 != 0 && a + PI_Q30 < 0) --turns;
-  a -= turns * TWO_PI_Q30;
-  bool negate = false;
-  if (a > HALF_PI_Q30) {
-    a -= PI_Q30;
-    negate = true;
-  } else if (a < -HALF_PI_Q30) {
-    a += PI_Q30;
-    negate = true;
+  const std::int64_t raw = angle.raw();
+  std::int64_t q = 0, r40 = 0;
+  if (Fr + 15 >= 31 || (raw < (std::int64_t{1} << (Fr + 15)) && raw > -(std::int64_t{1} << (Fr + 15)))) {
+    q = shift_round<round_nearest>(raw * TWO_OVER_PI_Q32, Fr + 32);
+    r40 = raw * (std::int64_t{1} << (40 - Fr)) - q * HALF_PI_Q40;
+  } else {
+    // |x| >= 32768 rad (formats with fewer than 16 fraction bits): reduce into [-pi, pi) by one 64-bit
+    // division first, exact in Q30, then as above.
+    std::int64_t a = raw * (std::int64_t{1} << (30 - Fr));
+    std::int64_t turns = (a + PI_Q30) / TWO_PI_Q30;
+    if ((a + PI_Q30) % TWO_PI_Q30 != 0 && a + PI_Q30 < 0) --turns;
+    a -= turns * TWO_PI_Q30;
+    q = div_round<round_nearest>(a, HALF_PI_Q30);
+    r40 = a * (std::int64_t{1} << 10) - q * HALF_PI_Q40;
   }
-  cordic_rotate(a, c, s);
-  if (negate) {
-    c = -c;
-    s = -s;
+  const std::int64_t r = shift_round<round_nearest>(r40, 10);
+  const std::int64_t z = mul_q30(r, r);
+  std::int64_t ps = SIN_TAYLOR_Q30[6];
+  for (int k = 5; k >= 0; --k) ps = SIN_TAYLOR_Q30[k] + mul_q30(ps, z);
+  std::int64_t pc = COS_TAYLOR_Q30[7];
+  for (int k = 6; k >= 0; --k) pc = COS_TAYLOR_Q30[k] + mul_q30(pc, z);
+  const std::int64_t sr = mul_q30(ps, r), cr = pc;
+  switch (q & 3) {
+    case 0: s = sr; c = cr; break;
+    case 1: s = cr; c = -sr; break;
+    case 2: s = -sr; c = -cr; break;
+    default: s = -cr; c = sr; break;
   }
 }
 

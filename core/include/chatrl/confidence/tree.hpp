@@ -1,0 +1,99 @@
+// SPDX-License-Identifier: MIT
+// confidence/tree.hpp: a flattened J48 (C4.5) tree, DTHAT / HAT (CHAT section 3): the state walks binary
+// numeric splits `x[f] <= threshold` to a leaf whose confidence is the fraction of training data it classifies
+// correctly. Nodes are 8 bytes in pre-order (left child = i + 1, right child stored), so the walk is a bounded
+// loop: it stops after NUM_NODES steps even on corrupt data, and validate_tree() proves at compile time that
+// every child lies after its parent. Comparisons are on raw Q16.16 integers (the grid the trainer fit on), so
+// the fixed and the Real instantiation agree exactly; cost: one convert + compare per level, no heap.
+#pragma once
+
+#include "chatrl/confidence/model.hpp"
+#include "chatrl/fixed.hpp"
+#include "chatrl/model_format.hpp"
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+
+namespace chatrl::confidence {
+
+inline constexpr std::uint16_t TREE_LEAF = 0xFFFF;
+
+/// One node. Decision: feature < NUM_FEATURES, value = threshold (raw Q16.16), next = right child (the
+/// `x > threshold` side). Leaf: feature = TREE_LEAF, value = confidence (raw Q1.30), next = action id.
+struct TreeNode {
+  std::int32_t value;
+  std::uint16_t feature;
+  std::uint16_t next;
+};
+static_assert(sizeof(TreeNode) == 8, "a tree node is 8 bytes: int32 value, uint16 feature, uint16 next");
+
+/// Checks a node array: indices, children after parents (so every walk ends), actions, confidences.
+template <std::size_t NumFeatures, std::size_t NumActions, std::size_t NumNodes>
+constexpr ModelStatus validate_tree(const std::array<TreeNode, NumNodes>& nodes) noexcept {
+  if (NumNodes == 0 || NumNodes > 0xFFFF) return ModelStatus::shape_mismatch;
+  for (std::size_t i = 0; i < NumNodes; ++i) {
+    const TreeNode& n = nodes[i];
+    if (n.feature == TREE_LEAF) {
+      if (n.next >= NumActions) return ModelStatus::action_index;
+      if (n.value < 0 || n.value > MODEL_CONFIDENCE_ONE_RAW) return ModelStatus::confidence_range;
+    } else {
+      if (n.feature >= NumFeatures) return ModelStatus::feature_index;
+      if (i + 1 >= NumNodes || n.next <= i + 1 || n.next >= NumNodes) return ModelStatus::child_index;
+    }
+  }
+  return ModelStatus::ok;
+}
+
+template <class Conf, std::size_t NumFeatures, std::size_t NumActions, std::size_t NumNodes>
+class Tree {
+  static_assert(NumFeatures >= 1 && NumFeatures < TREE_LEAF, "a tree reads 1..65534 features (uint16 index)");
+  static_assert(NumActions >= 1 && NumActions <= 0xFFFF, "leaf actions are uint16");
+  static_assert(NumNodes >= 1 && NumNodes <= 0xFFFF, "child indices are uint16");
+
+ public:
+  using Confidence = Conf;
+  using Nodes = std::array<TreeNode, NumNodes>;
+  static constexpr std::size_t NUM_FEATURES = NumFeatures;
+  static constexpr std::size_t NUM_ACTIONS = NumActions;
+  static constexpr std::size_t NUM_NODES = NumNodes;
+
+  constexpr explicit Tree(const Nodes& nodes) noexcept : nodes_(nodes) {}
+
+  /// The leaf's action and confidence. Total: a corrupt array still ends within NUM_NODES steps and yields an
+  /// action < NUM_ACTIONS and a confidence in [0, 1].
+  template <class S>
+  constexpr Prediction<Conf> predict(const std::array<S, NumFeatures>& x) const noexcept {
+    return leaf_prediction(nodes_[leaf_index(x)]);
+  }
+
+  /// Index of the leaf x reaches (for tests and for the host's leaf statistics).
+  template <class S>
+  constexpr std::size_t leaf_index(const std::array<S, NumFeatures>& x) const noexcept {
+    std::size_t i = 0;
+    for (std::size_t step = 0; step < NumNodes; ++step) {
+      const TreeNode& n = nodes_[i];
+      if (n.feature >= NumFeatures) break;  // a leaf (or a corrupt index: treated as a leaf)
+      const std::int32_t v = convert<Q16_16>(x[n.feature]).raw();
+      const std::size_t to = v <= n.value ? i + 1 : std::size_t{n.next};
+      if (to >= NumNodes || to <= i) break;
+      i = to;
+    }
+    return i;
+  }
+
+  constexpr const Nodes& nodes() const noexcept { return nodes_; }
+
+ private:
+  static constexpr Prediction<Conf> leaf_prediction(const TreeNode& n) noexcept {
+    const std::size_t action = n.feature == TREE_LEAF && n.next < NumActions ? std::size_t{n.next} : 0;
+    std::int32_t c = n.feature == TREE_LEAF ? n.value : 0;
+    if (c < 0) c = 0;
+    if (c > MODEL_CONFIDENCE_ONE_RAW) c = MODEL_CONFIDENCE_ONE_RAW;
+    return {action, convert<Conf>(Fixed<std::int32_t, MODEL_CONFIDENCE_FRAC_BITS>::from_raw(c))};
+  }
+
+  const Nodes& nodes_;
+};
+
+}  // namespace chatrl::confidence
