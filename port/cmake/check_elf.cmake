@@ -4,7 +4,8 @@
 # Fails if the ELF defines or references an allocator (malloc, _sbrk, operator new, ...; the --wrap link
 # should already have stopped those) or any floating-point code: a soft-float build shows float and double
 # arithmetic as __aeabi_f*/__aeabi_d* (and __aeabi_*2f/2d conversions), and a hard-float build (FPU=ON) as
-# VFP data-processing instructions in the disassembly. Prints each offending symbol or instruction line.
+# VFP arithmetic, comparison and conversion instructions in the disassembly. Prints each offending symbol
+# or instruction line.
 cmake_policy(VERSION 3.21)  # -P scripts start with no policies set (CMP0007: keep empty list items)
 foreach(var ELF NM OBJDUMP FPU)
   if(NOT DEFINED ${var})
@@ -47,8 +48,10 @@ if(FPU)
   endif()
   string(REPLACE "\n" ";" insn_lines "${disassembly}")
   foreach(line IN LISTS insn_lines)
-    # VFP arithmetic, conversions, moves and loads/stores (v* mnemonics; Thumb-2 has no other v* instructions).
-    if(line MATCHES "^ +[0-9a-f]+:\t(v[a-z0-9]+)")
+    # VFP arithmetic, comparisons and conversions. Moves, loads/stores and push/pop (vmov, vldr, vstr, vpush,
+    # vpop, vldm, vstm) are allowed: GCC spills 64-bit integers into d-registers on hard-float targets, which
+    # is data movement, not floating point.
+    if(line MATCHES "^ +[0-9a-f]+:\t(v(add|sub|mul|nmul|div|sqrt|abs|neg|fma|fms|fnma|fnms|mla|mls|nmla|nmls|cvt|cvtr|cmp|cmpe|mrs|sel|maxnm|minnm|rint)[a-z0-9.]*)")
       math(EXPR vfp_count "${vfp_count} + 1")
       if(vfp_count LESS_EQUAL 20)
         list(APPEND failures "FPU instruction: ${line}")
