@@ -57,6 +57,25 @@ constexpr int msb_index(std::uint64_t v) noexcept {
   return n;
 }
 
+/// round(sqrt(v)) for any 64-bit v: the bitwise square root (two bits a step, 32 steps), then v > r^2 + r
+/// (that is, v > (r + 1/2)^2) rounds up. Also the exact norm of a vector from its raw squares.
+constexpr std::uint64_t isqrt_round(std::uint64_t v) noexcept {
+  std::uint64_t rem = v, root = 0;
+  std::uint64_t bit = std::uint64_t{1} << 62;
+  while (bit > rem) bit >>= 2;
+  while (bit != 0) {
+    if (rem >= root + bit) {
+      rem -= root + bit;
+      root = (root >> 1) + bit;
+    } else {
+      root >>= 1;
+    }
+    bit >>= 2;
+  }
+  if (rem > root) ++root;
+  return root;
+}
+
 /// Math results saturate under either overflow policy: a wrapped e^x or pi has no meaning.
 template <class F>
 constexpr F saturated(std::int64_t raw) noexcept {
@@ -160,21 +179,8 @@ template <class R, int F, class O, class Rd>
 constexpr Fixed<R, F, O, Rd> sqrt(Fixed<R, F, O, Rd> x) noexcept {
   using Fx = Fixed<R, F, O, Rd>;
   if (x.raw() <= 0) return Fx{};
-  const std::uint64_t v = static_cast<std::uint64_t>(x.raw()) << F;  // sqrt(raw * 2^F) is the result raw
-  std::uint64_t rem = v, root = 0;
-  std::uint64_t bit = std::uint64_t{1} << 62;
-  while (bit > rem) bit >>= 2;
-  while (bit != 0) {
-    if (rem >= root + bit) {
-      rem -= root + bit;
-      root = (root >> 1) + bit;
-    } else {
-      root >>= 1;
-    }
-    bit >>= 2;
-  }
-  if (rem > root) ++root;  // v > r^2 + r  <=>  v > (r + 1/2)^2
-  return detail::saturated<Fx>(static_cast<std::int64_t>(root));
+  // sqrt(raw * 2^F) is the result's raw value.
+  return detail::saturated<Fx>(static_cast<std::int64_t>(detail::isqrt_round(static_cast<std::uint64_t>(x.raw()) << F)));
 }
 
 /// Sine of an angle in radians.
