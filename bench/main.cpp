@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // chat-bench: the paper's experiments and chatrl's own benchmarks, one subcommand per job:
-//   chat-bench learn --domain mountain-car|keepaway ...   learning curves (JSON with --json)
-//   chat-bench eval  --domain keepaway ...                 benchmark policies
+//   chat-bench learn --domain mountain-car|keepaway|mario  learning curves (JSON with --json)
+//   chat-bench eval  --domain keepaway|mario ...           benchmark policies
 //   chat-bench demo                                        the README's main job
 // Errors in arguments print one line and exit with 2.
 #include "commands.hpp"
@@ -34,6 +34,10 @@ const Command COMMANDS[] = {
      chatrl::bench::keepaway_eval},
     {"learn", "keepaway", "SMDP SARSA keepers on Keepaway 3v2: duration vs training hours", {"json"},
      chatrl::bench::keepaway_learn},
+    {"eval", "mario", "Mario baseline policies (noop, random, forward-jumper)", {"json", "engine-speed"},
+     chatrl::bench::mario_eval},
+    {"learn", "mario", "Q-learning Mario on the 27-feature state: score per episode block", {"json"},
+     chatrl::bench::mario_learn},
 };
 
 void usage(std::FILE* out) {
