@@ -2,12 +2,14 @@
 # port/demos: the programs that run unchanged on the host and on Cortex-M under QEMU. Each prints integers
 # only, so the host-vs-MCU tests can require byte-identical output. chatrl-empty is the size baseline,
 # chatrl-hello the port smoke test; mountain-car-sim the simulator alone; mountain-car-demo learns and prints one
-# line per episode; mountain-car-bench is the instruction-count harness (bench/mcu/insn-count.sh).
+# line per episode; mountain-car-bench is the instruction-count harness (bench/mcu/insn-count.sh); mario-demo
+# learns a generated Mario level with Q-learning.
 chatrl_add_program(chatrl-empty SOURCES empty.cpp)
 chatrl_add_program(chatrl-hello SOURCES hello.cpp)
 chatrl_add_program(mountain-car-sim SOURCES mountain_car_sim.cpp)
 chatrl_add_program(mountain-car-demo SOURCES mountain_car_demo.cpp)
 chatrl_add_program(mountain-car-bench SOURCES mountain_car_bench.cpp)
+chatrl_add_program(mario-demo SOURCES mario_demo.cpp)
 
 if(CMAKE_CROSSCOMPILING)
   # Must fail to link (see heap_canary.cpp); only the heap-link-fails test builds it.

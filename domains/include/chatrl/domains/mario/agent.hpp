@@ -14,6 +14,7 @@
 #include "chatrl/ppr.hpp"
 #include "chatrl/rng.hpp"
 #include "chatrl/sarsa.hpp"
+#include "chatrl/tile_coding.hpp"
 
 #include <array>
 #include <cstddef>
@@ -27,12 +28,7 @@ enum class TieBreak : std::uint8_t { random, lowest };
 
 /// Index of state id s in a table of `memory` entries: a 32-bit mix (murmur3's finaliser), then modulo.
 constexpr std::uint32_t hash_state(std::uint32_t s, std::uint32_t memory) noexcept {
-  s ^= s >> 16U;
-  s *= 0x85ebca6bU;
-  s ^= s >> 13U;
-  s *= 0xc2b2ae35U;
-  s ^= s >> 16U;
-  return s % memory;
+  return chatrl::detail::fmix32(s) % memory;
 }
 
 template <class W, std::size_t Memory, class S = Px>
