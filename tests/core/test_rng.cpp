@@ -49,7 +49,7 @@ TEST_CASE("rng: below(n) is uniform within a chi-square bound and never reaches 
   CHECK(rng.below(0) == 0);
 }
 
-TEST_CASE("rng: uniform01 lies in [0, 1) with mean 1/2 for fixed and float", "[rng]") {
+TEST_CASE("rng: uniform01 lies in the half-open unit interval with mean 1/2 for fixed and float", "[rng]") {
   chatrl::Pcg32 rng(4, 4);
   double sum_fixed = 0, sum_real = 0;
   const int n = 100000;

@@ -14,7 +14,7 @@
 namespace mario = chatrl::domains::mario;
 using mario::Px;
 
-TEST_CASE("mario agent: same seeds give identical episodes; the learner changes its table", "[mario]") {
+TEST_CASE("mario agent: same seeds give identical episodes, the learner changes its table", "[mario]") {
   auto lv = std::make_unique<mario::Level>();
   mario::generate_level(*lv, {0, 0, 256, true});
   using A = mario::Agent<chatrl::Q16_16, 1024>;

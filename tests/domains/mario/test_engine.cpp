@@ -101,7 +101,7 @@ TEMPLATE_TEST_CASE("mario engine: a held jump rises 66.5 px in 15 airborne ticks
   }
 }
 
-TEMPLATE_TEST_CASE("mario engine: holding JUMP jumps once; one release re-arms the jump", "[mario]", Px, RealF) {
+TEMPLATE_TEST_CASE("mario engine: holding JUMP jumps once, one release re-arms the jump", "[mario]", Px, RealF) {
   auto e = start<TestType>(flat());
   settle(*e);
   int takeoffs = 0;
