@@ -5,6 +5,7 @@
 #include "commands.hpp"
 #include "report.hpp"
 
+#include "chatrl/domains/mario/demonstrators.hpp"
 #include "chatrl/domains/mario/agent.hpp"
 #include "chatrl/domains/mario/policies.hpp"
 
@@ -176,14 +177,14 @@ int learn_with(const mario::Level& level, std::int64_t episodes, std::int64_t tr
 int mario_eval(const Args& args) {
   if (args.flag("help")) {
     std::printf(
-        "usage: chat-bench eval --domain mario --policy noop|random|forward-jumper|forward-jumper-run\n"
+        "usage: chat-bench eval --domain mario --policy noop|random|forward-jumper|forward-jumper-run|player\n"
         "         [--episodes N=50] [--seed S=0] [--difficulty D=0] [--level-seed L] [--engine-speed] [--json]\n"
         "Episode e plays level seed L if given, else S + e. The policy's RNG is Pcg32(S, agent stream).\n"
         "--engine-speed also times the engine alone (no features, no policy) over the same levels.\n");
     return 0;
   }
   const std::string policy =
-      args.choice("policy", "random", {"noop", "random", "forward-jumper", "forward-jumper-run"});
+      args.choice("policy", "random", {"noop", "random", "forward-jumper", "forward-jumper-run", "player"});
   const std::int64_t episodes = args.integer("episodes", 50, 1, 10000000);
   const auto seed = static_cast<std::uint64_t>(args.integer("seed", 0, 0, INT64_MAX));
   const auto difficulty = static_cast<std::int32_t>(args.integer("difficulty", 0, 0, 30));
@@ -196,6 +197,7 @@ int mario_eval(const Args& args) {
   auto level = std::make_unique<mario::Level>();
   auto env = std::make_unique<mario::Env<mario::Px>>();
   Pcg32 rng(seed, AGENT_STREAM);
+  mario::ScriptedPlayer player(seed);  // the paper's human demonstrator, scripted (demonstrators.hpp)
   std::vector<double> scores, dist, ticks, fitness;
   double wins = 0, total_ticks = 0, busy = 0;
   Progress progress("mario eval episodes", static_cast<std::size_t>(episodes));
@@ -203,7 +205,8 @@ int mario_eval(const Args& args) {
     const std::uint64_t ls = fixed_level ? level_seed : seed + static_cast<std::uint64_t>(e);
     if (e == 0 || !fixed_level) mario::generate_level(*level, {ls, difficulty, mario::MAX_LENGTH_TILES, true});
     const auto t0 = std::chrono::steady_clock::now();
-    const auto r = mario::run_policy_episode(*env, *level, parse_policy(policy), rng);
+    const auto r = policy == "player" ? mario::run_scripted_episode(*env, *level, player)
+                                      : mario::run_policy_episode(*env, *level, parse_policy(policy), rng);
     busy += seconds_since(t0);
     scores.push_back(r.score);
     dist.push_back(r.distance_px);

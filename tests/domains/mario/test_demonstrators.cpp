@@ -1,0 +1,44 @@
+// SPDX-License-Identifier: MIT
+// Tests for domains/include/chatrl/domains/mario/demonstrators.hpp: the scripted stand-in for the paper's
+// human player is reproducible, clears a flat level, and plays the learning level (seed 0, difficulty 0) near
+// the paper's 1,876-point human (section 5.1) over the paper's 20 demonstration episodes.
+#include "chatrl/domains/mario/demonstrators.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <memory>
+
+namespace mario = chatrl::domains::mario;
+
+TEST_CASE("mario demonstrators: the scripted player is reproducible and clears a flat level", "[mario]") {
+  auto level = std::make_unique<mario::Level>();
+  auto env = std::make_unique<mario::Env<mario::Px>>();
+  mario::flat_level(*level);
+  mario::ScriptedPlayer a(3), b(3);
+  const auto ra = mario::run_scripted_episode(*env, *level, a);
+  const auto rb = mario::run_scripted_episode(*env, *level, b);
+  CHECK(ra.status == mario::Status::win);
+  CHECK(ra.score == rb.score);
+  CHECK(ra.ticks == rb.ticks);
+  CHECK(ra.ticks < 450);  // it runs: RIGHT+SPEED alone wins at tick 382
+}
+
+TEST_CASE("mario demonstrators: 20 episodes on the learning level average within 15 % of 1,876 points",
+          "[mario]") {
+  auto level = std::make_unique<mario::Level>();
+  auto env = std::make_unique<mario::Env<mario::Px>>();
+  mario::generate_level(*level, {0, 0, mario::MAX_LENGTH_TILES, true});
+  mario::ScriptedPlayer player(1);
+  double sum = 0;
+  int wins = 0;
+  for (int e = 0; e < 20; ++e) {
+    const auto r = mario::run_scripted_episode(*env, *level, player);
+    sum += r.score;
+    wins += r.status == mario::Status::win;
+  }
+  const double mean = sum / 20;
+  CAPTURE(mean, wins);
+  CHECK(mean >= 0.85 * 1876);
+  CHECK(mean <= 1.15 * 1876);
+  CHECK(wins >= 15);
+}
