@@ -2,6 +2,7 @@
 // Tests for domains/include/chatrl/domains/mario/demonstrators.hpp: the scripted stand-in for the paper's
 // human player is reproducible, clears a flat level, and plays the learning level (seed 0, difficulty 0) near
 // the paper's 1,876-point human (section 5.1) over the paper's 20 demonstration episodes.
+#include "chatrl/domains/mario/agent.hpp"
 #include "chatrl/domains/mario/demonstrators.hpp"
 
 #include <catch2/catch.hpp>
@@ -41,4 +42,23 @@ TEST_CASE("mario demonstrators: 20 episodes on the learning level average within
   CHECK(mean >= 0.85 * 1876);
   CHECK(mean <= 1.15 * 1876);
   CHECK(wins >= 15);
+}
+
+TEST_CASE("mario agent: PPR with phi = 1 and a confident model replays the model's actions", "[mario]") {
+  using P = chatrl::Probability;
+  auto level = std::make_unique<mario::Level>();
+  auto env = std::make_unique<mario::Env<mario::Px>>();
+  mario::flat_level(*level);
+  // A model that always says RIGHT+SPEED with confidence 1: on a flat level that wins at tick 382.
+  const chatrl::confidence::StumpModel<P, mario::NUM_FEATURES, mario::NUM_ACTIONS, 0> model(
+      chatrl::Q16_16::from_int(100), mario::ACTION_RIGHT_SPEED, P::one(), mario::ACTION_RIGHT_SPEED, P::one());
+  chatrl::Ppr<P, P> ppr({P::one(), P::one(), P::from_ratio(9, 10), 0, P::from_ratio(1, 10)});
+  auto agent = std::make_unique<mario::Agent<chatrl::Q16_16, 1024>>();
+  chatrl::Pcg32 rng(1, 1);
+  const auto r = agent->run_episode_ppr(*env, *level, rng, ppr, model);
+  CHECK(r.status == mario::Status::win);
+  CHECK(r.ticks == 382);
+  CHECK(ppr.counts().model == ppr.counts().total());
+  const auto g = agent->run_greedy_episode(*env, *level);  // Q learned from 382 ticks of positive rewards
+  CHECK(g.distance_px > 0);
 }

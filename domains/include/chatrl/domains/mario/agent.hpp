@@ -71,6 +71,40 @@ struct Agent {
     return episode_result(env);
   }
 
+  /// One episode with CHAT's probabilistic policy reuse (Algorithm 1): ppr decides, per tick, between the
+  /// confidence model (its action where confident, else a0) and epsilon-greedy on Q; Q-learning learns from
+  /// whatever was executed. The model reads the 27 features as Q16.16 integers.
+  template <class Model, class P>
+  EpisodeResult run_episode_ppr(Env<S>& env, const Level& level, Pcg32& rng, Ppr<P, typename Model::Confidence>& ppr,
+                                const Model& model, Mode start_mode = Mode::fire) noexcept {
+    env.reset(level, start_mode);
+    Tiles tiles{};
+    tiles[0] = hash_state(env.state(), static_cast<std::uint32_t>(Memory));
+    bool greedy = true;
+    std::size_t action = choose_ppr(tiles, env.features(), rng, ppr, model, greedy);
+    learner.start(tiles, action);
+    const Unit gamma = learner.params().gamma;
+    for (std::int32_t t = 0; t < TIME_LIMIT_TICKS + 1 && !env.done(); ++t) {
+      const W r = W::from_int(env.step(action));
+      if (env.done()) {
+        learner.end(r);
+        break;
+      }
+      tiles[0] = hash_state(env.state(), static_cast<std::uint32_t>(Memory));
+      action = choose_ppr(tiles, env.features(), rng, ppr, model, greedy);
+      learner.step(r, gamma, tiles, action, greedy);
+    }
+    ppr.end_episode();
+    return episode_result(env);
+  }
+
+  /// One episode of the greedy policy on Q, learning nothing (the paper's Figure 2 "without prior").
+  EpisodeResult run_greedy_episode(Env<S>& env, const Level& level, Mode start_mode = Mode::fire) const noexcept {
+    env.reset(level, start_mode);
+    for (std::int32_t t = 0; t < TIME_LIMIT_TICKS + 1 && !env.done(); ++t) env.step(greedy_action(env.state()));
+    return episode_result(env);
+  }
+
   /// The greedy action in state id s (for evaluation and export).
   std::size_t greedy_action(std::uint32_t s) const noexcept {
     Tiles tiles{};
@@ -101,6 +135,19 @@ struct Agent {
     greedy = !(rng.uniform01<Unit>() < epsilon_);
     return greedy ? lowest_argmax(q) : rng.below(static_cast<std::uint32_t>(NUM_ACTIONS));
   }
+  template <class Model, class P>
+  std::size_t choose_ppr(const Tiles& tiles, const Features& f, Pcg32& rng, Ppr<P, typename Model::Confidence>& ppr,
+                         const Model& model, bool& greedy) noexcept {
+    typename Learner::Values q{};
+    learner.values(tiles, q);
+    std::array<Q16_16, NUM_FEATURES> x{};
+    for (std::size_t i = 0; i < NUM_FEATURES; ++i) x[i] = Q16_16::from_int(f[i]);
+    PprBranch branch{};
+    const std::size_t a = ppr.select(model, x, q, rng, branch);
+    greedy = branch == PprBranch::exploit;
+    return a;
+  }
+
   Unit epsilon_;
   TieBreak ties_;
 };
