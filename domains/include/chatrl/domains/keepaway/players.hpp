@@ -98,6 +98,33 @@ class Players {
   using Kin = Kinematics<S>;
 
  public:
+  /// The ball as player i sees it (rcssserver visual sensor, quantize_step 0.1): distance
+  /// exp(round(ln d / 0.1) x 0.1) rounded to 0.1 m, direction rounded to 1 deg; relative velocity from
+  /// dist_change quantised to 0.02 d and dir_change to 0.1 deg. Deterministic given the true state.
+  static World<S> perceive(const World<S>& w, std::size_t i, const Rules<S>& rules) noexcept {
+    World<S> v = w;
+    if (!rules.quantised_vision) return v;
+    const Body<S>& p = w.players[i];
+    const Vec2<S> rel = w.ball.pos - p.pos;
+    const S d = norm(rel);
+    if (d < S::from_ratio(1, 100)) return v;
+    const S tenth = S::from_ratio(1, 10);
+    const S dq = S::from_int((exp(S::from_int((log(d) / tenth).round_to_int()) * tenth) / tenth).round_to_int()) * tenth;
+    const S deg = S::from_int((heading(rel) * P::DEG_PER_RAD).round_to_int());
+    const S a = deg * P::RAD_PER_DEG;
+    const Vec2<S> u = polar(S::one(), a);
+    const Vec2<S> n{-u.y, u.x};
+    v.ball.pos = p.pos + u * dq;
+    const Vec2<S> vrel = w.ball.vel - p.vel;
+    const S step_r = S::from_ratio(2, 100) * d;
+    const S vr = dot(vrel, u), vt = dot(vrel, n);
+    const S vr_q = step_r > S{} ? S::from_int((vr / step_r).round_to_int()) * step_r : vr;
+    const S rate_deg = vt / d * P::DEG_PER_RAD;  // deg per cycle
+    const S vt_q = S::from_int((rate_deg / tenth).round_to_int()) * tenth * P::RAD_PER_DEG * d;
+    v.ball.vel = p.vel + u * vr_q + n * vt_q;
+    return v;
+  }
+
   /// Interception estimate of player i (predictNrCyclesToPoint over the ball roll-out): the first t <= 30 at
   /// which turning (0-3 turns by the inertia rule) and then dashing from the drifted position covers the
   /// distance to b(t) less the reach radius.
@@ -111,10 +138,15 @@ class Players {
     const S c0 = cos(K::WHEN_TO_TURN_RAD);
     const S c1 = cos(min(cap1, P::PI)), c2 = cos(min(cap2, P::PI));
     const S reach = reach_m();
+    // A ball another player can kick is a controlled ball: it will be kicked again before it rolls, so it is
+    // predicted to stay where it is rather than rolled out (see README: deviations).
+    Vec2<S> ball_vel = w.ball.vel;
+    for (std::size_t j = 0; j < NUM_PLAYERS; ++j)
+      if (j != i && norm2(w.players[j].pos - w.ball.pos) <= P::KICKABLE_AREA_M * P::KICKABLE_AREA_M) ball_vel = {};
     Intercept<S> r{};
     for (int t = 0; t <= K::INTERCEPT_HORIZON; ++t) {
       const auto ti = static_cast<std::size_t>(t);
-      const Vec2<S> b = w.ball.pos + w.ball.vel * Kin::BALL_ROLL[ti];
+      const Vec2<S> b = w.ball.pos + ball_vel * Kin::BALL_ROLL[ti];
       const Vec2<S> me = p.pos + p.vel * Kin::PLAYER_ROLL[ti];
       const Vec2<S> d = b - me;
       const S dd = norm(d);
@@ -125,7 +157,7 @@ class Players {
       if (n >= 1 && Kin::DASH_DIST[static_cast<std::size_t>(n)] >= dd - reach) return {t, b};
     }
     const auto h = static_cast<std::size_t>(K::INTERCEPT_HORIZON);
-    const Vec2<S> b = w.ball.pos + w.ball.vel * Kin::BALL_ROLL[h];
+    const Vec2<S> b = w.ball.pos + ball_vel * Kin::BALL_ROLL[h];
     r.point = b;
     r.cycles = K::INTERCEPT_HORIZON + 1 + min(norm(b - p.pos), S::from_int(200)).to_int();
     return r;
@@ -195,8 +227,8 @@ class Players {
     const S dd = norm(d);
     const S perp = abs(cross(dir, d));
     const S ka = P::KICKABLE_AREA_M;
-    const S thr = dd <= S::from_int(10) ? ka * S::from_double(0.9) : (dd <= S::from_int(20) ? ka * 2 : ka * 3);
-    const bool behind = dot(dir, d) < S{} && dd > S::from_double(2.5);
+    const S thr = dd <= S::from_int(10) ? ka * S::from_ratio(9, 10) : (dd <= S::from_int(20) ? ka * 2 : ka * 3);
+    const bool behind = dot(dir, d) < S{} && dd > S::from_ratio(5, 2);
     const S bearing = wrap_angle(heading(d) - p.angle);
     if ((perp > thr || behind) && abs(bearing) > K::WHEN_TO_TURN_RAD) {
       return Command<S>::turn(clamp(bearing * (S::one() + P::INERTIA_MOMENT * norm(p.vel)), -P::PI, P::PI));
@@ -324,7 +356,7 @@ class Players {
         for (std::size_t j = 0; j < NUM_PLAYERS; ++j) {
           if (j == i) continue;
           S dj = norm(w.players[j].pos - c);
-          if (dj < S::from_double(0.01)) dj = S::from_double(0.01);
+          if (dj < S::from_ratio(1, 100)) dj = S::from_ratio(1, 100);
           cong += S::one() / dj;
         }
         if (cong < best_c) {
@@ -367,15 +399,16 @@ class Players {
   }
 
   /// Taker policy "hand" (KA KeepawayPlayer::taker) for 3v2.
-  static Command<S> taker(const World<S>& w, std::size_t i, const CycleInfo<S>& ci) noexcept {
+  static Command<S> taker(const World<S>& w, std::size_t i, const CycleInfo<S>& ci, const Rules<S>& rules) noexcept {
     const std::size_t other = i == NUM_KEEPERS ? NUM_KEEPERS + 1 : NUM_KEEPERS;
     const bool closest_taker = !(ci.ball_d2[other] < ci.ball_d2[i]);
-    if (kickable(w, i) && closest_taker) return hold_ball(w, i, K::TAKER_HOLD_RATIO);
+    const World<S> view = perceive(w, i, rules);
+    if (kickable(view, i) && closest_taker) return hold_ball(view, i, K::TAKER_HOLD_RATIO);
     std::size_t closest = 0;
     for (std::size_t j = 1; j < NUM_PLAYERS; ++j)
       if (ci.ball_d2[j] < ci.ball_d2[closest]) closest = j;
-    if (closest == other && kickable(w, other)) return turn_to(w.players[i], w.ball.pos);
-    return intercept(w.players[i], ci.icpt[i]);
+    if (closest == other && kickable(w, other)) return turn_to(w.players[i], view.ball.pos);
+    return intercept(w.players[i], rules.quantised_vision ? intercept_of(view, i) : ci.icpt[i]);
   }
 
   /// Commands of all players for this cycle. `brain` decides for keepers with the ball (start / step) and
@@ -388,7 +421,8 @@ class Players {
     Features<S> f{};
     for (std::size_t i = 0; i < NUM_KEEPERS; ++i) {
       KeeperMemory& m = mem[i];
-      if (kickable(w, i)) {
+      const World<S> view = perceive(w, i, rules);
+      if (kickable(view, i)) {
         if (!have_features) {
           f = features_of(w);
           have_features = true;
@@ -405,14 +439,14 @@ class Players {
         m.acted = true;
         m.last_action = a;
         m.last_action_time = w.time;
-        out[i] = keeper_action(w, i, a, rules);
+        out[i] = keeper_action(view, i, a, rules);
       } else if (static_cast<int>(i) == ci.fastest_keeper) {
-        out[i] = intercept(w.players[i], ci.icpt[i]);
+        out[i] = intercept(w.players[i], rules.quantised_vision ? intercept_of(view, i) : ci.icpt[i]);
       } else {
         out[i] = get_open(w, i, ci);
       }
     }
-    for (std::size_t i = NUM_KEEPERS; i < NUM_PLAYERS; ++i) out[i] = taker(w, i, ci);
+    for (std::size_t i = NUM_KEEPERS; i < NUM_PLAYERS; ++i) out[i] = taker(w, i, ci, rules);
   }
 
   /// Episode end: each keeper that acted gets its last SMDP reward (cycles since its last action).

@@ -61,7 +61,7 @@ constexpr S kick_effectiveness(Vec2<S> pos, S angle, Vec2<S> ball) noexcept {
   const S dir_diff = abs(wrap_angle(heading(d) - angle));
   S gap = dd - P::BALL_PLAYER_MIN_M;
   if (gap < S{}) gap = S{};
-  const S quarter = S::from_double(0.25);
+  const S quarter = S::from_ratio(1, 4);
   return S::one() - quarter * (dir_diff / P::PI) - quarter * (gap / P::KICKABLE_MARGIN_M);
 }
 
@@ -80,6 +80,8 @@ class Sim {
   const World<S>& world() const noexcept { return world_; }
   World<S>& world_mut() noexcept { return world_; }
   const Rules<S>& rules() const noexcept { return rules_; }
+  /// Rule switches (e.g. quantised_vision) may be changed between cycles.
+  Rules<S>& rules_mut() noexcept { return rules_; }
   const EpisodeRecord& last_episode() const noexcept { return last_; }
 
   /// One cycle. Returns the end cause of the episode that ended this cycle (none if play goes on); on an end
@@ -140,12 +142,13 @@ class Sim {
         case CommandType::none: break;
         case CommandType::dash: {
           const S power = clamp(c.power, -P::MAX_POWER, P::MAX_POWER);
-          p.acc += polar(power * P::DASH_POWER_RATE, p.angle);  // effort 1: stamina never runs out (notes 2.5)
+          // power x 0.006 as power x 3 / 500: Q16.16's nearest 0.006 is 5.5e-4 off (1.3 mm lost every 2.4 m)
+          p.acc += polar(power * 3 / 500, p.angle);  // effort 1: stamina never runs out (notes 2.5)
           break;
         }
         case CommandType::turn: {
           const S moment = clamp(c.power, -P::PI, P::PI);
-          const S r = noise_.uniform(-P::PLAYER_RAND, P::PLAYER_RAND);
+          const S r = rules_.noise ? noise_.uniform(-P::PLAYER_RAND, P::PLAYER_RAND) : S{};
           p.angle = wrap_angle(p.angle + moment * (S::one() + r) / (S::one() + P::INERTIA_MOMENT * norm(p.vel)));
           break;
         }
@@ -154,8 +157,8 @@ class Sim {
           if (eff <= S{}) break;  // out of reach: the server ignores the kick
           const S power = clamp(c.power, -P::MAX_POWER, P::MAX_POWER);
           const S dir = clamp(c.dir, -P::PI, P::PI);
-          world_.ball.acc += polar(power * P::KICK_POWER_RATE * eff, wrap_angle(p.angle + dir));
-          if (rules_.kick_rand > S{}) kick_noise(p, ball, power);
+          world_.ball.acc += polar(power * 27 / 1000 * eff, wrap_angle(p.angle + dir));  // kick_power_rate 0.027, exact
+          if (rules_.noise && rules_.kick_rand > S{}) kick_noise(p, ball, power);
           break;
         }
       }
@@ -169,7 +172,7 @@ class Sim {
     const S dir_diff = abs(wrap_angle(heading(d) - p.angle));
     S gap = norm(d) - P::BALL_PLAYER_MIN_M;
     if (gap < S{}) gap = S{};
-    const S quarter = S::from_double(0.25), half = S::from_double(0.5);
+    const S quarter = S::from_ratio(1, 4), half = S::from_ratio(1, 2);
     const S speed_term = norm(world_.ball.vel) / (rules_.ball_speed_max * P::BALL_DECAY);
     const S m = rules_.kick_rand * (abs(power) / P::MAX_POWER) *
                 (S::one() + quarter * (dir_diff / P::PI + gap / P::KICKABLE_MARGIN_M) + half * speed_term);
@@ -183,7 +186,7 @@ class Sim {
     b.vel += limit(b.acc, accel_max);
     b.vel = limit(b.vel, speed_max);
     const S r = rand * norm(b.vel);
-    if (r > S{}) {
+    if (rules_.noise && r > S{}) {
       if (rules_.polar_noise) {
         const S len = noise_.uniform(S{}, r);
         const S ang = noise_.uniform(-P::PI, P::PI);
@@ -215,7 +218,7 @@ class Sim {
           if (dd >= min_d) continue;
           // direction i -> j; coincident centres separate along x.
           const Vec2<S> u = dd > S{} ? d * (S::one() / dd) : Vec2<S>{S::one(), S{}};
-          const S half = (min_d + P::COLLISION_EPS_M - dd) * S::from_double(0.5);
+          const S half = (min_d + P::COLLISION_EPS_M - dd) * S::from_ratio(1, 2);
           push[static_cast<std::size_t>(i)] -= u * half;
           push[static_cast<std::size_t>(j)] += u * half;
           ++count[static_cast<std::size_t>(i)];

@@ -50,7 +50,7 @@ struct Phys {
   static constexpr S MAX_POWER = S::from_int(100);              // server maxpower (minpower -100)
   static constexpr S PLAYER_ACCEL_MAX = S::from_double(1.0);    // server player_accel_max
   static constexpr S BALL_ACCEL_MAX = S::from_double(2.7);      // server ball_accel_max
-  static constexpr S PLAYER_RAND = S::from_double(0.1);         // server player_rand (movement and turn noise)
+  static constexpr S PLAYER_RAND = S::from_ratio(1, 10);         // server player_rand (movement and turn noise)
   static constexpr S BALL_RAND = S::from_double(0.05);          // server ball_rand
   static constexpr S INERTIA_MOMENT = S::from_double(5.0);      // server inertia_moment
   static constexpr S BALL_PLAYER_MIN_M = S::from_double(0.385); // ball_size + player_size: collision distance
@@ -69,14 +69,17 @@ struct Rules {
   bool polar_noise;       ///< movement noise: rectangular (9.4.5) / polar (v12+)
   int turnover_cycles;    ///< taker-possession cycles for `t`: 5 (9.4.5) / 4 (v10.0.4+)
   S possession_radius_m;  ///< referee's possession radius: see README (9.4.5 value not recoverable)
+  bool quantised_vision = true;  ///< players see the ball through the server's visual quantisation (README)
+  bool noise = true;             ///< movement, turn and kick noise (off only for closed-form tests)
 
   static constexpr Rules make(Era e) noexcept {
     if (e == Era::y2003) {
       // NEWS [10.0.4]: before the fix the referee's possession radius was "too small"; chatrl takes
       // player_size + kickable_margin = 1.0 m (the ball radius left out), see domains/keepaway/README.md.
-      return Rules{e, S::from_double(2.7), S::from_double(1.2), S{}, false, 5, S::from_double(1.0)};
+      return Rules{e, S::from_ratio(27, 10), S::from_ratio(12, 10), S{}, false, 5, S::one(), true, true};
     }
-    return Rules{e, S::from_double(3.0), S::from_double(1.05), S::from_double(0.1), true, 4, Phys<S>::KICKABLE_AREA_M};
+    return Rules{e, S::from_int(3), S::from_ratio(105, 100), S::from_ratio(1, 10), true, 4, Phys<S>::KICKABLE_AREA_M,
+                 true, true};
   }
 };
 
@@ -97,7 +100,7 @@ struct Skill {
   static constexpr S PASS_POWER_SLACK_PRESSED = S::from_double(1.3);  // ... or 130 % with a taker within 2 m
   static constexpr S PASS_PRESSED_M = S::from_int(2);
   static constexpr S MAX_KICK_FRACTION = S::from_double(0.85);     // max-power kick if it gives >= 0.85 * 2.7
-  static constexpr S FREEZE_SPEED = S::from_double(0.1);           // kickBallCloseToBody: freeze above 0.1
+  static constexpr S FREEZE_SPEED = S::from_ratio(1, 10);           // kickBallCloseToBody: freeze above 0.1
   static constexpr S GOAL_X_M = S::from_double(52.5);              // holdBall turns toward the far goal
   static constexpr S GETOPEN_GRID_M = S::from_double(3.5);         // 5 x 5 grid, region minus 15 % border
   static constexpr S GETOPEN_CONE_RATIO = S::from_double(0.3);     // pass-cone half-width ratio

@@ -1,0 +1,365 @@
+// SPDX-License-Identifier: MIT
+// keepaway_commands.cpp: `chat-bench eval --domain keepaway` (the framework's benchmark keeper policies,
+// research notes 3.5 and 6.1) and `chat-bench learn --domain keepaway` (SMDP SARSA keepers, notes 5; the
+// curves of notes 6.1/6.3 and the paper's Table 3 areas). Simulation runs in Q16.16 (the MCU path) by default
+// or in the double reference (--scalar double). Trials run in parallel threads; progress goes to stderr,
+// JSON to stdout; --kwy FILE writes the framework's episode log (first trial) via FILE.tmp and a rename.
+#include "commands.hpp"
+#include "io.hpp"
+#include "report.hpp"
+#include "stats.hpp"
+#include "svg.hpp"
+
+#include "chatrl/domains/keepaway/agent.hpp"
+#include "chatrl/domains/keepaway/kwy.hpp"
+#include "chatrl/domains/keepaway/players.hpp"
+#include "chatrl/domains/keepaway/policies.hpp"
+#include "chatrl/host/real.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <climits>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace chatrl::bench {
+namespace {
+
+namespace ka = chatrl::domains::keepaway;
+
+ka::Era parse_era(const Args& args) {
+  return args.choice("era", "v19", {"v19", "2003"}) == "2003" ? ka::Era::y2003 : ka::Era::v19;
+}
+
+void append_kwy(std::string& log, const ka::EpisodeRecord& r) {
+  char line[ka::KWY_LINE_MAX];
+  const std::size_t n = ka::format_kwy_line(r, line, sizeof line);
+  log.append(line, n);
+}
+
+struct EvalResult {
+  std::vector<double> durations_s;
+  std::size_t taken = 0;
+  double wall_s = 0;
+  std::string kwy;
+};
+
+template <class S>
+EvalResult run_eval(ka::PolicyKind policy, std::int64_t episodes, std::uint64_t seed, ka::Era era, bool vision,
+                    bool want_kwy) {
+  ka::Game<S> game(era, seed);
+  game.sim().rules_mut().quantised_vision = vision;
+  ka::BenchmarkPolicy<S> brain(policy, seed);
+  EvalResult r;
+  if (want_kwy) r.kwy = ka::KWY_HEADER;
+  const auto t0 = std::chrono::steady_clock::now();
+  for (std::int64_t e = 0; e < episodes; ++e) {
+    const ka::EpisodeRecord rec = game.episode(brain);
+    r.durations_s.push_back(rec.duration() / 10.0);
+    if (rec.cause == ka::EndCause::taken) ++r.taken;
+    if (want_kwy) append_kwy(r.kwy, rec);
+  }
+  r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return r;
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return std::nan("");
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : (v[n / 2 - 1] + v[n / 2]) / 2;
+}
+
+// ---- learning ----
+
+struct LearnOptions {
+  double hours;
+  std::int64_t trials, threads;
+  std::uint64_t seed;
+  ka::ParamSet params;
+  ka::Era era;
+  bool vision, fixed;
+};
+
+struct Trial {
+  std::vector<double> start_h, duration_s;  // per episode: cumulative training time at its start, duration
+  std::size_t taken = 0;
+  double wall_s = 0, sim_h = 0;
+  std::string kwy;
+};
+
+template <class S, class W>
+Trial run_learning_trial(const LearnOptions& o, std::int64_t trial, bool want_kwy, std::atomic<std::int64_t>& cycles) {
+  using Keepers = ka::LearningKeepers<W>;
+  const std::uint64_t seed = o.seed * 1000003ULL + static_cast<std::uint64_t>(trial);
+  auto game = std::make_unique<ka::Game<S>>(o.era, seed);
+  game->sim().rules_mut().quantised_vision = o.vision;
+  auto keepers = std::make_unique<Keepers>(Keepers::params_of(o.params), seed);  // ~0.9 MB: on the heap
+  Trial t;
+  if (want_kwy) t.kwy = ka::KWY_HEADER;
+  const auto limit = static_cast<std::int64_t>(o.hours * static_cast<double>(ka::CYCLES_PER_HOUR));
+  std::int64_t elapsed = 0;
+  const auto t0 = std::chrono::steady_clock::now();
+  while (elapsed < limit) {
+    const ka::EpisodeRecord rec = game->episode(*keepers);
+    t.start_h.push_back(static_cast<double>(elapsed) / static_cast<double>(ka::CYCLES_PER_HOUR));
+    t.duration_s.push_back(rec.duration() / 10.0);
+    if (rec.cause == ka::EndCause::taken) ++t.taken;
+    elapsed += rec.duration();
+    cycles += rec.duration();
+    if (want_kwy) append_kwy(t.kwy, rec);
+  }
+  t.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  t.sim_h = static_cast<double>(elapsed) / static_cast<double>(ka::CYCLES_PER_HOUR);
+  return t;
+}
+
+/// Mean episode duration per simulated hour (episodes binned by their start time), hours [0, H).
+std::vector<double> hourly_means(const Trial& t, int hours) {
+  std::vector<double> sum(static_cast<std::size_t>(hours), 0.0), n(static_cast<std::size_t>(hours), 0.0);
+  for (std::size_t e = 0; e < t.start_h.size(); ++e) {
+    const auto h = static_cast<std::size_t>(t.start_h[e]);
+    if (h >= sum.size()) continue;
+    sum[h] += t.duration_s[e];
+    n[h] += 1;
+  }
+  for (std::size_t h = 0; h < sum.size(); ++h) sum[h] = n[h] > 0 ? sum[h] / n[h] : std::nan("");
+  return sum;
+}
+
+/// The framework's winsum 1000 0.01 curve (KA-AB tools/winsum.cc): 1,000-episode window mean, exponentially
+/// filtered, against training hours after the first window; sampled every `every_h` hours.
+std::vector<std::pair<double, double>> winsum_curve(const Trial& t, std::size_t window, double alpha, double every_h) {
+  std::vector<std::pair<double, double>> out;
+  if (t.duration_s.size() <= window) window = t.duration_s.size() / 2;
+  if (window == 0) return out;
+  double sum = 0;
+  for (std::size_t i = 0; i < window; ++i) sum += t.duration_s[i];
+  double filtered = sum, x_h = 0, next_x = 0;
+  for (std::size_t e = window; e < t.duration_s.size(); ++e) {
+    if (x_h >= next_x) {
+      out.emplace_back(x_h, filtered / static_cast<double>(window));
+      next_x += every_h;
+    }
+    sum += t.duration_s[e] - t.duration_s[e - window];
+    x_h += t.duration_s[e] / 3600.0;
+    filtered = (1 - alpha) * filtered + alpha * sum;
+  }
+  return out;
+}
+
+template <class S, class W>
+std::vector<Trial> run_learning(const LearnOptions& o, bool want_kwy) {
+  std::vector<Trial> trials(static_cast<std::size_t>(o.trials));
+  std::atomic<std::int64_t> next{0}, done{0}, cycles{0};
+  const auto t0 = std::chrono::steady_clock::now();
+  auto worker = [&] {
+    for (std::int64_t i = next++; i < o.trials; i = next++) {
+      trials[static_cast<std::size_t>(i)] = run_learning_trial<S, W>(o, i, want_kwy && i == 0, cycles);
+      ++done;
+      const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      std::fprintf(stderr, "keepaway learn: trial %lld done (%lld/%lld), %.1f simulated h/s overall\n",
+                   static_cast<long long>(i), static_cast<long long>(done.load()), static_cast<long long>(o.trials),
+                   static_cast<double>(cycles.load()) / static_cast<double>(ka::CYCLES_PER_HOUR) / wall);
+    }
+  };
+  std::vector<std::thread> pool;
+  const std::int64_t n = o.threads < o.trials ? o.threads : o.trials;
+  for (std::int64_t i = 0; i < n; ++i) pool.emplace_back(worker);
+  for (auto& th : pool) th.join();
+  return trials;
+}
+
+std::string fmt1(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.2f", v);
+  return b;
+}
+
+}  // namespace
+
+int keepaway_eval(const Args& args) {
+  if (args.flag("help")) {
+    std::printf(
+        "usage: chat-bench eval --domain keepaway --policy random|hold|hand [--episodes N=2000] [--seed S=1]\n"
+        "         [--era v19|2003] [--vision quantised|exact] [--scalar fixed|double] [--kwy FILE] [--json]\n"
+        "Runs the framework's benchmark keeper policy against the hand-coded takers; reports episode durations.\n");
+    return 0;
+  }
+  const std::string policy_name = args.choice("policy", "hand", {"random", "hold", "hand"});
+  const ka::PolicyKind policy =
+      policy_name == "random" ? ka::PolicyKind::random : (policy_name == "hold" ? ka::PolicyKind::hold : ka::PolicyKind::hand);
+  const std::int64_t episodes = args.integer("episodes", 2000, 1, 100000000);
+  const auto seed = static_cast<std::uint64_t>(args.integer("seed", 1, 0, INT64_MAX));
+  const ka::Era era = parse_era(args);
+  const bool vision = args.choice("vision", "quantised", {"quantised", "exact"}) == "quantised";
+  const bool fixed = args.choice("scalar", "fixed", {"fixed", "double"}) == "fixed";
+  const std::string kwy_path = args.str("kwy", "");
+  const bool json = args.flag("json");
+  args.reject_unused();
+
+  const EvalResult r = fixed ? run_eval<Q16_16>(policy, episodes, seed, era, vision, !kwy_path.empty())
+                             : run_eval<RealD>(policy, episodes, seed, era, vision, !kwy_path.empty());
+  if (!kwy_path.empty()) write_file_atomic(kwy_path, r.kwy);
+  const Summary s = summarize(r.durations_s);
+  const double se = s.n > 1 ? s.std / std::sqrt(static_cast<double>(s.n)) : std::nan("");
+  const double take = static_cast<double>(r.taken) / static_cast<double>(episodes);
+  double total_s = 0;
+  for (double d : r.durations_s) total_s += d;
+  const double sim_h_per_s = r.wall_s > 0 ? total_s / 3600.0 / r.wall_s : std::nan("");
+  std::fprintf(stderr, "keepaway eval: %lld episodes of %s in %.2f s wall (%.1f simulated h/s)\n",
+               static_cast<long long>(episodes), policy_name.c_str(), r.wall_s, sim_h_per_s);
+  if (json) {
+    std::printf("{\"domain\": \"keepaway\", \"policy\": \"%s\", \"era\": \"%s\", \"vision\": \"%s\", \"scalar\": \"%s\", "
+                "\"seed\": %llu, \"episodes\": %lld, \"mean_duration_s\": %s, \"std_duration_s\": %s, "
+                "\"stderr_duration_s\": %s, \"median_duration_s\": %s, \"takeover_fraction\": %s, "
+                "\"simulated_hours_per_s\": %s}\n",
+                policy_name.c_str(), ka::to_string(era), vision ? "quantised" : "exact", fixed ? "fixed" : "double",
+                static_cast<unsigned long long>(seed), static_cast<long long>(episodes), json_number(s.mean).c_str(),
+                json_number(s.std).c_str(), json_number(se).c_str(), json_number(median(r.durations_s)).c_str(),
+                json_number(take).c_str(), json_number(sim_h_per_s).c_str());
+  } else {
+    std::printf("keepaway %s (%s rules): %lld episodes, mean %.2f s (sd %.2f, se %.2f, median %.1f), takeover %.1f %%\n",
+                policy_name.c_str(), ka::to_string(era), static_cast<long long>(episodes), s.mean, s.std, se,
+                median(r.durations_s), 100 * take);
+  }
+  return 0;
+}
+
+int keepaway_learn(const Args& args) {
+  if (args.flag("help")) {
+    std::printf(
+        "usage: chat-bench learn --domain keepaway --method no-prior [--hours H=20] [--trials K=5] [--seed S=1]\n"
+        "         [--params paper|framework] [--era v19|2003] [--vision quantised|exact] [--scalar fixed|double]\n"
+        "         [--threads T=2] [--kwy FILE] [--svg FILE] [--json]\n"
+        "SMDP SARSA keepers (13 variables x 32 tilings); paper: alpha 0.05, epsilon 0.1; framework: alpha 0.125,\n"
+        "epsilon 0.01; gamma 1, lambda 0. Curves: mean duration per simulated hour, and the winsum 1000 0.01 curve.\n");
+    return 0;
+  }
+  (void)args.choice("method", "no-prior", {"no-prior"});
+  LearnOptions o{};
+  o.hours = args.real("hours", 20.0, 0.01, 10000.0);
+  o.trials = args.integer("trials", 5, 1, 10000);
+  o.threads = args.integer("threads", 2, 1, 256);
+  o.seed = static_cast<std::uint64_t>(args.integer("seed", 1, 0, INT64_MAX / 2000000));
+  o.params = args.choice("params", "paper", {"paper", "framework"}) == "framework" ? ka::ParamSet::framework
+                                                                                  : ka::ParamSet::paper;
+  o.era = parse_era(args);
+  o.vision = args.choice("vision", "quantised", {"quantised", "exact"}) == "quantised";
+  o.fixed = args.choice("scalar", "fixed", {"fixed", "double"}) == "fixed";
+  const std::string kwy_path = args.str("kwy", ""), svg_path = args.str("svg", "");
+  const bool json = args.flag("json");
+  args.reject_unused();
+
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::vector<Trial> trials = o.fixed ? run_learning<Q16_16, Q16_16>(o, !kwy_path.empty())
+                                            : run_learning<RealD, RealD>(o, !kwy_path.empty());
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (!kwy_path.empty()) write_file_atomic(kwy_path, trials[0].kwy);
+
+  const int hours = static_cast<int>(std::ceil(o.hours - 1e-9));
+  std::vector<std::vector<double>> hourly;
+  std::vector<double> area, area5, final_hour, trial_speed;
+  double sim_h_total = 0, wall_total = 0;
+  for (const Trial& t : trials) {
+    hourly.push_back(hourly_means(t, hours));
+    double a = 0, a5 = 0;
+    for (int h = 0; h < hours; ++h) {
+      const double m = hourly.back()[static_cast<std::size_t>(h)];
+      const double width = std::min(1.0, o.hours - h);
+      if (std::isfinite(m)) {
+        a += m * width;
+        if (h < 5) a5 += m * width;
+      }
+    }
+    area.push_back(a);
+    area5.push_back(a5);
+    final_hour.push_back(hourly.back().back());
+    sim_h_total += t.sim_h;
+    wall_total += t.wall_s;
+    trial_speed.push_back(t.wall_s > 0 ? t.sim_h / t.wall_s : std::nan(""));
+  }
+  std::vector<double> mean_hourly(static_cast<std::size_t>(hours), 0.0);
+  for (int h = 0; h < hours; ++h) {
+    std::vector<double> v;
+    for (const auto& c : hourly) v.push_back(c[static_cast<std::size_t>(h)]);
+    mean_hourly[static_cast<std::size_t>(h)] = stats::mean(v);
+  }
+  const double speed = wall_total > 0 ? sim_h_total / wall_total : std::nan("");  // per core
+
+  if (!svg_path.empty()) {
+    Plot plot{std::string("Keepaway 3v2, SMDP SARSA (") + ka::to_string(o.params) + " parameters, " +
+                  ka::to_string(o.era) + " rules): mean of " + std::to_string(o.trials) + " trials, 95 % CI",
+              "training time (simulated hours)", "episode duration (s)", {}};
+    Series s{"chatrl", {}, {}, {}, {}};
+    for (int h = 0; h < hours; ++h) {
+      std::vector<double> v;
+      for (const auto& c : hourly) v.push_back(c[static_cast<std::size_t>(h)]);
+      const double m = stats::mean(v), hw = v.size() > 1 ? stats::ci95_halfwidth(v) : 0.0;
+      s.x.push_back(h + 0.5);
+      s.y.push_back(m);
+      s.lo.push_back(m - hw);
+      s.hi.push_back(m + hw);
+    }
+    plot.series.push_back(s);
+    write_file_atomic(svg_path, render_svg(plot));
+  }
+
+  const Summary sa = summarize(area), sf = summarize(final_hour), s5 = summarize(area5);
+  if (json) {
+    std::string curve = "[";
+    for (std::size_t i = 0; i < trials.size(); ++i) {
+      curve += i ? ", [" : "[";
+      for (int h = 0; h < hours; ++h)
+        curve += (h ? ", [" : "[") + json_number(h + 0.5) + ", " + json_number(hourly[i][static_cast<std::size_t>(h)]) + "]";
+      curve += "]";
+    }
+    curve += "]";
+    std::string winsum = "[";
+    for (std::size_t i = 0; i < trials.size(); ++i) {
+      const auto w = winsum_curve(trials[i], 1000, 0.01, 0.25);
+      winsum += i ? ", [" : "[";
+      for (std::size_t k = 0; k < w.size(); ++k)
+        winsum += (k ? ", [" : "[") + json_number(w[k].first) + ", " + json_number(w[k].second) + "]";
+      winsum += "]";
+    }
+    winsum += "]";
+    std::vector<double> episodes, takeover;
+    for (const Trial& t : trials) {
+      episodes.push_back(static_cast<double>(t.duration_s.size()));
+      takeover.push_back(static_cast<double>(t.taken) / static_cast<double>(t.duration_s.size()));
+    }
+    std::printf("{\"domain\": \"keepaway\", \"method\": \"no-prior\", \"params\": \"%s\", \"era\": \"%s\", "
+                "\"vision\": \"%s\", \"scalar\": \"%s\", \"hours\": %s, \"trials\": %lld, \"seed\": %llu,\n",
+                ka::to_string(o.params), ka::to_string(o.era), o.vision ? "quantised" : "exact",
+                o.fixed ? "fixed" : "double", json_number(o.hours).c_str(), static_cast<long long>(o.trials),
+                static_cast<unsigned long long>(o.seed));
+    std::printf(" \"curve\": %s,\n \"curve_winsum\": %s,\n", curve.c_str(), winsum.c_str());
+    std::printf(" \"mean_hourly_duration_s\": %s,\n", json_array(mean_hourly).c_str());
+    std::printf(" \"total_reward_sh\": {\"per_trial\": %s, \"mean\": %s, \"std\": %s},\n", json_array(area).c_str(),
+                json_number(sa.mean).c_str(), json_number(sa.std).c_str());
+    std::printf(" \"total_reward_5h_sh\": {\"per_trial\": %s, \"mean\": %s},\n", json_array(area5).c_str(),
+                json_number(s5.mean).c_str());
+    std::printf(" \"final_hour_mean_s\": %s, \"final_hour_per_trial_s\": %s,\n", json_number(sf.mean).c_str(),
+                json_array(final_hour).c_str());
+    std::printf(" \"episodes_per_trial\": %s, \"takeover_fraction_per_trial\": %s,\n", json_array(episodes).c_str(),
+                json_array(takeover).c_str());
+    std::printf(" \"simulated_hours_per_s_per_core\": %s, \"wall_s\": %s}\n", json_number(speed).c_str(),
+                json_number(wall).c_str());
+  } else {
+    std::printf("Keepaway 3v2 SMDP SARSA, %s parameters, %s rules, %lld trials of %.1f h\n\n", ka::to_string(o.params),
+                ka::to_string(o.era), static_cast<long long>(o.trials), o.hours);
+    std::printf("| hour | mean duration (s) |\n|---|---|\n");
+    for (int h = 0; h < hours; ++h) std::printf("| %d | %s |\n", h, fmt1(mean_hourly[static_cast<std::size_t>(h)]).c_str());
+    std::printf("\narea %.1f s h (sd %.1f), first 5 h %.1f s h, final hour %.2f s; %.1f simulated h/s per core\n",
+                sa.mean, sa.std, s5.mean, sf.mean, speed);
+  }
+  return 0;
+}
+
+}  // namespace chatrl::bench

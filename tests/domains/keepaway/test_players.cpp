@@ -1,0 +1,142 @@
+// SPDX-License-Identifier: MIT
+// test_players.cpp: keepaway/players.hpp, policies.hpp, agent.hpp and kwy.hpp: pass speeds from the
+// geometric series, episodes always end, benchmark policies, determinism of the .kwy log for a seed,
+// and the learning keepers' bookkeeping (SMDP rewards sum to the episode, weights move).
+#include "chatrl/domains/keepaway/agent.hpp"
+#include "chatrl/domains/keepaway/kwy.hpp"
+#include "chatrl/domains/keepaway/players.hpp"
+#include "chatrl/domains/keepaway/policies.hpp"
+#include "chatrl/host/real.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <memory>
+#include <string>
+
+using namespace chatrl;
+using namespace chatrl::domains::keepaway;
+
+TEMPLATE_TEST_CASE("players: pass speed for end speed 1.2 (kickTo)", "[keepaway][players]", Q16_16, RealD) {
+  using S = TestType;
+  // notes 3.3: d = 5 -> 1.54, 10 -> 1.85, 15 -> 2.09, 20 -> 2.52 (rounded to the nearest cycle count)
+  CHECK(Players<S>::pass_speed(S::from_int(5)).to_double() == Approx(1.2 / std::pow(0.94, 4)).margin(2e-3));
+  CHECK(Players<S>::pass_speed(S::from_int(10)).to_double() == Approx(1.2 / std::pow(0.94, 7)).margin(2e-3));
+  CHECK(Players<S>::pass_speed(S::from_int(15)).to_double() == Approx(1.2 / std::pow(0.94, 9)).margin(2e-3));
+  CHECK(Players<S>::pass_speed(S::from_int(20)).to_double() == Approx(1.2 / std::pow(0.94, 12)).margin(2e-3));
+  CHECK(Players<S>::pass_speed(S::from_int(5)).to_double() == Approx(1.54).margin(0.01));
+  CHECK(Players<S>::pass_speed(S::from_int(20)).to_double() == Approx(2.52).margin(0.01));
+}
+
+namespace {
+/// Records the SMDP rewards a Brain receives, acting like `hold` or `random`.
+struct Recorder {
+  BenchmarkPolicy<Q16_16> policy{PolicyKind::random, 3};
+  std::array<std::int64_t, NUM_KEEPERS> reward{};
+  std::array<int, NUM_KEEPERS> starts{}, ends{};
+  std::size_t start(int k, const Features<Q16_16>& f) {
+    ++starts[static_cast<std::size_t>(k)];
+    return policy.act(f);
+  }
+  std::size_t step(int k, std::int32_t r, const Features<Q16_16>& f) {
+    CHECK(r >= 1);
+    reward[static_cast<std::size_t>(k)] += r;
+    return policy.act(f);
+  }
+  void end(int k, std::int32_t r) {
+    CHECK(r >= 0);
+    ++ends[static_cast<std::size_t>(k)];
+    reward[static_cast<std::size_t>(k)] += r;
+  }
+};
+}  // namespace
+
+TEST_CASE("players: every keeper that starts an episode ends it", "[keepaway][players]") {
+  Game<Q16_16> game(Era::v19, 5);
+  Recorder rec;
+  for (int e = 0; e < 100; ++e) {
+    rec.starts = {};
+    rec.ends = {};
+    const EpisodeRecord r = game.episode(rec, 5000);
+    REQUIRE(r.cause != EndCause::none);
+    CHECK(r.duration() > 0);
+    for (std::size_t k = 0; k < NUM_KEEPERS; ++k) CHECK(rec.starts[k] == rec.ends[k]);
+  }
+}
+
+TEMPLATE_TEST_CASE("players: episodes of every benchmark policy end", "[keepaway][players]", Q16_16, RealD) {
+  using S = TestType;
+  for (auto kind : {PolicyKind::random, PolicyKind::hold, PolicyKind::hand}) {
+    Game<S> game(Era::v19, 9);
+    BenchmarkPolicy<S> policy(kind, 9);
+    std::int64_t total = 0;
+    for (int e = 0; e < 60; ++e) {
+      const EpisodeRecord r = game.episode(policy, 20000);
+      CAPTURE(to_string(kind), e);
+      REQUIRE(r.cause != EndCause::none);
+      total += r.duration();
+    }
+    CAPTURE(to_string(kind));
+    // takers need about 13-17 m of running: no episode is shorter than ~1 s, and the means lie in 2-40 s
+    const double mean_s = static_cast<double>(total) / 600.0;
+    CHECK(mean_s > 2.0);
+    CHECK(mean_s < 40.0);
+  }
+}
+
+namespace {
+std::string kwy_of(std::uint64_t seed, Era era, int episodes) {
+  Game<Q16_16> game(era, seed);
+  BenchmarkPolicy<Q16_16> policy(PolicyKind::hand, seed);
+  std::string s = KWY_HEADER;
+  for (int e = 0; e < episodes; ++e) {
+    char line[KWY_LINE_MAX];
+    s.append(line, format_kwy_line(game.episode(policy), line, sizeof line));
+  }
+  return s;
+}
+}  // namespace
+
+TEST_CASE("kwy: same seed, byte-identical log, other seed, another log", "[keepaway][kwy]") {
+  const std::string a = kwy_of(17, Era::v19, 100), b = kwy_of(17, Era::v19, 100), c = kwy_of(18, Era::v19, 100);
+  CHECK(a == b);
+  CHECK(a != c);
+  CHECK(kwy_of(17, Era::y2003, 30) == kwy_of(17, Era::y2003, 30));
+}
+
+TEST_CASE("kwy: line format and back-to-back episodes", "[keepaway][kwy]") {
+  char line[KWY_LINE_MAX];
+  const EpisodeRecord r{12, 340, 402, EndCause::taken};
+  CHECK(std::string(line, format_kwy_line(r, line, sizeof line)) == "12\t340\t402\t62\tt\n");
+  Game<Q16_16> game(Era::v19, 2);
+  BenchmarkPolicy<Q16_16> policy(PolicyKind::random, 2);
+  std::int32_t prev_end = 0;
+  for (int e = 1; e <= 20; ++e) {
+    const EpisodeRecord x = game.episode(policy);
+    CHECK(x.episode == e);
+    CHECK(x.start == prev_end);
+    prev_end = x.end;
+  }
+}
+
+TEST_CASE("agent: learning keepers learn positive values and stay deterministic", "[keepaway][agent]") {
+  using Keepers = LearningKeepers<Q16_16, std::size_t{1} << 12>;
+  auto run = [](std::uint64_t seed) {
+    auto k = std::make_unique<Keepers>(Keepers::params_of(ParamSet::framework), seed);
+    Game<Q16_16> game(Era::v19, seed);
+    std::int64_t total = 0;
+    for (int e = 0; e < 150; ++e) total += game.episode(*k).duration();
+    return std::make_pair(total, std::move(k));
+  };
+  auto a = run(4);
+  auto b = run(4);
+  CHECK(a.first == b.first);
+  CHECK(a.second->decisions() > 0);
+  // Q = sum of weights: after learning from rewards of +1 per cycle, the weights are mostly positive
+  std::int64_t positive = 0, negative = 0;
+  for (const auto& row : a.second->learner_of(0).q().table())
+    for (auto w : row) {
+      if (w.raw() > 0) ++positive;
+      if (w.raw() < 0) ++negative;
+    }
+  CHECK(positive > negative);
+}
