@@ -21,6 +21,19 @@ namespace chatrl {
 /// instead of sticking where rounding to nearest would give phi back (at 500 LSB for 0.999).
 using Probability = Fixed<std::int32_t, 30, saturate, truncate>;
 
+/// The probability type that goes with a scalar: Probability for every Fixed, the type itself otherwise
+/// (the Real reference).
+template <class S>
+struct probability_format {
+  using type = S;
+};
+template <class R, int F, class O, class Rd>
+struct probability_format<Fixed<R, F, O, Rd>> {
+  using type = Probability;
+};
+template <class S>
+using probability_t = typename probability_format<S>::type;
+
 /// argmax_a values[a], ties broken uniformly at random (one draw only when there is a tie).
 template <class V, std::size_t N>
 constexpr std::size_t greedy(const std::array<V, N>& values, Pcg32& rng) noexcept {
