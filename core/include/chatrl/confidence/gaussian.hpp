@@ -1,0 +1,249 @@
+// SPDX-License-Identifier: MIT
+// confidence/gaussian.hpp: GPHAT (CHAT section 3, eq. (1)): one Gaussian per EM cluster of each action's
+// demonstrations. g_c(x) = ln P(c) - 1/2 ln|2 pi Sigma_c| - 1/2 r_c^2, r_c = |W_c (x - mu_c)| with W_c^T W_c =
+// Sigma_c^-1 (W lower triangular). Eq. (1)'s C_c = exp(2 g_c); the default confidence is the posterior over all
+// clusters of all actions, exp(g_c*) / sum_c exp(g_c), computed in log space (research notes chat-method.md
+// section 5.4); the action is that of the best selectable cluster c*. Fixed path: integer only, int64
+// accumulators, one 64-bit divide; Real instantiation: the same formulas in floating point (the reference).
+// Cost: NUM_CLUSTERS * NF (NF + 3) / 2 multiply-adds and NUM_CLUSTERS exps; no heap.
+#pragma once
+
+#include "chatrl/confidence/model.hpp"
+#include "chatrl/fixed.hpp"
+#include "chatrl/fixed_math.hpp"
+#include "chatrl/model_format.hpp"
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+
+namespace chatrl::confidence {
+
+/// How the cluster scores become a confidence (chat-method.md section 5.4 and its ablations).
+enum class GaussianConfidence : std::uint8_t {
+  posterior_cluster,  ///< default: posterior of the best cluster among all clusters
+  posterior_action,   ///< posterior summed over the best cluster's action
+  literal_softmax,    ///< C_c / sum C: eq. (1) normalised (temperature 1/2)
+  literal_raw,        ///< eq. (1) itself, exp(2 g_c*), clamped to [0, 1]
+};
+
+constexpr const char* to_string(GaussianConfidence m) noexcept {
+  switch (m) {
+    case GaussianConfidence::posterior_cluster: return "posterior_cluster";
+    case GaussianConfidence::posterior_action: return "posterior_action";
+    case GaussianConfidence::literal_softmax: return "literal_softmax";
+    case GaussianConfidence::literal_raw: return "literal_raw";
+  }
+  return "invalid mode";
+}
+
+/// The exported parameters, flat so the size-erased kernels below read them through plain pointers.
+/// mean_raw[c * NF + j]; whiten_raw[c * TRI + k (k + 1) / 2 + j] holds W_c[k][j], j <= k.
+template <std::size_t NumFeatures, std::size_t NumClusters>
+struct GaussianParams {
+  static constexpr std::size_t TRI = NumFeatures * (NumFeatures + 1) / 2;
+  std::array<std::uint16_t, NumClusters> action;
+  std::array<std::uint8_t, NumClusters> selectable;               ///< 0: background cluster (one-vs-all "rest")
+  std::array<std::int32_t, NumClusters> log_weight_raw;           ///< ln P(c) - 1/2 ln|2 pi Sigma_c|, Q16.16
+  std::array<std::int32_t, NumClusters * NumFeatures> mean_raw;   ///< Q16.16
+  std::array<std::int32_t, NumClusters * TRI> whiten_raw;         ///< Q(WFrac)
+};
+
+/// Bounds the fixed path is proven for: W_FRAC in [4, 30], |log weight| <= 2^30 raw, diagonal of W > 0.
+template <std::size_t NumActions, int WFrac, std::size_t NF, std::size_t NC>
+constexpr ModelStatus validate_gaussian(const GaussianParams<NF, NC>& p) noexcept {
+  if (WFrac < 4 || WFrac > 30) return ModelStatus::parameter_range;
+  constexpr std::size_t TRI = GaussianParams<NF, NC>::TRI;
+  bool any = false;
+  for (std::size_t c = 0; c < NC; ++c) {
+    if (p.action[c] >= NumActions) return ModelStatus::action_index;
+    if (p.selectable[c] > 1) return ModelStatus::parameter_range;
+    any = any || p.selectable[c] == 1;
+    if (p.log_weight_raw[c] > (std::int32_t{1} << 30) || p.log_weight_raw[c] < -(std::int32_t{1} << 30))
+      return ModelStatus::parameter_range;
+    for (std::size_t k = 0; k < NF; ++k)
+      if (p.whiten_raw[c * TRI + k * (k + 1) / 2 + k] <= 0) return ModelStatus::parameter_range;
+  }
+  return any ? ModelStatus::ok : ModelStatus::no_output;
+}
+
+namespace detail {
+
+/// Size-erased view of a Gaussian model: what the kernels need, with run-time sizes (the host trainer calls
+/// the same kernels, so its "fixed" numbers are the device's, bit for bit).
+struct GaussianView {
+  std::size_t num_features, num_actions, num_clusters;
+  int w_frac;
+  GaussianConfidence mode;
+  const std::uint16_t* action;
+  const std::uint8_t* selectable;
+  const std::int32_t* log_weight_raw;
+  const std::int32_t* mean_raw;
+  const std::int32_t* whiten_raw;
+};
+
+constexpr std::int64_t clamp64(std::int64_t v, std::int64_t lim) noexcept {
+  return v > lim ? lim : (v < -lim ? -lim : v);
+}
+
+inline constexpr int GAUSSIAN_Z_FRAC = 20;  ///< W (x - mu) in Q20; saturates at +-2^11 whitened units
+
+/// g_c(x), raw Q16.16 in int64, for raw Q16.16 inputs xr[0..NF).
+constexpr std::int64_t gaussian_score_raw(const GaussianView& v, std::size_t c, const std::int64_t* xr) noexcept {
+  constexpr std::int64_t D_LIMIT = (std::int64_t{1} << 32) - 1;  // |W raw| < 2^31, so |W d| < 2^63
+  constexpr std::int64_t ACC_LIMIT = std::int64_t{1} << 61;
+  constexpr std::int64_t Z_LIMIT = (std::int64_t{1} << 31) - 1;  // z^2 < 2^62
+  const std::size_t nf = v.num_features, tri = nf * (nf + 1) / 2;
+  const std::int32_t* mean = v.mean_raw + c * nf;
+  const std::int32_t* w = v.whiten_raw + c * tri;
+  std::int64_t r2 = 0;  // Q16; each term <= 2^38
+  for (std::size_t k = 0; k < nf; ++k) {
+    std::int64_t z = 0;
+    const std::int32_t* row = w + k * (k + 1) / 2;
+    for (std::size_t j = 0; j <= k; ++j) {
+      const std::int64_t d = clamp64(xr[j] - mean[j], D_LIMIT);
+      const std::int64_t t = chatrl::detail::shift_round<round_nearest>(std::int64_t{row[j]} * d, v.w_frac + 16 - GAUSSIAN_Z_FRAC);
+      z = clamp64(z + clamp64(t, ACC_LIMIT), ACC_LIMIT);
+    }
+    z = clamp64(z, Z_LIMIT);
+    r2 += chatrl::detail::shift_round<round_nearest>(z * z, 2 * GAUSSIAN_Z_FRAC - 16);
+  }
+  return std::int64_t{v.log_weight_raw[c]} - (r2 >> 1) - (r2 & 1);  // g - r2 / 2, rounded toward -inf
+}
+
+/// The decision from the scores g[0..NC): best selectable cluster's action and the confidence (raw Q1.30).
+constexpr void gaussian_decide_raw(const GaussianView& v, const std::int64_t* g, std::size_t& action,
+                                   std::int32_t& confidence_raw) noexcept {
+  using E = Fixed<std::int32_t, 26>;  // exp of d in [-24, 0]; Q26 keeps 1.5e-8 resolution
+  constexpr std::int64_t CUT = std::int64_t{24} << 16;  // exp(-24) = 3.8e-11: below the Q1.30 LSB
+  action = 0;
+  confidence_raw = 0;
+  std::size_t best = v.num_clusters;
+  std::int64_t g_max = g[0];
+  for (std::size_t c = 0; c < v.num_clusters; ++c) {
+    if (g[c] > g_max) g_max = g[c];
+    if (v.selectable[c] != 0 && (best == v.num_clusters || g[c] > g[best])) best = c;
+  }
+  if (best == v.num_clusters) return;
+  action = v.action[best] < v.num_actions ? std::size_t{v.action[best]} : 0;
+  if (v.mode == GaussianConfidence::literal_raw) {  // exp(2 g*), clamped to [0, 1]
+    const std::int64_t two_g = 2 * g[best];
+    if (two_g >= 0) {
+      confidence_raw = MODEL_CONFIDENCE_ONE_RAW;
+    } else if (two_g >= -CUT) {
+      confidence_raw = static_cast<std::int32_t>(std::int64_t{exp(E::from_wide_raw(two_g * 1024)).raw()} << 4);
+    }
+    return;
+  }
+  const std::int64_t scale = v.mode == GaussianConfidence::literal_softmax ? 2 : 1;
+  std::int64_t sum = 0, num = 0;
+  for (std::size_t c = 0; c < v.num_clusters; ++c) {
+    const std::int64_t dlt = (g[c] - g_max) * scale;  // <= 0, Q16
+    if (dlt < -CUT) continue;
+    const std::int64_t e = exp(E::from_wide_raw(dlt * 1024)).raw();
+    sum += e;
+    const bool mine = v.mode == GaussianConfidence::posterior_action ? v.action[c] == v.action[best] : c == best;
+    if (mine) num += e;
+  }
+  if (sum <= 0 || num <= 0) return;
+  std::int64_t q = chatrl::detail::div_round<truncate>(num * (std::int64_t{1} << 30), sum);  // num <= sum: q <= 2^30
+  if (q > MODEL_CONFIDENCE_ONE_RAW) q = MODEL_CONFIDENCE_ONE_RAW;
+  confidence_raw = static_cast<std::int32_t>(q);
+}
+
+}  // namespace detail
+
+template <class Conf, std::size_t NumFeatures, std::size_t NumActions, std::size_t NumClusters, int WFrac>
+class Gaussian {
+  static_assert(NumFeatures >= 1 && NumActions >= 1 && NumClusters >= 1, "a model needs features, actions, clusters");
+  static_assert(WFrac >= 4 && WFrac <= 30, "W is raw Q(WFrac), 4 <= WFrac <= 30 keeps W (x - mu) inside int64");
+
+ public:
+  using Confidence = Conf;
+  using Params = GaussianParams<NumFeatures, NumClusters>;
+  static constexpr std::size_t NUM_FEATURES = NumFeatures;
+  static constexpr std::size_t NUM_ACTIONS = NumActions;
+  static constexpr std::size_t NUM_CLUSTERS = NumClusters;
+  static constexpr int W_FRAC_BITS = WFrac;
+
+  constexpr Gaussian(const Params& p, GaussianConfidence mode) noexcept : p_(p), mode_(mode) {}
+
+  /// Total: any input gives an action < NUM_ACTIONS and a confidence in [0, 1].
+  template <class S>
+  constexpr Prediction<Conf> predict(const std::array<S, NumFeatures>& x) const noexcept {
+    if constexpr (is_fixed_v<Conf>) {
+      const auto g = log_scores_raw(x);
+      std::size_t action = 0;
+      std::int32_t c = 0;
+      detail::gaussian_decide_raw(view(), g.data(), action, c);
+      return {action, convert<Conf>(Fixed<std::int32_t, MODEL_CONFIDENCE_FRAC_BITS>::from_raw(c))};
+    } else {
+      return predict_real(x);
+    }
+  }
+
+  /// g_c(x) for every cluster, raw Q16.16 in int64 (the fixed path's log scores).
+  template <class S>
+  constexpr std::array<std::int64_t, NumClusters> log_scores_raw(const std::array<S, NumFeatures>& x) const noexcept {
+    std::array<std::int64_t, NumFeatures> xr{};
+    for (std::size_t j = 0; j < NumFeatures; ++j) xr[j] = convert<Q16_16>(x[j]).raw();
+    std::array<std::int64_t, NumClusters> g{};
+    for (std::size_t c = 0; c < NumClusters; ++c) g[c] = detail::gaussian_score_raw(view(), c, xr.data());
+    return g;
+  }
+
+  constexpr detail::GaussianView view() const noexcept {
+    return {NumFeatures,          NumActions,           NumClusters,          WFrac,
+            mode_,                p_.action.data(),     p_.selectable.data(), p_.log_weight_raw.data(),
+            p_.mean_raw.data(),   p_.whiten_raw.data()};
+  }
+  constexpr GaussianConfidence mode() const noexcept { return mode_; }
+  constexpr const Params& params() const noexcept { return p_; }
+
+ private:
+  /// The reference: the same quantised parameters and formulas in Conf = Real<T>.
+  template <class S>
+  Prediction<Conf> predict_real(const std::array<S, NumFeatures>& x) const noexcept {
+    using R = Conf;
+    constexpr std::size_t TRI = Params::TRI;
+    std::array<R, NumClusters> g{};
+    for (std::size_t c = 0; c < NumClusters; ++c) {
+      R r2{};
+      for (std::size_t k = 0; k < NumFeatures; ++k) {
+        R z{};
+        for (std::size_t j = 0; j <= k; ++j) {
+          const R w = convert<R>(Fixed<std::int32_t, WFrac>::from_raw(p_.whiten_raw[c * TRI + k * (k + 1) / 2 + j]));
+          z += w * (convert<R>(x[j]) - convert<R>(Q16_16::from_raw(p_.mean_raw[c * NumFeatures + j])));
+        }
+        r2 += z * z;
+      }
+      g[c] = convert<R>(Q16_16::from_raw(p_.log_weight_raw[c])) - r2 / 2;
+    }
+    std::size_t best = NumClusters;
+    R g_max = g[0];
+    for (std::size_t c = 0; c < NumClusters; ++c) {
+      if (g_max < g[c]) g_max = g[c];
+      if (p_.selectable[c] != 0 && (best == NumClusters || g[best] < g[c])) best = c;
+    }
+    if (best == NumClusters) return {0, R{}};
+    const std::size_t action = p_.action[best] < NumActions ? std::size_t{p_.action[best]} : 0;
+    if (mode_ == GaussianConfidence::literal_raw) {
+      const R two_g = g[best] * 2;
+      return {action, R::zero() < two_g ? R::one() : exp(two_g)};
+    }
+    const std::int32_t scale = mode_ == GaussianConfidence::literal_softmax ? 2 : 1;
+    R sum{}, num{};
+    for (std::size_t c = 0; c < NumClusters; ++c) {
+      const R e = exp((g[c] - g_max) * scale);
+      sum += e;
+      const bool mine = mode_ == GaussianConfidence::posterior_action ? p_.action[c] == p_.action[best] : c == best;
+      if (mine) num += e;
+    }
+    return {action, num / sum};
+  }
+
+  const Params& p_;
+  GaussianConfidence mode_;
+};
+
+}  // namespace chatrl::confidence
