@@ -10,6 +10,7 @@ namespace chatrl::bench {
 int mountain_car_learn(const Args& args);  // mountain_car_commands.cpp
 int keepaway_eval(const Args& args);       // keepaway_commands.cpp
 int keepaway_learn(const Args& args);      // keepaway_commands.cpp
+int keepaway_experiment(const Args& args);  // keepaway_experiment.cpp
 int mario_eval(const Args& args);          // mario_commands.cpp
 int mario_learn(const Args& args);         // mario_commands.cpp
 

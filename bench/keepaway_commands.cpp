@@ -51,9 +51,10 @@ struct EvalResult {
 
 template <class S>
 EvalResult run_eval(ka::PolicyKind policy, std::int64_t episodes, std::uint64_t seed, ka::Era era, bool vision,
-                    bool want_kwy) {
+                    bool see, bool want_kwy) {
   ka::Game<S> game(era, seed);
   game.sim().rules_mut().quantised_vision = vision;
+  game.sim().rules_mut().see_cadence = see;
   ka::BenchmarkPolicy<S> brain(policy, seed);
   EvalResult r;
   if (want_kwy) r.kwy = ka::KWY_HEADER;
@@ -83,7 +84,7 @@ struct LearnOptions {
   std::uint64_t seed;
   ka::ParamSet params;
   ka::Era era;
-  bool vision, fixed;
+  bool vision, see, fixed;
 };
 
 struct Trial {
@@ -99,6 +100,7 @@ Trial run_learning_trial(const LearnOptions& o, std::int64_t trial, bool want_kw
   const std::uint64_t seed = o.seed * 1000003ULL + static_cast<std::uint64_t>(trial);
   auto game = std::make_unique<ka::Game<S>>(o.era, seed);
   game->sim().rules_mut().quantised_vision = o.vision;
+  game->sim().rules_mut().see_cadence = o.see;
   auto keepers = std::make_unique<Keepers>(Keepers::params_of(o.params), seed);  // ~0.9 MB: on the heap
   Trial t;
   if (want_kwy) t.kwy = ka::KWY_HEADER;
@@ -187,7 +189,8 @@ int keepaway_eval(const Args& args) {
   if (args.flag("help")) {
     std::printf(
         "usage: chat-bench eval --domain keepaway --policy random|hold|hand [--episodes N=2000] [--seed S=1]\n"
-        "         [--era v19|2003] [--vision quantised|exact] [--scalar fixed|double] [--kwy FILE] [--json]\n"
+        "         [--era v19|2003] [--vision quantised|exact] [--see cycle|150ms] [--scalar fixed|double] [--kwy FILE]\n"
+        "         [--json]\n"
         "Runs the framework's benchmark keeper policy against the hand-coded takers; reports episode durations.\n");
     return 0;
   }
@@ -198,13 +201,14 @@ int keepaway_eval(const Args& args) {
   const auto seed = static_cast<std::uint64_t>(args.integer("seed", 1, 0, INT64_MAX));
   const ka::Era era = parse_era(args);
   const bool vision = args.choice("vision", "quantised", {"quantised", "exact"}) == "quantised";
+  const bool see = args.choice("see", "cycle", {"cycle", "150ms"}) == "150ms";
   const bool fixed = args.choice("scalar", "fixed", {"fixed", "double"}) == "fixed";
   const std::string kwy_path = args.str("kwy", "");
   const bool json = args.flag("json");
   args.reject_unused();
 
-  const EvalResult r = fixed ? run_eval<Q16_16>(policy, episodes, seed, era, vision, !kwy_path.empty())
-                             : run_eval<RealD>(policy, episodes, seed, era, vision, !kwy_path.empty());
+  const EvalResult r = fixed ? run_eval<Q16_16>(policy, episodes, seed, era, vision, see, !kwy_path.empty())
+                             : run_eval<RealD>(policy, episodes, seed, era, vision, see, !kwy_path.empty());
   if (!kwy_path.empty()) write_file_atomic(kwy_path, r.kwy);
   const Summary s = summarize(r.durations_s);
   const double se = s.n > 1 ? s.std / std::sqrt(static_cast<double>(s.n)) : std::nan("");
@@ -215,11 +219,12 @@ int keepaway_eval(const Args& args) {
   std::fprintf(stderr, "keepaway eval: %lld episodes of %s in %.2f s wall (%.1f simulated h/s)\n",
                static_cast<long long>(episodes), policy_name.c_str(), r.wall_s, sim_h_per_s);
   if (json) {
-    std::printf("{\"domain\": \"keepaway\", \"policy\": \"%s\", \"era\": \"%s\", \"vision\": \"%s\", \"scalar\": \"%s\", "
+    std::printf("{\"domain\": \"keepaway\", \"policy\": \"%s\", \"era\": \"%s\", \"vision\": \"%s\", \"see\": \"%s\", \"scalar\": \"%s\", "
                 "\"seed\": %llu, \"episodes\": %lld, \"mean_duration_s\": %s, \"std_duration_s\": %s, "
                 "\"stderr_duration_s\": %s, \"median_duration_s\": %s, \"takeover_fraction\": %s, "
                 "\"simulated_hours_per_s\": %s}\n",
-                policy_name.c_str(), ka::to_string(era), vision ? "quantised" : "exact", fixed ? "fixed" : "double",
+                policy_name.c_str(), ka::to_string(era), vision ? "quantised" : "exact", see ? "150ms" : "cycle",
+                fixed ? "fixed" : "double",
                 static_cast<unsigned long long>(seed), static_cast<long long>(episodes), json_number(s.mean).c_str(),
                 json_number(s.std).c_str(), json_number(se).c_str(), json_number(median(r.durations_s)).c_str(),
                 json_number(take).c_str(), json_number(sim_h_per_s).c_str());
@@ -235,7 +240,8 @@ int keepaway_learn(const Args& args) {
   if (args.flag("help")) {
     std::printf(
         "usage: chat-bench learn --domain keepaway --method no-prior [--hours H=20] [--trials K=5] [--seed S=1]\n"
-        "         [--params paper|framework] [--era v19|2003] [--vision quantised|exact] [--scalar fixed|double]\n"
+        "         [--params paper|framework] [--era v19|2003] [--vision quantised|exact] [--see cycle|150ms]\n"
+        "         [--scalar fixed|double]\n"
         "         [--threads T=2] [--kwy FILE] [--svg FILE] [--json]\n"
         "SMDP SARSA keepers (13 variables x 32 tilings); paper: alpha 0.05, epsilon 0.1; framework: alpha 0.125,\n"
         "epsilon 0.01; gamma 1, lambda 0. Curves: mean duration per simulated hour, and the winsum 1000 0.01 curve.\n");
@@ -251,6 +257,7 @@ int keepaway_learn(const Args& args) {
                                                                                   : ka::ParamSet::paper;
   o.era = parse_era(args);
   o.vision = args.choice("vision", "quantised", {"quantised", "exact"}) == "quantised";
+  o.see = args.choice("see", "cycle", {"cycle", "150ms"}) == "150ms";
   o.fixed = args.choice("scalar", "fixed", {"fixed", "double"}) == "fixed";
   const std::string kwy_path = args.str("kwy", ""), svg_path = args.str("svg", "");
   const bool json = args.flag("json");
@@ -335,8 +342,8 @@ int keepaway_learn(const Args& args) {
       takeover.push_back(static_cast<double>(t.taken) / static_cast<double>(t.duration_s.size()));
     }
     std::printf("{\"domain\": \"keepaway\", \"method\": \"no-prior\", \"params\": \"%s\", \"era\": \"%s\", "
-                "\"vision\": \"%s\", \"scalar\": \"%s\", \"hours\": %s, \"trials\": %lld, \"seed\": %llu,\n",
-                ka::to_string(o.params), ka::to_string(o.era), o.vision ? "quantised" : "exact",
+                "\"vision\": \"%s\", \"see\": \"%s\", \"scalar\": \"%s\", \"hours\": %s, \"trials\": %lld, \"seed\": %llu,\n",
+                ka::to_string(o.params), ka::to_string(o.era), o.vision ? "quantised" : "exact", o.see ? "150ms" : "cycle",
                 o.fixed ? "fixed" : "double", json_number(o.hours).c_str(), static_cast<long long>(o.trials),
                 static_cast<unsigned long long>(o.seed));
     std::printf(" \"curve\": %s,\n \"curve_winsum\": %s,\n", curve.c_str(), winsum.c_str());

@@ -34,6 +34,8 @@ const Command COMMANDS[] = {
      chatrl::bench::keepaway_eval},
     {"learn", "keepaway", "SMDP SARSA keepers on Keepaway 3v2: duration vs training hours", {"json"},
      chatrl::bench::keepaway_learn},
+    {"experiment", "keepaway", "CHAT section 6: no-prior, HAT, GPHAT, NNHAT, DTHAT, ensemble on Keepaway", {},
+     chatrl::bench::keepaway_experiment},
     {"eval", "mario", "Mario baseline policies (noop, random, forward-jumper)", {"json", "engine-speed"},
      chatrl::bench::mario_eval},
     {"learn", "mario", "Q-learning Mario on the 27-feature state: score per episode block", {"json"},
@@ -43,7 +45,7 @@ const Command COMMANDS[] = {
 void usage(std::FILE* out) {
   std::fprintf(out, "usage: chat-bench <command> [--domain D] [options]\n\ncommands:\n");
   for (const auto& c : COMMANDS)
-    std::fprintf(out, "  %-6s %-14s %s\n", c.verb, c.domain ? c.domain : "", c.summary);
+    std::fprintf(out, "  %-10s %-13s %s\n", c.verb, c.domain ? c.domain : "", c.summary);
   std::fprintf(out, "\n`chat-bench <command> --domain D --help` lists a command's options.\n");
 }
 

@@ -45,6 +45,25 @@ constexpr ModelStatus validate_tree(const std::array<TreeNode, NumNodes>& nodes)
   return ModelStatus::ok;
 }
 
+namespace detail {
+
+/// Size-erased walk (host tools evaluate run-time-sized trees with the device's code): the leaf that raw
+/// Q16.16 inputs xr reach in nodes[0..num_nodes). Bounded by num_nodes steps; a corrupt index ends the walk.
+constexpr std::size_t tree_leaf_raw(const TreeNode* nodes, std::size_t num_nodes, std::size_t num_features,
+                                    const std::int32_t* xr) noexcept {
+  std::size_t i = 0;
+  for (std::size_t step = 0; step < num_nodes; ++step) {
+    const TreeNode& n = nodes[i];
+    if (n.feature >= num_features) break;  // a leaf (or a corrupt index: treated as a leaf)
+    const std::size_t to = xr[n.feature] <= n.value ? i + 1 : std::size_t{n.next};
+    if (to >= num_nodes || to <= i) break;
+    i = to;
+  }
+  return i;
+}
+
+}  // namespace detail
+
 template <class Conf, std::size_t NumFeatures, std::size_t NumActions, std::size_t NumNodes>
 class Tree {
   static_assert(NumFeatures >= 1 && NumFeatures < TREE_LEAF, "a tree reads 1..65534 features (uint16 index)");
@@ -70,16 +89,9 @@ class Tree {
   /// Index of the leaf x reaches (for tests and for the host's leaf statistics).
   template <class S>
   constexpr std::size_t leaf_index(const std::array<S, NumFeatures>& x) const noexcept {
-    std::size_t i = 0;
-    for (std::size_t step = 0; step < NumNodes; ++step) {
-      const TreeNode& n = nodes_[i];
-      if (n.feature >= NumFeatures) break;  // a leaf (or a corrupt index: treated as a leaf)
-      const std::int32_t v = convert<Q16_16>(x[n.feature]).raw();
-      const std::size_t to = v <= n.value ? i + 1 : std::size_t{n.next};
-      if (to >= NumNodes || to <= i) break;
-      i = to;
-    }
-    return i;
+    std::array<std::int32_t, NumFeatures> xr{};
+    for (std::size_t j = 0; j < NumFeatures; ++j) xr[j] = convert<Q16_16>(x[j]).raw();
+    return detail::tree_leaf_raw(nodes_.data(), NumNodes, NumFeatures, xr.data());
   }
 
   constexpr const Nodes& nodes() const noexcept { return nodes_; }

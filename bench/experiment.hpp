@@ -1,0 +1,110 @@
+// SPDX-License-Identifier: MIT
+// experiment.hpp: what every chat-bench experiment shares (host only): the methods of CHAT section 6 and their
+// default thresholds, learning curves binned by training time, the metrics (jumpstart, total reward as the
+// area under the curve), statistics over trials against no-prior and HAT, and the JSON / CSV / SVG writers.
+//   jumpstart    mean performance over the first `jumpstart_episodes` episodes of a trial (the paper's
+//                "average initial performance before learning"), reported minus no-prior's;
+//   total reward area under the performance-vs-training-time curve, bins of `bin` width (Keepaway: seconds
+//                x hours, the paper's Table 3 unit; Mario: score x episodes).
+#pragma once
+
+#include "io.hpp"
+#include "report.hpp"
+#include "stats.hpp"
+#include "svg.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace chatrl::bench::experiment {
+
+inline const std::vector<std::string> ALL_METHODS = {"no-prior", "hat1", "hat2", "gphat", "nnhat", "dthat", "ensemble"};
+
+/// One trial's raw curve: the training time at each episode's start (hours or episodes) and its performance.
+struct Curve {
+  std::vector<double> t, y;
+};
+
+/// Mean performance per bin [k w, (k+1) w), k < n; NaN for an empty bin.
+inline std::vector<double> binned(const Curve& c, double width, std::size_t n) {
+  std::vector<double> sum(n, 0.0), cnt(n, 0.0);
+  for (std::size_t i = 0; i < c.t.size(); ++i) {
+    const auto k = static_cast<std::size_t>(c.t[i] / width);
+    if (k < n) {
+      sum[k] += c.y[i];
+      cnt[k] += 1;
+    }
+  }
+  for (std::size_t k = 0; k < n; ++k) sum[k] = cnt[k] > 0 ? sum[k] / cnt[k] : std::nan("");
+  return sum;
+}
+
+/// Area under the binned curve up to `upto` (bins of `width`); empty bins carry the previous bin's value.
+inline double area(const std::vector<double>& bins, double width, double upto) {
+  double a = 0, last = 0;
+  for (std::size_t k = 0; k < bins.size(); ++k) {
+    const double lo = static_cast<double>(k) * width;
+    if (lo >= upto) break;
+    const double w = std::min(width, upto - lo);
+    if (std::isfinite(bins[k])) last = bins[k];
+    a += last * w;
+  }
+  return a;
+}
+
+inline double first_mean(const Curve& c, std::size_t n) {
+  double s = 0;
+  const std::size_t m = std::min(n, c.y.size());
+  for (std::size_t i = 0; i < m; ++i) s += c.y[i];
+  return m ? s / static_cast<double>(m) : std::nan("");
+}
+
+struct Stat {
+  double mean = 0, std = 0, ci95 = 0, p_no_prior = std::nan(""), p_hat = std::nan("");
+};
+
+inline Stat stat_of(const std::vector<double>& v) {
+  Stat s;
+  s.mean = stats::mean(v);
+  s.std = v.size() > 1 ? stats::stddev(v) : 0.0;
+  s.ci95 = v.size() > 1 ? stats::ci95_halfwidth(v) : 0.0;
+  return s;
+}
+
+inline std::string stat_json(const Stat& s, const std::vector<double>& per_trial) {
+  return "{\"mean\": " + json_number(s.mean) + ", \"std\": " + json_number(s.std) + ", \"ci95\": " +
+         json_number(s.ci95) + ", \"p_vs_no_prior\": " + json_number(s.p_no_prior) + ", \"p_vs_hat\": " +
+         json_number(s.p_hat) + ", \"per_trial\": " + json_array(per_trial) + "}";
+}
+
+/// Splits "a,b,c" and checks each against the known methods.
+inline std::vector<std::string> parse_methods(const std::string& list) {
+  std::vector<std::string> out;
+  std::stringstream ss(list);
+  std::string m;
+  while (std::getline(ss, m, ',')) {
+    if (std::find(ALL_METHODS.begin(), ALL_METHODS.end(), m) == ALL_METHODS.end())
+      throw UsageError("--methods: unknown method '" + m + "' (known: no-prior,hat1,hat2,gphat,nnhat,dthat,ensemble)");
+    if (std::find(out.begin(), out.end(), m) == out.end()) out.push_back(m);
+  }
+  if (out.empty()) throw UsageError("--methods is empty");
+  return out;
+}
+
+/// "A:B" -> [A, B) within [0, trials).
+inline std::pair<std::int64_t, std::int64_t> parse_range(const std::string& r, std::int64_t trials) {
+  if (r.empty()) return {0, trials};
+  const auto colon = r.find(':');
+  char* end = nullptr;
+  const long long a = std::strtoll(r.c_str(), &end, 10);
+  const long long b = colon == std::string::npos ? -1 : std::strtoll(r.c_str() + colon + 1, &end, 10);
+  if (colon == std::string::npos || a < 0 || b <= a || b > trials || *end != '\0')
+    throw UsageError("--trial-range must be A:B with 0 <= A < B <= trials, got '" + r + "'");
+  return {a, b};
+}
+
+}  // namespace chatrl::bench::experiment

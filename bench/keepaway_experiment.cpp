@@ -1,0 +1,413 @@
+// SPDX-License-Identifier: MIT
+// keepaway_experiment.cpp: `chat-bench experiment --domain keepaway`, CHAT section 6. Each trial records its
+// own demonstration (20 episodes of a Table 1 demonstrator from the trial's seed, or --demo FILE), fits every
+// method's model in process with chat-train's trainers, and learns for --hours simulated hours with SMDP
+// SARSA keepers whose decisions go through PPR (Algorithm 1): no-prior (phi0 = 0), hat1 (one J48, always
+// followed), hat2 (two one-vs-all J48s), dthat (J48 leaf accuracy >= 0.85), gphat (Gaussians on Pass1/Pass2,
+// posterior >= 0.9), nnhat (2x50 softmax >= 0.6) and ensemble (gphat voting over thresholds 0.5..0.9). Every
+// method of a trial plays the same simulator seed (common random numbers), so differences are the methods'.
+#include "commands.hpp"
+#include "experiment.hpp"
+#include "models.hpp"
+
+#include "chatrl/confidence/ensemble.hpp"
+#include "chatrl/domains/keepaway/chat_agent.hpp"
+#include "chatrl/domains/keepaway/demonstrators.hpp"
+#include "chatrl/domains/keepaway/players.hpp"
+#include "chatrl/host/real.hpp"
+
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <memory>
+#include <mutex>
+#include <thread>
+
+namespace chatrl::bench {
+namespace {
+
+namespace ka = chatrl::domains::keepaway;
+namespace ex = experiment;
+
+struct Options {
+  std::vector<std::string> methods;
+  std::string source, demo_path, json_path, csv_path, svg_path;
+  std::int64_t trials = 10, threads = 2, demo_episodes = 20, jumpstart_episodes = 100;
+  std::pair<std::int64_t, std::int64_t> range{0, 10};
+  double hours = 20, learned_hours = 2, bin_h = 1;
+  double t_gp = 0.9, t_nn = 0.6, t_dt = 0.85, phi_decay = 0.999;
+  std::uint64_t seed = 1;
+  bool fixed = true;
+  ka::ParamSet params = ka::ParamSet::paper;
+  ka::Era era = ka::Era::v19;
+};
+
+std::uint64_t trial_seed(const Options& o, std::int64_t t) { return o.seed * 1000003ULL + static_cast<std::uint64_t>(t); }
+
+/// Wraps a Brain and keeps K1's decisions (the 13 variables and the action) as demonstration rows.
+template <class S, class Inner>
+struct Recorder {
+  Inner& inner;
+  Demonstration& out;
+  long long episode = 0;
+  std::size_t start(int k, const ka::Features<S>& f) { return keep(f, inner.start(k, f)); }
+  std::size_t step(int k, std::int32_t r, const ka::Features<S>& f) { return keep(f, inner.step(k, r, f)); }
+  void end(int k, std::int32_t r) { inner.end(k, r); }
+  std::size_t keep(const ka::Features<S>& f, std::size_t a) {
+    for (const auto& v : f) out.x.push_back(v.to_double());
+    out.action.push_back(static_cast<int>(a));
+    out.episode.push_back(episode);
+    return a;
+  }
+};
+
+struct DemoStats {
+  double mean_duration_s = 0;
+  std::size_t rows = 0;
+};
+
+Demonstration empty_demo() {
+  Demonstration d;
+  d.domain = "keepaway";
+  d.num_actions = ka::NUM_ACTIONS;
+  d.feature_names = {"dist_k1_c", "dist_k1_k2", "dist_k1_k3", "dist_k1_t1", "dist_k1_t2", "dist_k2_c", "dist_k3_c",
+                     "dist_t1_c", "dist_t2_c", "min_dist_k2_t", "min_dist_k3_t", "min_ang_k2", "min_ang_k3"};
+  return d;
+}
+
+/// The trial's demonstration: episodes of the source, played on the fixed-point simulator.
+Demonstration record(const Options& o, std::uint64_t seed, DemoStats& st) {
+  using S = Q16_16;
+  Demonstration d = empty_demo();
+  auto game = std::make_unique<ka::Game<S>>(o.era, seed ^ 0xdeadbeefULL);
+  double total = 0;
+  auto play = [&](auto& brain) {
+    Recorder<S, std::remove_reference_t<decltype(brain)>> rec{brain, d, 0};
+    for (std::int64_t e = 0; e < o.demo_episodes; ++e) {
+      rec.episode = e;
+      total += game->episode(rec).duration() / 10.0;
+    }
+  };
+  if (o.source == "learned-policy") {
+    using K = ka::LearningKeepers<Q16_16>;
+    auto keepers = std::make_unique<K>(K::params_of(ka::ParamSet::framework), seed);
+    const auto limit = static_cast<std::int64_t>(o.learned_hours * static_cast<double>(ka::CYCLES_PER_HOUR));
+    for (std::int64_t c = 0; c < limit;) c += game->episode(*keepers).duration();
+    keepers->set_learning(false);
+    play(*keepers);
+  } else {
+    const ka::DemonstratorKind kind = o.source == "simple-response"    ? ka::DemonstratorKind::simple_response
+                                      : o.source == "complex-strategy" ? ka::DemonstratorKind::complex_strategy
+                                                                       : ka::DemonstratorKind::novice;
+    ka::Demonstrator<S> demo(kind, seed);
+    play(demo);
+  }
+  st.mean_duration_s = total / static_cast<double>(o.demo_episodes);
+  st.rows = d.rows();
+  return d;
+}
+
+/// Demonstration from a chatrl CSV (the same rows for every trial).
+Demonstration load_demo(const std::string& path) {
+  const chat_train::Demo in = chat_train::read_demo(path);
+  if (in.num_features() != ka::NUM_STATE_VARS || in.num_actions != ka::NUM_ACTIONS)
+    throw UsageError(path + ":1:1: error: a Keepaway demonstration has 13 features and 3 actions, got " +
+                     std::to_string(in.num_features()) + " and " + std::to_string(in.num_actions));
+  Demonstration d = empty_demo();
+  d.x = in.x;
+  d.action = in.action;
+  d.episode = in.has_episode ? in.episode : std::vector<long long>(in.rows(), 0);
+  return d;
+}
+
+struct ModelStats {
+  double depth = std::nan(""), accuracy = std::nan(""), clusters = std::nan("");
+};
+
+/// The method's model and its PPR threshold; nullptr for no-prior.
+std::unique_ptr<HostModel> make_model(const std::string& m, const chat_train::FitData& f, const Options& o,
+                                      double& threshold, ModelStats& ms) {
+  threshold = 0;
+  if (m == "no-prior") return nullptr;
+  if (m == "hat1" || m == "dthat") {
+    auto t = std::make_unique<TreeModel>(f, -1, ka::NUM_STATE_VARS);
+    ms.depth = static_cast<double>(t->depth());
+    ms.accuracy = t->accuracy();
+    threshold = m == "dthat" ? o.t_dt : 0.0;
+    return t;
+  }
+  if (m == "hat2") {
+    auto p = std::make_unique<OneVsAllPair>(f, std::vector<int>{1, 2}, ka::NUM_STATE_VARS, ka::HOLD);
+    ms.depth = p->mean_depth();
+    ms.accuracy = p->mean_accuracy();
+    return p;
+  }
+  if (m == "gphat" || m == "ensemble") {
+    chat_train::GaussianFitOptions g;
+    g.actions = {1, 2};  // section 4.3: classifiers for Pass1 and Pass2 only; Hold is a0
+    auto p = std::make_unique<GaussianHostModel>(f, g);
+    std::size_t selectable = 0;
+    for (std::size_t k = 1; k < p->fit().clusters_per_action.size(); ++k) selectable += p->fit().clusters_per_action[k];
+    ms.clusters = static_cast<double>(selectable) / 2.0;
+    ms.accuracy = p->fit().training_accuracy;
+    threshold = m == "gphat" ? o.t_gp : 0.0;
+    return p;
+  }
+  threshold = o.t_nn;
+  return std::make_unique<MlpHostModel>(f, chat_train::MlpFitOptions{});
+}
+
+template <class S, class W, class Model>
+ex::Curve learn(const Options& o, const Model& model, double threshold, double phi0, std::uint64_t seed,
+                chatrl::PprCounts& counts) {
+  using K = ka::ChatKeepers<W, Model>;
+  using P = typename K::P;
+  auto pp = K::ppr_params(P::from_double(threshold), convert<P>(K::Base::params_of(o.params).epsilon));
+  pp.phi0 = P::from_double(phi0);
+  pp.phi_decay = P::from_double(o.phi_decay);
+  auto keepers = std::make_unique<K>(K::Base::params_of(o.params), pp, model, seed);
+  auto game = std::make_unique<ka::Game<S>>(o.era, seed);
+  ex::Curve c;
+  const auto limit = static_cast<std::int64_t>(o.hours * static_cast<double>(ka::CYCLES_PER_HOUR));
+  for (std::int64_t elapsed = 0; elapsed < limit;) {
+    const auto rec = game->episode(*keepers);
+    c.t.push_back(static_cast<double>(elapsed) / static_cast<double>(ka::CYCLES_PER_HOUR));
+    c.y.push_back(rec.duration() / 10.0);
+    elapsed += rec.duration();
+  }
+  counts = keepers->counts();
+  return c;
+}
+
+struct Job {
+  std::int64_t trial;
+  std::string method;
+  ex::Curve curve;
+  ModelStats ms;
+  DemoStats ds;
+  chatrl::PprCounts counts;
+};
+
+template <class S, class W>
+void run_job(const Options& o, Job& job) {
+  using P = probability_t<W>;
+  using Ref = ModelRef<P, ka::NUM_STATE_VARS, ka::NUM_ACTIONS>;
+  const std::uint64_t seed = trial_seed(o, job.trial);
+  const Demonstration demo = o.demo_path.empty() ? record(o, seed, job.ds) : load_demo(o.demo_path);
+  job.ds.rows = demo.rows();
+  const chat_train::FitData f = fit_data(demo);
+  double threshold = 0;
+  const auto model = make_model(job.method, f, o, threshold, job.ms);
+  if (!model) {
+    job.curve = learn<S, W>(o, ka::NoModel<P>{}, 1.0, 0.0, seed, job.counts);
+  } else if (job.method == "ensemble") {
+    const std::array<P, 5> ts = {P::from_ratio(5, 10), P::from_ratio(6, 10), P::from_ratio(7, 10),
+                                 P::from_ratio(8, 10), P::from_ratio(9, 10)};
+    const confidence::ThresholdEnsemble<Ref, 5> ens(Ref(model.get()), ts, ka::HOLD);
+    job.curve = learn<S, W>(o, ens, 0.0, o.phi_decay, seed, job.counts);
+  } else {
+    job.curve = learn<S, W>(o, Ref(model.get()), threshold, o.phi_decay, seed, job.counts);
+  }
+}
+
+}  // namespace
+
+int keepaway_experiment(const Args& args) {
+  if (args.flag("help")) {
+    std::printf(
+        "usage: chat-bench experiment --domain keepaway [--methods LIST=no-prior,hat1,hat2,gphat]\n"
+        "         [--source simple-response|complex-strategy|novice|learned-policy=simple-response | --demo FILE]\n"
+        "         [--trials K=10] [--hours H=20] [--seed S=1] [--threads T=2] [--trial-range A:B]\n"
+        "         [--scalar fixed|float=fixed] [--params paper|framework=paper] [--era v19|2003=v19]\n"
+        "         [--demo-episodes 20] [--jumpstart-episodes 100] [--learned-hours 2] [--phi-decay 0.999]\n"
+        "         [--threshold-gp 0.9] [--threshold-nn 0.6] [--threshold-dt 0.85] [--json F] [--csv F] [--svg F]\n"
+        "Methods: no-prior hat1 hat2 gphat nnhat dthat ensemble (CHAT section 6). Jumpstart: mean duration of\n"
+        "the first --jumpstart-episodes episodes minus no-prior's; total reward: area under duration vs hours.\n");
+    return 0;
+  }
+  Options o;
+  o.methods = ex::parse_methods(args.str("methods", "no-prior,hat1,hat2,gphat"));
+  o.demo_path = args.str("demo", "");
+  o.source = args.choice("source", "simple-response", {"simple-response", "complex-strategy", "novice", "learned-policy"});
+  o.trials = args.integer("trials", 10, 1, 100000);
+  o.hours = args.real("hours", 20, 0.01, 10000);
+  o.seed = static_cast<std::uint64_t>(args.integer("seed", 1, 0, INT64_MAX));
+  o.threads = args.integer("threads", 2, 1, 256);
+  o.range = ex::parse_range(args.str("trial-range", ""), o.trials);
+  o.fixed = args.choice("scalar", "fixed", {"fixed", "float"}) == "fixed";
+  o.params = args.choice("params", "paper", {"paper", "framework"}) == "paper" ? ka::ParamSet::paper : ka::ParamSet::framework;
+  o.era = args.choice("era", "v19", {"v19", "2003"}) == "v19" ? ka::Era::v19 : ka::Era::y2003;
+  o.demo_episodes = args.integer("demo-episodes", 20, 1, 100000);
+  o.jumpstart_episodes = args.integer("jumpstart-episodes", 100, 1, 1000000);
+  o.learned_hours = args.real("learned-hours", 2, 0, 1000);
+  o.phi_decay = args.real("phi-decay", 0.999, 0, 1);
+  o.t_gp = args.real("threshold-gp", 0.9, 0, 1);
+  o.t_nn = args.real("threshold-nn", 0.6, 0, 1);
+  o.t_dt = args.real("threshold-dt", 0.85, 0, 1);
+  o.json_path = args.str("json", "");
+  o.csv_path = args.str("csv", "");
+  o.svg_path = args.str("svg", "");
+  args.reject_unused();
+
+  std::vector<Job> jobs;
+  for (std::int64_t t = o.range.first; t < o.range.second; ++t)
+    for (const auto& m : o.methods) jobs.push_back(Job{t, m, {}, {}, {}, {}});
+  std::atomic<std::size_t> next{0}, done{0};
+  std::mutex progress_mutex;
+  Progress progress("keepaway experiment (trial, method) runs", jobs.size());
+  std::exception_ptr failure;
+  auto worker = [&] {
+    for (std::size_t i = next++; i < jobs.size(); i = next++) {
+      try {
+        if (o.fixed) {
+          run_job<Q16_16, Q16_16>(o, jobs[i]);
+        } else {
+          run_job<RealD, RealD>(o, jobs[i]);
+        }
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(progress_mutex);
+        if (!failure) failure = std::current_exception();
+      }
+      std::lock_guard<std::mutex> lock(progress_mutex);
+      progress.tick(++done);
+    }
+  };
+  const auto t0 = std::chrono::steady_clock::now();
+  std::vector<std::thread> pool;
+  for (std::int64_t i = 0; i < o.threads; ++i) pool.emplace_back(worker);
+  for (auto& th : pool) th.join();
+  if (failure) std::rethrow_exception(failure);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  // Per method: per-trial metrics.
+  const auto nbins = static_cast<std::size_t>(std::ceil(o.hours / o.bin_h - 1e-9));
+  struct PerMethod {
+    std::vector<double> js, area5, area, final_bin, depth, acc, clusters, reuse;
+    std::vector<std::vector<double>> bins;
+  };
+  std::map<std::string, PerMethod> pm;
+  std::vector<double> demo_means;
+  for (const Job& j : jobs) {
+    PerMethod& p = pm[j.method];
+    const auto b = ex::binned(j.curve, o.bin_h, nbins);
+    p.bins.push_back(b);
+    p.js.push_back(ex::first_mean(j.curve, static_cast<std::size_t>(o.jumpstart_episodes)));
+    p.area5.push_back(ex::area(b, o.bin_h, std::min(5.0, o.hours)));
+    p.area.push_back(ex::area(b, o.bin_h, o.hours));
+    p.final_bin.push_back(b.empty() ? std::nan("") : b.back());
+    p.depth.push_back(j.ms.depth);
+    p.acc.push_back(j.ms.accuracy);
+    p.clusters.push_back(j.ms.clusters);
+    p.reuse.push_back(static_cast<double>(j.counts.model));
+    if (j.method == o.methods.front()) demo_means.push_back(j.ds.mean_duration_s);
+  }
+  const bool have_np = pm.count("no-prior") != 0;
+  const std::string hat = pm.count("hat2") ? "hat2" : (pm.count("hat1") ? "hat1" : "");
+  const double np_js = have_np ? stats::mean(pm["no-prior"].js) : std::nan("");
+
+  auto nanmean = [](const std::vector<double>& v) {
+    double s = 0;
+    std::size_t n = 0;
+    for (double x : v)
+      if (std::isfinite(x)) s += x, ++n;
+    return n ? s / static_cast<double>(n) : std::nan("");
+  };
+
+  std::string json = "{\"domain\": \"keepaway\", \"source\": \"" + (o.demo_path.empty() ? o.source : o.demo_path) +
+                     "\", \"scalar\": \"" + (o.fixed ? "fixed" : "float") + "\", \"params\": \"" +
+                     ka::to_string(o.params) + "\", \"era\": \"" + (o.era == ka::Era::v19 ? "v19" : "2003") +
+                     "\", \"hours\": " + json_number(o.hours) + ", \"trials\": [" + std::to_string(o.range.first) +
+                     ", " + std::to_string(o.range.second) + "], \"seed\": " + std::to_string(o.seed) +
+                     ", \"jumpstart_episodes\": " + std::to_string(o.jumpstart_episodes) +
+                     ", \"bin_hours\": " + json_number(o.bin_h) + ", \"wall_s\": " + json_number(wall) +
+                     ",\n \"demonstration\": {\"episodes\": " + std::to_string(o.demo_episodes) +
+                     ", \"mean_duration_s\": " + json_number(nanmean(demo_means)) + "},\n \"methods\": {";
+  std::string table;
+  char line[512];
+  std::snprintf(line, sizeof line,
+                "| method | jumpstart (s) | p vs no-prior | total reward 5 h (s h) | total reward %.0f h (s h) | p vs "
+                "no-prior | p vs HAT | last hour (s) | depth | accuracy | clusters |\n|---|---|---|---|---|---|---|---|---|---|---|\n",
+                o.hours);
+  table += line;
+  Plot plot{"Keepaway 3v2: CHAT methods (" + (o.demo_path.empty() ? o.source : std::string("demo file")) + ", " +
+                std::to_string(o.range.second - o.range.first) + " trials, 95 % CI)",
+            "training time (simulated hours)", "episode duration (s)", {}};
+  std::string csv = "method,trial,bin_start_h,mean_duration_s\n";
+  bool first_method = true;
+  for (const auto& m : o.methods) {
+    PerMethod& p = pm[m];
+    ex::Stat js = ex::stat_of(p.js), a5 = ex::stat_of(p.area5), a = ex::stat_of(p.area), fin = ex::stat_of(p.final_bin);
+    js.mean -= np_js;  // jumpstart is relative to no-prior
+    if (have_np && m != "no-prior") {
+      js.p_no_prior = stats::welch(p.js, pm["no-prior"].js).p;
+      a.p_no_prior = stats::welch(p.area, pm["no-prior"].area).p;
+      a5.p_no_prior = stats::welch(p.area5, pm["no-prior"].area5).p;
+    }
+    if (!hat.empty() && m != hat) {
+      js.p_hat = stats::welch(p.js, pm[hat].js).p;
+      a.p_hat = stats::welch(p.area, pm[hat].area).p;
+      a5.p_hat = stats::welch(p.area5, pm[hat].area5).p;
+    }
+    std::vector<double> js_rel;
+    for (double v : p.js) js_rel.push_back(v - np_js);
+    // Mean curve with CI per bin.
+    Series s{m, {}, {}, {}, {}};
+    std::vector<double> curve_mean, curve_ci;
+    for (std::size_t k = 0; k < nbins; ++k) {
+      std::vector<double> v;
+      for (const auto& b : p.bins)
+        if (std::isfinite(b[k])) v.push_back(b[k]);
+      const double mu = v.empty() ? std::nan("") : stats::mean(v);
+      const double h = v.size() > 1 ? stats::ci95_halfwidth(v) : 0.0;
+      curve_mean.push_back(mu);
+      curve_ci.push_back(h);
+      s.x.push_back((static_cast<double>(k) + 0.5) * o.bin_h);
+      s.y.push_back(mu);
+      s.lo.push_back(mu - h);
+      s.hi.push_back(mu + h);
+    }
+    plot.series.push_back(s);
+    for (std::size_t t = 0; t < p.bins.size(); ++t)
+      for (std::size_t k = 0; k < nbins; ++k)
+        csv += m + "," + std::to_string(o.range.first + static_cast<std::int64_t>(t)) + "," +
+               json_number(static_cast<double>(k) * o.bin_h) + "," + json_number(p.bins[t][k]) + "\n";
+    json += std::string(first_method ? "" : ",") + "\n  \"" + m + "\": {\"jumpstart_s\": " + ex::stat_json(js, js_rel) +
+            ",\n   \"initial_duration_s\": " + ex::stat_json(ex::stat_of(p.js), p.js) +
+            ",\n   \"total_reward_sh\": " + ex::stat_json(a, p.area) +
+            ",\n   \"total_reward_5h_sh\": " + ex::stat_json(a5, p.area5) +
+            ",\n   \"last_bin_duration_s\": " + ex::stat_json(fin, p.final_bin) +
+            ",\n   \"tree_depth\": " + json_number(nanmean(p.depth)) + ", \"accuracy\": " + json_number(nanmean(p.acc)) +
+            ", \"clusters_per_action\": " + json_number(nanmean(p.clusters)) +
+            ", \"model_decisions\": " + json_number(nanmean(p.reuse)) +
+            ",\n   \"curve\": {\"bin_start_h\": " + json_array([&] {
+              std::vector<double> x;
+              for (std::size_t k = 0; k < nbins; ++k) x.push_back(static_cast<double>(k) * o.bin_h);
+              return x;
+            }()) + ", \"mean\": " + json_array(curve_mean) + ", \"ci95\": " + json_array(curve_ci) + "}}";
+    first_method = false;
+    auto cell = [](double v, const char* fmt) {
+      char b[64];
+      if (!std::isfinite(v)) return std::string("-");
+      std::snprintf(b, sizeof b, fmt, v);
+      return std::string(b);
+    };
+    table += "| " + m + " | " + cell(js.mean, "%+.2f") + " +- " + cell(js.ci95, "%.2f") + " | " +
+             cell(js.p_no_prior, "%.2g") + " | " + cell(a5.mean, "%.1f") + " | " + cell(a.mean, "%.1f") + " +- " +
+             cell(a.ci95, "%.1f") + " | " + cell(a.p_no_prior, "%.2g") + " | " + cell(a.p_hat, "%.2g") + " | " +
+             cell(fin.mean, "%.2f") + " | " + cell(nanmean(p.depth), "%.1f") + " | " +
+             cell(nanmean(p.acc) * 100, "%.1f %%") + " | " + cell(nanmean(p.clusters), "%.1f") + " |\n";
+  }
+  json += "\n }}\n";
+  std::printf("Keepaway 3v2, CHAT (%s demonstration, %lld episodes, mean %.2f s), %s parameters, %s rules, %s, "
+              "%lld trials x %.3g h, %.1f s wall\n\n%s",
+              o.demo_path.empty() ? o.source.c_str() : o.demo_path.c_str(), static_cast<long long>(o.demo_episodes),
+              nanmean(demo_means), ka::to_string(o.params), o.era == ka::Era::v19 ? "v19" : "2003",
+              o.fixed ? "fixed point" : "float reference", static_cast<long long>(o.range.second - o.range.first),
+              o.hours, wall, table.c_str());
+  if (!o.json_path.empty()) write_file_atomic(o.json_path, json);
+  if (!o.csv_path.empty()) write_file_atomic(o.csv_path, csv);
+  if (!o.svg_path.empty()) write_file_atomic(o.svg_path, render_svg(plot));
+  return 0;
+}
+
+}  // namespace chatrl::bench
