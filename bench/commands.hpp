@@ -13,5 +13,6 @@ int keepaway_learn(const Args& args);      // keepaway_commands.cpp
 int keepaway_experiment(const Args& args);  // keepaway_experiment.cpp
 int mario_eval(const Args& args);          // mario_commands.cpp
 int mario_learn(const Args& args);         // mario_commands.cpp
+int mario_experiment(const Args& args);    // mario_experiment.cpp
 
 }  // namespace chatrl::bench

@@ -38,6 +38,8 @@ const Command COMMANDS[] = {
      chatrl::bench::keepaway_experiment},
     {"eval", "mario", "Mario baseline policies (noop, random, forward-jumper)", {"json", "engine-speed"},
      chatrl::bench::mario_eval},
+    {"experiment", "mario", "CHAT section 5: no-prior, HAT, GPHAT, NNHAT, DTHAT, ensemble on Mario", {},
+     chatrl::bench::mario_experiment},
     {"learn", "mario", "Q-learning Mario on the 27-feature state: score per episode block", {"json"},
      chatrl::bench::mario_learn},
 };
