@@ -91,6 +91,19 @@ struct KeeperMemory {
   std::int32_t last_action_time = 0;
 };
 
+/// A player's belief about the ball between see messages: the ball as last seen or predicted, and the
+/// acceleration the player's own kick of the last cycle will have given it (predicted from this belief).
+template <class S>
+struct BallBelief {
+  Body<S> ball{};
+  Vec2<S> own_kick{};
+  bool valid = false;
+  Body<S> heard{};              ///< a teammate's announced ball for cycle heard_time (its pass, said the cycle before)
+  std::int32_t heard_time = -1;
+};
+template <class S>
+using Beliefs = std::array<BallBelief<S>, NUM_PLAYERS>;
+
 template <class S>
 class Players {
   using P = Phys<S>;
@@ -128,29 +141,45 @@ class Players {
   /// Interception estimate of player i (predictNrCyclesToPoint over the ball roll-out): the first t <= 30 at
   /// which turning (0-3 turns by the inertia rule) and then dashing from the drifted position covers the
   /// distance to b(t) less the reach radius.
+  /// Cost: per t one squared norm and two compares; the norm, the bearing and the turn count only for the
+  /// few t at which t full dashes would already arrive (the turn count can only lower the dashes left).
   static Intercept<S> intercept_of(const World<S>& w, std::size_t i) noexcept {
     const Body<S>& p = w.players[i];
-    const Vec2<S> dir = polar(S::one(), p.angle);
-    const S speed = norm(p.vel);
-    const S five = P::INERTIA_MOMENT;
-    const S cap1 = P::PI / (S::one() + five * speed);
-    const S cap2 = cap1 + P::PI / (S::one() + five * speed * P::PLAYER_DECAY);
-    const S c0 = cos(K::WHEN_TO_TURN_RAD);
-    const S c1 = cos(min(cap1, P::PI)), c2 = cos(min(cap2, P::PI));
     const S reach = reach_m();
     // A ball another player can kick is a controlled ball: it will be kicked again before it rolls, so it is
     // predicted to stay where it is rather than rolled out (see README: deviations).
     Vec2<S> ball_vel = w.ball.vel;
     for (std::size_t j = 0; j < NUM_PLAYERS; ++j)
       if (j != i && norm2(w.players[j].pos - w.ball.pos) <= P::KICKABLE_AREA_M * P::KICKABLE_AREA_M) ball_vel = {};
-    Intercept<S> r{};
+    bool turn_model = false;  // dir and the turn thresholds, computed on first need
+    Vec2<S> dir{};
+    S c0{}, c1{}, c2{};
     for (int t = 0; t <= K::INTERCEPT_HORIZON; ++t) {
       const auto ti = static_cast<std::size_t>(t);
       const Vec2<S> b = w.ball.pos + ball_vel * Kin::BALL_ROLL[ti];
       const Vec2<S> me = p.pos + p.vel * Kin::PLAYER_ROLL[ti];
       const Vec2<S> d = b - me;
+      // DASH_DIST[t] >= |d| - reach is necessary for either test below (DASH_DIST[t - turns] <= DASH_DIST[t]).
+      if constexpr (is_fixed_v<S>) {
+        if (!norm_within(d, reach + Kin::DASH_DIST[ti])) continue;
+        if (norm_within(d, reach)) return {t, b};
+      }
       const S dd = norm(d);
-      if (dd <= reach) return {t, b};
+      if constexpr (!is_fixed_v<S>) {
+        if (dd <= reach) return {t, b};
+        if (Kin::DASH_DIST[ti] < dd - reach) continue;
+      }
+      if (!turn_model) {
+        turn_model = true;
+        dir = polar(S::one(), p.angle);
+        const S speed = norm(p.vel);
+        const S five = P::INERTIA_MOMENT;
+        const S cap1 = P::PI / (S::one() + five * speed);
+        const S cap2 = cap1 + P::PI / (S::one() + five * speed * P::PLAYER_DECAY);
+        c0 = cos(K::WHEN_TO_TURN_RAD);
+        c1 = cos(min(cap1, P::PI));
+        c2 = cos(min(cap2, P::PI));
+      }
       const S cb = dot(dir, d) / dd;
       const int turns = cb >= c0 ? 0 : (cb >= c1 ? 1 : (cb >= c2 ? 2 : 3));
       const int n = t - turns;
@@ -158,6 +187,7 @@ class Players {
     }
     const auto h = static_cast<std::size_t>(K::INTERCEPT_HORIZON);
     const Vec2<S> b = w.ball.pos + ball_vel * Kin::BALL_ROLL[h];
+    Intercept<S> r{};
     r.point = b;
     r.cycles = K::INTERCEPT_HORIZON + 1 + min(norm(b - p.pos), S::from_int(200)).to_int();
     return r;
@@ -167,10 +197,12 @@ class Players {
   /// with a margin for the noise of its last step.
   static constexpr S reach_m() noexcept { return P::PLAYER_SIZE_M + P::KICKABLE_MARGIN_M; }
 
-  static CycleInfo<S> cycle_info(const World<S>& w) noexcept {
+  /// Interception estimates and squared ball distances of this cycle; the takers' estimates only when
+  /// `takers` (with quantised vision the takers estimate from their own view instead).
+  static CycleInfo<S> cycle_info(const World<S>& w, bool takers = true) noexcept {
     CycleInfo<S> c{};
     for (std::size_t i = 0; i < NUM_PLAYERS; ++i) {
-      c.icpt[i] = intercept_of(w, i);
+      if (takers || i < NUM_KEEPERS) c.icpt[i] = intercept_of(w, i);
       c.ball_d2[i] = norm2(w.players[i].pos - w.ball.pos);
     }
     int best = 0;
@@ -331,16 +363,26 @@ class Players {
     return kick_to_spot(k, ball, k.pos + k.vel + polar(spot_dist, k.angle));
   }
 
-  /// getOpenForPassFromInRectangle: the least congested point of the 5 x 5 grid with no taker in the pass cone
-  /// from the fastest keeper's interception point; the centre if none is open.
-  static Vec2<S> get_open_point(const World<S>& w, std::size_t i, Vec2<S> from) noexcept {
-    Vec2<S> best{};
-    S best_c = S::max();
-    bool found = false;
-    const S g = K::GETOPEN_GRID_M;
+  /// The GetOpen grid of one cycle (getOpenForPassFromInRectangle, leastCongestedPointForPassInRectangle): the
+  /// 5 x 5 points of the region minus a 15 % border, whether each is open (no taker in the pass cone from the
+  /// pass-from point) and, at the open ones, every player's congestion term 1 / max(dist, 0.01 m). Both keepers
+  /// getting open share one grid (their sums differ only in the player left out), which halves the norms and
+  /// divisions; the sums are formed in the same order as one keeper's own search, so the point is the same.
+  struct OpenGrid {
+    static constexpr std::size_t POINTS = 25;
+    std::array<Vec2<S>, POINTS> point{};
+    std::array<bool, POINTS> open{};
+    std::array<std::array<S, NUM_PLAYERS>, POINTS> inv_dist{};
+  };
+
+  static OpenGrid open_grid(const World<S>& w, Vec2<S> from) noexcept {
+    OpenGrid g{};
+    const S step = K::GETOPEN_GRID_M;
+    std::size_t k = 0;
     for (int gx = -2; gx <= 2; ++gx) {
-      for (int gy = -2; gy <= 2; ++gy) {
-        const Vec2<S> c{g * gx, g * gy};
+      for (int gy = -2; gy <= 2; ++gy, ++k) {
+        const Vec2<S> c{step * gx, step * gy};
+        g.point[k] = c;
         const Vec2<S> v = c - from;
         const S vv = norm2(v);
         bool open = true;
@@ -351,30 +393,52 @@ class Players {
           if (norm2(o) >= vv) continue;
           if (abs(cross(v, o)) < K::GETOPEN_CONE_RATIO * along) open = false;
         }
+        g.open[k] = open;
         if (!open) continue;
-        S cong{};
         for (std::size_t j = 0; j < NUM_PLAYERS; ++j) {
-          if (j == i) continue;
           S dj = norm(w.players[j].pos - c);
           if (dj < S::from_ratio(1, 100)) dj = S::from_ratio(1, 100);
-          cong += S::one() / dj;
+          g.inv_dist[k][j] = S::one() / dj;
         }
-        if (cong < best_c) {
-          best_c = cong;
-          best = c;
-          found = true;
-        }
+      }
+    }
+    return g;
+  }
+
+  /// The least congested open point of the grid for keeper i (congestion = sum of 1/dist over the other
+  /// players; ties: the first in grid order); the centre if no point is open.
+  static Vec2<S> least_congested(const OpenGrid& g, std::size_t i) noexcept {
+    Vec2<S> best{};
+    S best_c = S::max();
+    bool found = false;
+    for (std::size_t k = 0; k < OpenGrid::POINTS; ++k) {
+      if (!g.open[k]) continue;
+      S cong{};
+      for (std::size_t j = 0; j < NUM_PLAYERS; ++j)
+        if (j != i) cong += g.inv_dist[k][j];
+      if (cong < best_c) {
+        best_c = cong;
+        best = g.point[k];
+        found = true;
       }
     }
     return found ? best : Vec2<S>{};
   }
 
-  static Command<S> get_open(const World<S>& w, std::size_t i, const CycleInfo<S>& ci) noexcept {
-    const Vec2<S> from = ci.icpt[static_cast<std::size_t>(ci.fastest_keeper)].point;
-    const Vec2<S> target = get_open_point(w, i, from);
+  /// getOpenForPassFromInRectangle for keeper i alone: the least congested open grid point.
+  static Vec2<S> get_open_point(const World<S>& w, std::size_t i, Vec2<S> from) noexcept {
+    return least_congested(open_grid(w, from), i);
+  }
+
+  /// GetOpen: go to the least congested open point, or face the ball when within 1.5 m of it.
+  static Command<S> get_open(const World<S>& w, std::size_t i, const OpenGrid& g) noexcept {
+    const Vec2<S> target = least_congested(g, i);
     const Body<S>& p = w.players[i];
     if (norm2(target - p.pos) < K::GETOPEN_DEADBAND_M * K::GETOPEN_DEADBAND_M) return turn_to(p, w.ball.pos);
     return move_to(p, target);
+  }
+  static Command<S> get_open(const World<S>& w, std::size_t i, const CycleInfo<S>& ci) noexcept {
+    return get_open(w, i, open_grid(w, ci.icpt[static_cast<std::size_t>(ci.fastest_keeper)].point));
   }
 
   /// Teammate receiving Pass k (k = 1, 2): the k-th closest other keeper to keeper i.
@@ -398,31 +462,99 @@ class Players {
     return pass_to(w, i, w.players[pass_receiver(w, i, a)].pos, rules);
   }
 
-  /// Taker policy "hand" (KA KeepawayPlayer::taker) for 3v2.
-  static Command<S> taker(const World<S>& w, std::size_t i, const CycleInfo<S>& ci, const Rules<S>& rules) noexcept {
+  /// Taker policy "hand" (KA KeepawayPlayer::taker) for 3v2; `view` is the world as this taker believes it.
+  static Command<S> taker(const World<S>& w, const World<S>& view, std::size_t i, const CycleInfo<S>& ci,
+                          const Rules<S>& rules) noexcept {
     const std::size_t other = i == NUM_KEEPERS ? NUM_KEEPERS + 1 : NUM_KEEPERS;
     const bool closest_taker = !(ci.ball_d2[other] < ci.ball_d2[i]);
-    const World<S> view = perceive(w, i, rules);
     if (kickable(view, i) && closest_taker) return hold_ball(view, i, K::TAKER_HOLD_RATIO);
     std::size_t closest = 0;
     for (std::size_t j = 1; j < NUM_PLAYERS; ++j)
       if (ci.ball_d2[j] < ci.ball_d2[closest]) closest = j;
     if (closest == other && kickable(w, other)) return turn_to(w.players[i], view.ball.pos);
-    return intercept(w.players[i], rules.quantised_vision ? intercept_of(view, i) : ci.icpt[i]);
+    return intercept(w.players[i], rules.quantised_vision || rules.see_cadence ? intercept_of(view, i) : ci.icpt[i]);
+  }
+  static Command<S> taker(const World<S>& w, std::size_t i, const CycleInfo<S>& ci, const Rules<S>& rules) noexcept {
+    return taker(w, perceive(w, i, rules), i, ci, rules);
+  }
+
+  /// Cycle t brings player i a see message (150 ms cadence, phase i): every cycle but t + i = 2 mod 3.
+  static constexpr bool sees(std::int32_t time, std::size_t i) noexcept {
+    return (static_cast<std::uint32_t>(time) + static_cast<std::uint32_t>(i)) % 3U != 2U;
+  }
+
+  /// The ball player i believes in this cycle: seen (perceive) on a see cycle, else the last belief rolled on
+  /// one cycle with the player's own kick added (the server's ball update without noise, others' kicks unknown).
+  static void update_belief(const World<S>& w, std::size_t i, const Rules<S>& rules, BallBelief<S>& b) noexcept {
+    if (!rules.see_cadence || !b.valid || sees(w.time, i)) {
+      b.ball = perceive(w, i, rules).ball;
+    } else if (b.heard_time == w.time) {
+      b.ball = b.heard;  // KA makeSayMessage: the passer's predicted ball, heard one cycle later
+    } else {
+      b.ball.vel = limit(b.ball.vel + limit(b.own_kick, P::BALL_ACCEL_MAX), rules.ball_speed_max);
+      b.ball.pos += b.ball.vel;
+      b.ball.vel = b.ball.vel * P::BALL_DECAY;
+    }
+    b.own_kick = {};
+    b.valid = true;
+  }
+
+  /// KA makeSayMessage: a player whose kick sends the ball more than 0.2 m beyond its kickable area (a pass)
+  /// says the ball it predicts after the kick; its teammates hear it next cycle (hear_decay 1).
+  static void announce(const World<S>& w, std::size_t i, const Rules<S>& rules, Beliefs<S>& beliefs) noexcept {
+    const BallBelief<S>& b = beliefs[i];
+    if (b.own_kick == Vec2<S>{}) return;
+    const Body<S>& p = w.players[i];
+    Body<S> next = b.ball;
+    next.vel = limit(next.vel + limit(b.own_kick, P::BALL_ACCEL_MAX), rules.ball_speed_max);
+    next.pos += next.vel;
+    next.vel = next.vel * P::BALL_DECAY;
+    const S away = P::KICKABLE_AREA_M + S::from_ratio(1, 5);
+    if (norm2(next.pos - (p.pos + p.vel)) <= away * away) return;
+    const std::size_t lo = i < NUM_KEEPERS ? 0 : NUM_KEEPERS, hi = i < NUM_KEEPERS ? NUM_KEEPERS : NUM_PLAYERS;
+    for (std::size_t j = lo; j < hi; ++j) {
+      if (j == i) continue;
+      beliefs[j].heard = next;
+      beliefs[j].heard_time = w.time + 1;
+    }
+  }
+
+  /// The acceleration player i expects its command c to give the ball it believes in (kick power rate model).
+  static Vec2<S> expected_kick(const Body<S>& p, const Body<S>& ball, const Command<S>& c) noexcept {
+    if (c.type != CommandType::kick) return {};
+    const S eff = kick_effectiveness(p.pos, p.angle, ball.pos);
+    if (eff <= S{}) return {};
+    const S power = clamp(c.power, -P::MAX_POWER, P::MAX_POWER);
+    return polar(power * 27 / 1000 * eff, wrap_angle(p.angle + clamp(c.dir, -P::PI, P::PI)));
   }
 
   /// Commands of all players for this cycle. `brain` decides for keepers with the ball (start / step) and
-  /// memories hold each keeper's SMDP bookkeeping; follow-through cycles of a pass call no brain.
+  /// memories hold each keeper's SMDP bookkeeping; follow-through cycles of a pass call no brain; `beliefs`
+  /// carry each player's ball between see messages (rules.see_cadence).
   template <class Brain>
   static void decide(const World<S>& w, const Rules<S>& rules, Brain& brain, std::array<KeeperMemory, NUM_KEEPERS>& mem,
-                     Commands<S>& out) noexcept {
-    const CycleInfo<S> ci = cycle_info(w);
-    bool have_features = false;
+                     Beliefs<S>& beliefs, Commands<S>& out) noexcept {
+    const bool own_view = rules.quantised_vision || rules.see_cadence;
+    const CycleInfo<S> ci = cycle_info(w, !own_view);
+    bool have_features = false, have_grid = false;
     Features<S> f{};
+    OpenGrid grid{};
     for (std::size_t i = 0; i < NUM_KEEPERS; ++i) {
       KeeperMemory& m = mem[i];
-      const World<S> view = perceive(w, i, rules);
-      if (kickable(view, i)) {
+      const bool fastest = static_cast<int>(i) == ci.fastest_keeper;
+      World<S> view = w;
+      bool near = true;
+      if (rules.see_cadence) {
+        update_belief(w, i, rules, beliefs[i]);
+        view.ball = beliefs[i].ball;
+      } else if (fastest || ci.ball_d2[i] < S::from_ratio(9, 4)) {
+        // Without the cadence a keeper 1.5 m or more from the ball cannot see it kickable (the quantised
+        // distance is at least 0.95 d - 0.05 > 1.085 m), and only the fastest keeper uses its view otherwise.
+        view = perceive(w, i, rules);
+      } else {
+        near = false;
+      }
+      if (near && kickable(view, i)) {
         if (!have_features) {
           f = features_of(w);
           have_features = true;
@@ -440,13 +572,44 @@ class Players {
         m.last_action = a;
         m.last_action_time = w.time;
         out[i] = keeper_action(view, i, a, rules);
-      } else if (static_cast<int>(i) == ci.fastest_keeper) {
-        out[i] = intercept(w.players[i], rules.quantised_vision ? intercept_of(view, i) : ci.icpt[i]);
+      } else if (fastest) {
+        out[i] = intercept(w.players[i], own_view ? intercept_of(view, i) : ci.icpt[i]);
       } else {
-        out[i] = get_open(w, i, ci);
+        if (!have_grid) {
+          grid = open_grid(w, ci.icpt[static_cast<std::size_t>(ci.fastest_keeper)].point);
+          have_grid = true;
+        }
+        out[i] = get_open(w, i, grid);
+      }
+      if (rules.see_cadence) {
+        beliefs[i].own_kick = expected_kick(w.players[i], view.ball, out[i]);
+        if (rules.say_passes) announce(w, i, rules, beliefs);
       }
     }
-    for (std::size_t i = NUM_KEEPERS; i < NUM_PLAYERS; ++i) out[i] = taker(w, i, ci, rules);
+    for (std::size_t i = NUM_KEEPERS; i < NUM_PLAYERS; ++i) {
+      World<S> view = w;
+      if (rules.see_cadence) {
+        update_belief(w, i, rules, beliefs[i]);
+        view.ball = beliefs[i].ball;
+      } else {
+        view = perceive(w, i, rules);
+      }
+      out[i] = taker(w, view, i, ci, rules);
+      if (rules.see_cadence) {
+        beliefs[i].own_kick = expected_kick(w.players[i], view.ball, out[i]);
+        if (rules.say_passes) announce(w, i, rules, beliefs);
+      }
+    }
+  }
+
+  /// decide() with every player seeing every cycle (no beliefs carried between cycles).
+  template <class Brain>
+  static void decide(const World<S>& w, const Rules<S>& rules, Brain& brain, std::array<KeeperMemory, NUM_KEEPERS>& mem,
+                     Commands<S>& out) noexcept {
+    Beliefs<S> fresh{};
+    Rules<S> every = rules;
+    every.see_cadence = false;
+    decide(w, every, brain, mem, fresh, out);
   }
 
   /// Episode end: each keeper that acted gets its last SMDP reward (cycles since its last action).
@@ -468,7 +631,7 @@ class Game {
   template <class Brain>
   EndCause cycle(Brain& brain) noexcept {
     Commands<S> cmds{};
-    Players<S>::decide(sim_.world(), sim_.rules(), brain, mem_, cmds);
+    Players<S>::decide(sim_.world(), sim_.rules(), brain, mem_, beliefs_, cmds);
     const EndCause c = sim_.step(cmds);
     if (c != EndCause::none) Players<S>::end_episode(sim_.last_episode().end, brain, mem_);
     return c;
@@ -489,6 +652,7 @@ class Game {
  private:
   Sim<S> sim_;
   std::array<KeeperMemory, NUM_KEEPERS> mem_{};
+  Beliefs<S> beliefs_{};
 };
 
 }  // namespace chatrl::domains::keepaway

@@ -71,6 +71,13 @@ struct Rules {
   S possession_radius_m;  ///< referee's possession radius: see README (9.4.5 value not recoverable)
   bool quantised_vision = true;  ///< players see the ball through the server's visual quantisation (README)
   bool noise = true;             ///< movement, turn and kick noise (off only for closed-form tests)
+  /// Players see every 150 ms (rcssserver send_step, both eras): a fresh see in two cycles of three, the
+  /// third predicted from the last belief and the player's own kick (UvA world model). Off by default: it
+  /// over-corrects the calibration (README, "Perception"); false = a fresh see every cycle.
+  bool see_cadence = false;
+  /// With the cadence: a passer says the ball it predicts after its kick, heard by its teammates next cycle
+  /// (KA KeepawayPlayer::makeSayMessage, hear_decay 1).
+  bool say_passes = true;
 
   static constexpr Rules make(Era e) noexcept {
     if (e == Era::y2003) {
