@@ -6,6 +6,8 @@
 // followed), hat2 (two one-vs-all J48s), dthat (J48 leaf accuracy >= 0.85), gphat (Gaussians on Pass1/Pass2,
 // posterior >= 0.9), nnhat (2x50 softmax >= 0.6) and ensemble (gphat voting over thresholds 0.5..0.9). Every
 // method of a trial plays the same simulator seed (common random numbers), so differences are the methods'.
+// K1 decides every cycle it holds the ball, so phi (0.999 per decision) halves in about 5 episodes: the
+// jumpstart window defaults to the first 10 episodes.
 #include "commands.hpp"
 #include "experiment.hpp"
 #include "models.hpp"
@@ -32,7 +34,7 @@ namespace ex = experiment;
 struct Options {
   std::vector<std::string> methods;
   std::string source, demo_path, json_path, csv_path, svg_path;
-  std::int64_t trials = 10, threads = 2, demo_episodes = 20, jumpstart_episodes = 100;
+  std::int64_t trials = 10, threads = 2, demo_episodes = 20, jumpstart_episodes = 10;
   std::pair<std::int64_t, std::int64_t> range{0, 10};
   double hours = 20, learned_hours = 2, bin_h = 1;
   double t_gp = 0.9, t_nn = 0.6, t_dt = 0.85, phi_decay = 0.999;
@@ -145,6 +147,9 @@ std::unique_ptr<HostModel> make_model(const std::string& m, const chat_train::Fi
   if (m == "gphat" || m == "ensemble") {
     chat_train::GaussianFitOptions g;
     g.actions = {1, 2};  // section 4.3: classifiers for Pass1 and Pass2 only; Hold is a0
+    // Hold's rows only form the posterior's background: a fixed 3 clusters instead of Weka's CV search over
+    // ~4,000 rows (50 s per fit); Pass1 and Pass2 keep the CV choice (the paper's 2-3 clusters).
+    g.background_clusters = 3;
     auto p = std::make_unique<GaussianHostModel>(f, g);
     std::size_t selectable = 0;
     for (std::size_t k = 1; k < p->fit().clusters_per_action.size(); ++k) selectable += p->fit().clusters_per_action[k];
@@ -219,7 +224,7 @@ int keepaway_experiment(const Args& args) {
         "         [--source simple-response|complex-strategy|novice|learned-policy=simple-response | --demo FILE]\n"
         "         [--trials K=10] [--hours H=20] [--seed S=1] [--threads T=2] [--trial-range A:B]\n"
         "         [--scalar fixed|float=fixed] [--params paper|framework=paper] [--era v19|2003=v19]\n"
-        "         [--demo-episodes 20] [--jumpstart-episodes 100] [--learned-hours 2] [--phi-decay 0.999]\n"
+        "         [--demo-episodes 20] [--jumpstart-episodes 10] [--learned-hours 2] [--phi-decay 0.999]\n"
         "         [--threshold-gp 0.9] [--threshold-nn 0.6] [--threshold-dt 0.85] [--json F] [--csv F] [--svg F]\n"
         "Methods: no-prior hat1 hat2 gphat nnhat dthat ensemble (CHAT section 6). Jumpstart: mean duration of\n"
         "the first --jumpstart-episodes episodes minus no-prior's; total reward: area under duration vs hours.\n");
@@ -238,7 +243,7 @@ int keepaway_experiment(const Args& args) {
   o.params = args.choice("params", "paper", {"paper", "framework"}) == "paper" ? ka::ParamSet::paper : ka::ParamSet::framework;
   o.era = args.choice("era", "v19", {"v19", "2003"}) == "v19" ? ka::Era::v19 : ka::Era::y2003;
   o.demo_episodes = args.integer("demo-episodes", 20, 1, 100000);
-  o.jumpstart_episodes = args.integer("jumpstart-episodes", 100, 1, 1000000);
+  o.jumpstart_episodes = args.integer("jumpstart-episodes", 10, 1, 1000000);
   o.learned_hours = args.real("learned-hours", 2, 0, 1000);
   o.phi_decay = args.real("phi-decay", 0.999, 0, 1);
   o.t_gp = args.real("threshold-gp", 0.9, 0, 1);

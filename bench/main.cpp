@@ -2,7 +2,7 @@
 // chat-bench: the paper's experiments and chatrl's own benchmarks, one subcommand per job:
 //   chat-bench learn --domain mountain-car|keepaway|mario  learning curves (JSON with --json)
 //   chat-bench eval  --domain keepaway|mario ...           benchmark policies
-//   chat-bench demo                                        the README's main job
+//   chat-bench demo                                        the README's main job (CHAT on Keepaway)
 // Errors in arguments print one line and exit with 2.
 #include "commands.hpp"
 
@@ -10,6 +10,7 @@
 #include <cstring>
 #include <exception>
 #include <string>
+#include <vector>
 
 namespace {
 
@@ -23,10 +24,33 @@ struct Command {
   int (*run)(const Args&);
 };
 
-int demo(const Args& args) { return chatrl::bench::mountain_car_learn(args); }
+/// The README's main job: CHAT on Keepaway with host defaults, in about a minute on two cores. Records a
+/// Simple-Response demonstration per trial, fits HAT (two one-vs-all J48s) and GPHAT, learns no-prior / HAT /
+/// GPHAT for --hours simulated hours over --trials trials, prints the jumpstart and total-reward table and writes
+/// the learning curves to --svg.
+int demo(const Args& args) {
+  if (args.flag("help")) {
+    std::printf("usage: chat-bench demo [--trials K=5] [--hours H=5] [--svg FILE=chatrl-demo.svg]\n"
+                "Same as: chat-bench experiment --domain keepaway --methods no-prior,hat2,gphat --source "
+                "simple-response --trials K --hours H --svg FILE\n");
+    return 0;
+  }
+  const std::string trials = std::to_string(args.integer("trials", 5, 1, 1000));
+  const std::string hours = args.str("hours", "5");
+  const std::string svg = args.str("svg", "chatrl-demo.svg");
+  args.reject_unused();
+  std::vector<std::string> words = {"chat-bench", "experiment", "--methods", "no-prior,hat2,gphat", "--source",
+                                    "simple-response", "--trials", trials, "--hours", hours, "--svg", svg};
+  std::vector<char*> argv;
+  for (auto& w : words) argv.push_back(w.data());
+  const Args inner(static_cast<int>(argv.size()), argv.data(), 2, {"help"});
+  const int rc = chatrl::bench::keepaway_experiment(inner);
+  if (rc == 0) std::printf("\nlearning curves: %s\n", svg.c_str());
+  return rc;
+}
 
 const Command COMMANDS[] = {
-    {"demo", nullptr, "Mountain Car: fixed-point and float SARSA learning table (the README's main job)", {"json"},
+    {"demo", nullptr, "CHAT on Keepaway: no-prior vs HAT vs GPHAT, jumpstart and total reward (the main job)", {},
      demo},
     {"learn", "mountain-car", "SARSA on Mountain Car: steps per episode, fixed vs float", {"json"},
      chatrl::bench::mountain_car_learn},

@@ -31,6 +31,7 @@ struct GaussianFitOptions {
   double min_std_abs = 1.0 / 256;  ///< ridge floor (absolute, in feature units)
   double min_std_rel = 0.01;       ///< ridge floor relative to the feature's std-dev over the demonstration
   em::Options em;
+  int background_clusters = -1;  ///< clusters of the background (non-selectable) actions; -1: chosen like the rest
 };
 
 /// One exported cluster in double (the trainer's reference model).
@@ -174,7 +175,9 @@ inline GaussianFitResult fit_gaussian(const FitData& f, const GaussianFitOptions
     mat.rows = rows.size();
     mat.cols = nf;
     for (auto r : rows) mat.v.insert(mat.v.end(), d.row(r), d.row(r) + nf);
-    em::Em emr(mat, o.em);
+    em::Options eo = o.em;
+    if (!selectable[a] && o.background_clusters > 0) eo.num_clusters = o.background_clusters;
+    em::Em emr(mat, eo);
     const em::Model fit = emr.fit();
     res.clusters_per_action[a] = fit.k;
     res.cv_scores[a] = fit.cv_log_likelihood;
