@@ -35,13 +35,17 @@ constexpr const char* to_string(DemonstratorKind d) noexcept {
 
 inline constexpr std::uint64_t DEMONSTRATOR_STREAM = 0x64656d6f6e737472ULL;  // "demonstr"
 
-/// The demonstrators' knobs; the defaults are the calibrated values (README, "Demonstrators").
+/// The demonstrators' knobs. The defaults were picked by sweeps in this simulator (v19 rules, 300-500
+/// episodes each, seed 7) for Table 1's means: simple_close_m in {1, 2, 3, 4.5, 5, 5.25, 6, 7} gave 12.5,
+/// 21.2, 20.8, 13.5, 11.2, 10.0, 8.1, 6.5 s (5 m, the hand-coded rule's own distance: 11.3 s over 500);
+/// complex at 8 m with margin {15, 30, 36, 40, 45} gave 11.8, 11.7, 10.3, 9.8, 8.9 s; novice with
+/// {50, 70, 100} random decisions per mille gave 8.5, 7.7, 7.0 s (70: 8.0 s over 500).
 template <class S>
 struct DemonstratorParams {
-  S simple_close_m = S::from_ratio(35, 10);
-  S complex_close_m = S::from_int(6);
-  S complex_margin = S::from_int(15);
-  std::uint32_t novice_random_per_mille = 300;
+  S simple_close_m = S::from_int(5);
+  S complex_close_m = S::from_int(8);
+  S complex_margin = S::from_int(36);
+  std::uint32_t novice_random_per_mille = 70;
 };
 
 template <class S>
