@@ -6,6 +6,7 @@ cmake_minimum_required(VERSION 3.21)
 project(chatrl VERSION 0.1.0 LANGUAGES C CXX)
 
 include(CMakeDependentOption)
+include(GNUInstallDirs)  # before the targets: their INSTALL_INTERFACE include dirs use CMAKE_INSTALL_INCLUDEDIR
 option(CHATRL_BUILD_TESTS "Build the Catch2 unit tests" ${PROJECT_IS_TOP_LEVEL})
 option(CHATRL_BUILD_TOOLS "Build chat-train" ${PROJECT_IS_TOP_LEVEL})
 option(CHATRL_BUILD_BENCH "Build chat-bench" ${PROJECT_IS_TOP_LEVEL})
@@ -45,7 +46,6 @@ if(NOT CMAKE_CROSSCOMPILING)
 endif()
 
 if(PROJECT_IS_TOP_LEVEL AND NOT CMAKE_CROSSCOMPILING)
-  include(GNUInstallDirs)
   include(CMakePackageConfigHelpers)
   install(TARGETS chatrl_core chatrl_domains EXPORT chatrlTargets)
   install(DIRECTORY core/include/ domains/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
