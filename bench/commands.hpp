@@ -14,5 +14,6 @@ int keepaway_experiment(const Args& args);  // keepaway_experiment.cpp
 int mario_eval(const Args& args);          // mario_commands.cpp
 int mario_learn(const Args& args);         // mario_commands.cpp
 int mario_experiment(const Args& args);    // mario_experiment.cpp
+int perf(const Args& args);                // perf_commands.cpp
 
 }  // namespace chatrl::bench

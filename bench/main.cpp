@@ -52,6 +52,7 @@ int demo(const Args& args) {
 const Command COMMANDS[] = {
     {"demo", nullptr, "CHAT on Keepaway: no-prior vs HAT vs GPHAT, jumpstart and total reward (the main job)", {},
      demo},
+    {"perf", nullptr, "chatrl's host cost: sim speed, ns per decision and update, sizes", {"json"}, chatrl::bench::perf},
     {"learn", "mountain-car", "SARSA on Mountain Car: steps per episode, fixed vs float", {"json"},
      chatrl::bench::mountain_car_learn},
     {"eval", "keepaway", "Keepaway benchmark keeper policies (random, hold, hand)", {"json"},

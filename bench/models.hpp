@@ -206,9 +206,12 @@ class GaussianHostModel : public HostModel {
   void predict_raw(const std::int32_t* xr, std::size_t& action, std::int32_t& conf) const override {
     std::array<std::int64_t, 64> x{};
     for (std::size_t j = 0; j < nf_ && j < x.size(); ++j) x[j] = xr[j];
-    std::vector<std::int64_t> g(view_.num_clusters);
-    for (std::size_t c = 0; c < view_.num_clusters; ++c) g[c] = confidence::detail::gaussian_score_raw(view_, c, x.data());
-    confidence::detail::gaussian_decide_raw(view_, g.data(), action, conf);
+    std::array<std::int64_t, 512> g{};  // no allocation per query; fits are capped well below 512 clusters
+    const std::size_t nc = view_.num_clusters < g.size() ? view_.num_clusters : g.size();
+    for (std::size_t c = 0; c < nc; ++c) g[c] = confidence::detail::gaussian_score_raw(view_, c, x.data());
+    confidence::detail::GaussianView v = view_;
+    v.num_clusters = nc;
+    confidence::detail::gaussian_decide_raw(v, g.data(), action, conf);
   }
   void predict_double(const double* x, std::size_t& action, double& conf) const override {
     chat_train::gaussian_decide(fit_.model, x, action, conf);
