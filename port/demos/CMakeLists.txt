@@ -10,6 +10,7 @@ chatrl_add_program(mountain-car-sim SOURCES mountain_car_sim.cpp)
 chatrl_add_program(mountain-car-demo SOURCES mountain_car_demo.cpp)
 chatrl_add_program(mountain-car-bench SOURCES mountain_car_bench.cpp)
 chatrl_add_program(mario-demo SOURCES mario_demo.cpp)
+chatrl_add_program(keepaway-gphat-demo SOURCES keepaway_gphat_demo.cpp)
 chatrl_add_program(keepaway-demo SOURCES keepaway_demo.cpp)
 
 if(CMAKE_CROSSCOMPILING)

@@ -9,8 +9,8 @@
 // (mcu:<cpu>:keepaway-gphat-demo). The model header is models/keepaway_gphat.hpp (committed, regenerated and
 // diffed by ctest); -DCHATRL_KEEPAWAY_MODEL_HEADER="<path>" builds the same program with another header whose
 // namespace is chatrl::models::keepaway_gphat (the "From demonstration to device" test does).
-// RAM: three learners of 3 x 2^12 Q16.16 weights plus trace indices (about 220 KiB), the simulator, the model
-// (13 Gaussians: about 5 KiB of flash); all static, nothing allocates.
+// RAM: three learners of 3 x 2^12 Q16.16 weights plus trace indices and the simulator, 243 KiB of .bss; flash
+// 35 KiB (the 27 Gaussians 11 KiB, the check vectors 1.9 KiB); all static, nothing allocates. QEMU: 0.7 s.
 #ifndef CHATRL_KEEPAWAY_MODEL_HEADER
 #define CHATRL_KEEPAWAY_MODEL_HEADER "models/keepaway_gphat.hpp"
 #endif

@@ -50,3 +50,39 @@ catch_discover_tests(chatrl-model-tests TEST_PREFIX "models:" PROPERTIES TIMEOUT
 add_test(NAME chat-train.binary.bad-input
   COMMAND ${CMAKE_COMMAND} -DCHAT_TRAIN=$<TARGET_FILE:chat-train> -DIN=${TOOLS_DATA}/bad/nan.csv
           -DSCRATCH=${CMAKE_CURRENT_BINARY_DIR}/bad_input_out.csv -P ${CMAKE_CURRENT_SOURCE_DIR}/bad_input.cmake)
+
+# From demonstration to device (tools/chat-train/README.md). The MCU demo port/demos/keepaway_gphat_demo.cpp
+# includes a committed header, since a cross build cannot run chat-train: it must be what chat-train makes of the
+# committed demonstration now (run from the source tree, as the header's "Regenerate:" line says).
+add_test(NAME chat-train.committed.keepaway_gphat
+  COMMAND ${CMAKE_COMMAND} -DCHAT_TRAIN=$<TARGET_FILE:chat-train> -DMODEL=gaussian
+          -DIN=tests/models/data/keepaway_simple_response.csv -DNAME=keepaway_gphat
+          -DEXPECTED=${PROJECT_SOURCE_DIR}/port/demos/models/keepaway_gphat.hpp
+          -DSCRATCH=${CMAKE_CURRENT_BINARY_DIR}/committed_keepaway_gphat.hpp
+          "-DOPTIONS=--actions 1,2 --checks 32"
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/committed_header.cmake
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(chat-train.committed.keepaway_gphat PROPERTIES TIMEOUT 300)
+
+# The whole path as a test: record -> fit -> the small firmware (tests/models/device) for Cortex-M4 and the host
+# -> QEMU and host runs, byte-identical. Needs arm-none-eabi-g++ and qemu-system-arm; default follows
+# CHATRL_MCU_TESTS (ON when they are found).
+find_program(CHATRL_D2D_ARM_GXX arm-none-eabi-g++)
+find_program(CHATRL_D2D_QEMU qemu-system-arm)
+set(_chatrl_d2d_default OFF)
+if(CHATRL_D2D_ARM_GXX AND CHATRL_D2D_QEMU AND (CHATRL_MCU_TESTS OR NOT DEFINED CHATRL_MCU_TESTS))
+  set(_chatrl_d2d_default ON)
+endif()
+option(CHATRL_DEVICE_TEST "ctest chat-train.demo-to-device (record, fit, build for M4, run under QEMU)"
+       ${_chatrl_d2d_default})
+if(CHATRL_DEVICE_TEST)
+  if(NOT CHATRL_D2D_ARM_GXX OR NOT CHATRL_D2D_QEMU)
+    message(FATAL_ERROR "CHATRL_DEVICE_TEST=ON needs arm-none-eabi-g++ and qemu-system-arm")
+  endif()
+  add_test(NAME chat-train.demo-to-device
+    COMMAND ${CMAKE_COMMAND} -DCHAT_TRAIN=$<TARGET_FILE:chat-train> -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+            -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/demo-to-device -DQEMU=${CHATRL_D2D_QEMU}
+            "-DGENERATOR=${CMAKE_GENERATOR}" -DWERROR=${CHATRL_WERROR}
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/demo_to_device.cmake)
+  set_tests_properties(chat-train.demo-to-device PROPERTIES TIMEOUT 900 LABELS "mcu;demo-to-device")
+endif()

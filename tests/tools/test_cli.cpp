@@ -123,7 +123,7 @@ TEST_CASE("cli: bad options are one-line errors with exit 2", "[tools][cli]") {
                  "chat-train: error: missing required option '--out' (see --help)");
   check_rejected(run({"convert", "--in", in, "--out", out, "--bogus", "1"}),
                  "chat-train: error: unknown option '--bogus' (see --help)");
-  check_rejected(run({"frobnicate"}), "chat-train: error: unknown command 'frobnicate' (commands: convert, fit, report)");
+  check_rejected(run({"frobnicate"}), "chat-train: error: unknown command 'frobnicate' (commands: convert, fit, report, record, play)");
   CHECK_FALSE(std::filesystem::exists(out));
 }
 

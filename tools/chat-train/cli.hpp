@@ -8,6 +8,8 @@
 #include "demo.hpp"
 #include "error.hpp"
 #include "fit_cmd.hpp"
+#include "play_cmd.hpp"
+#include "record_cmd.hpp"
 #include "report_cmd.hpp"
 
 #include <exception>
@@ -43,7 +45,9 @@ inline std::string main_usage() {
          "commands:\n"
          "  convert   convert a demonstration between CSV (chatrl-demo v1) and ARFF\n"
          "  fit       fit a confidence model (tree, gaussian, mlp) and export it as a C++ header\n"
-         "  report    print the paper's Table 2 columns for a demonstration\n";
+         "  report    print the paper's Table 2 columns for a demonstration\n"
+         "  record    record a demonstration from a scripted or learned demonstrator\n"
+         "  play      record a demonstration played by a human in the terminal\n";
 }
 
 /// The whole tool. argv excludes the program name.
@@ -62,7 +66,9 @@ inline int run(const std::vector<std::string>& argv, std::ostream& out, std::ost
     if (cmd == "convert") return cmd_convert(rest, out);
     if (cmd == "fit") return cmd_fit(rest, out, err);
     if (cmd == "report") return cmd_report(rest, out, err);
-    throw Error("unknown command '" + cmd + "' (commands: convert, fit, report)");
+    if (cmd == "record") return cmd_record(rest, out, err);
+    if (cmd == "play") return cmd_play(rest, out, err);
+    throw Error("unknown command '" + cmd + "' (commands: convert, fit, report, record, play)");
   } catch (const Error& e) {
     err << e.what() << "\n";
     return EXIT_BAD_INPUT;
