@@ -10,6 +10,7 @@
 #include "stats.hpp"
 #include "svg.hpp"
 
+#include "chatrl/domains/keepaway/demonstrators.hpp"
 #include "chatrl/domains/keepaway/agent.hpp"
 #include "chatrl/domains/keepaway/kwy.hpp"
 #include "chatrl/domains/keepaway/players.hpp"
@@ -49,13 +50,12 @@ struct EvalResult {
   std::string kwy;
 };
 
-template <class S>
-EvalResult run_eval(ka::PolicyKind policy, std::int64_t episodes, std::uint64_t seed, ka::Era era, bool vision,
-                    bool see, bool want_kwy) {
+template <class S, class Brain>
+EvalResult run_eval_with(Brain& brain, std::int64_t episodes, std::uint64_t seed, ka::Era era, bool vision, bool see,
+                         bool want_kwy) {
   ka::Game<S> game(era, seed);
   game.sim().rules_mut().quantised_vision = vision;
   game.sim().rules_mut().see_cadence = see;
-  ka::BenchmarkPolicy<S> brain(policy, seed);
   EvalResult r;
   if (want_kwy) r.kwy = ka::KWY_HEADER;
   const auto t0 = std::chrono::steady_clock::now();
@@ -67,6 +67,24 @@ EvalResult run_eval(ka::PolicyKind policy, std::int64_t episodes, std::uint64_t 
   }
   r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return r;
+}
+
+/// Benchmark policies (random, hold, hand) and the scripted Table 1 demonstrators (demonstrators.hpp).
+template <class S>
+EvalResult run_eval(const std::string& policy, std::int64_t episodes, std::uint64_t seed, ka::Era era, bool vision,
+                    bool see, bool want_kwy) {
+  if (policy == "simple-response" || policy == "complex-strategy" || policy == "novice") {
+    ka::Demonstrator<S> brain(policy == "simple-response"    ? ka::DemonstratorKind::simple_response
+                              : policy == "complex-strategy" ? ka::DemonstratorKind::complex_strategy
+                                                             : ka::DemonstratorKind::novice,
+                              seed);
+    return run_eval_with<S>(brain, episodes, seed, era, vision, see, want_kwy);
+  }
+  ka::BenchmarkPolicy<S> brain(policy == "random" ? ka::PolicyKind::random
+                               : policy == "hold" ? ka::PolicyKind::hold
+                                                  : ka::PolicyKind::hand,
+                               seed);
+  return run_eval_with<S>(brain, episodes, seed, era, vision, see, want_kwy);
 }
 
 double median(std::vector<double> v) {
@@ -188,15 +206,16 @@ std::string fmt1(double v) {
 int keepaway_eval(const Args& args) {
   if (args.flag("help")) {
     std::printf(
-        "usage: chat-bench eval --domain keepaway --policy random|hold|hand [--episodes N=2000] [--seed S=1]\n"
+        "usage: chat-bench eval --domain keepaway --policy random|hold|hand|simple-response|complex-strategy|novice\n"
+        "         [--episodes N=2000] [--seed S=1]\n"
         "         [--era v19|2003] [--vision quantised|exact] [--see cycle|150ms] [--scalar fixed|double] [--kwy FILE]\n"
         "         [--json]\n"
         "Runs the framework's benchmark keeper policy against the hand-coded takers; reports episode durations.\n");
     return 0;
   }
-  const std::string policy_name = args.choice("policy", "hand", {"random", "hold", "hand"});
-  const ka::PolicyKind policy =
-      policy_name == "random" ? ka::PolicyKind::random : (policy_name == "hold" ? ka::PolicyKind::hold : ka::PolicyKind::hand);
+  const std::string policy_name = args.choice(
+      "policy", "hand", {"random", "hold", "hand", "simple-response", "complex-strategy", "novice"});
+  const std::string& policy = policy_name;
   const std::int64_t episodes = args.integer("episodes", 2000, 1, 100000000);
   const auto seed = static_cast<std::uint64_t>(args.integer("seed", 1, 0, INT64_MAX));
   const ka::Era era = parse_era(args);
