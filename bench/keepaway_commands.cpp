@@ -10,6 +10,7 @@
 #include "stats.hpp"
 #include "svg.hpp"
 
+#include "chat-train/record_cmd.hpp"
 #include "chatrl/domains/keepaway/demonstrators.hpp"
 #include "chatrl/domains/keepaway/agent.hpp"
 #include "chatrl/domains/keepaway/kwy.hpp"
@@ -20,6 +21,8 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <iostream>
+#include <type_traits>
 #include <climits>
 #include <cmath>
 #include <cstdio>
@@ -73,6 +76,15 @@ EvalResult run_eval_with(Brain& brain, std::int64_t episodes, std::uint64_t seed
 template <class S>
 EvalResult run_eval(const std::string& policy, std::int64_t episodes, std::uint64_t seed, ka::Era era, bool vision,
                     bool see, bool want_kwy) {
+  if (policy == "learned-policy") {
+    if constexpr (std::is_same_v<S, Q16_16>) {
+      // chat-train record's learned demonstrator: 3 simulated hours of framework-parameter SARSA, then greedy.
+      auto keepers = chat_train::record::train_keepers(3.0, seed, era, std::cerr);
+      return run_eval_with<S>(*keepers, episodes, seed, era, vision, see, want_kwy);
+    } else {
+      throw UsageError("--policy learned-policy runs on the fixed-point path only (--scalar fixed)");
+    }
+  }
   if (policy == "simple-response" || policy == "complex-strategy" || policy == "novice") {
     ka::Demonstrator<S> brain(policy == "simple-response"    ? ka::DemonstratorKind::simple_response
                               : policy == "complex-strategy" ? ka::DemonstratorKind::complex_strategy
@@ -206,7 +218,8 @@ std::string fmt1(double v) {
 int keepaway_eval(const Args& args) {
   if (args.flag("help")) {
     std::printf(
-        "usage: chat-bench eval --domain keepaway --policy random|hold|hand|simple-response|complex-strategy|novice\n"
+        "usage: chat-bench eval --domain keepaway --policy random|hold|hand|simple-response|complex-strategy|novice|\n"
+        "         learned-policy\n"
         "         [--episodes N=2000] [--seed S=1]\n"
         "         [--era v19|2003] [--vision quantised|exact] [--see cycle|150ms] [--scalar fixed|double] [--kwy FILE]\n"
         "         [--json]\n"
@@ -214,7 +227,7 @@ int keepaway_eval(const Args& args) {
     return 0;
   }
   const std::string policy_name = args.choice(
-      "policy", "hand", {"random", "hold", "hand", "simple-response", "complex-strategy", "novice"});
+      "policy", "hand", {"random", "hold", "hand", "simple-response", "complex-strategy", "novice", "learned-policy"});
   const std::string& policy = policy_name;
   const std::int64_t episodes = args.integer("episodes", 2000, 1, 100000000);
   const auto seed = static_cast<std::uint64_t>(args.integer("seed", 1, 0, INT64_MAX));

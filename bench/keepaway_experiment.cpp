@@ -150,6 +150,13 @@ std::unique_ptr<HostModel> make_model(const std::string& m, const chat_train::Fi
     // Hold's rows only form the posterior's background: a fixed 3 clusters instead of Weka's CV search over
     // ~4,000 rows (50 s per fit); Pass1 and Pass2 keep the CV choice (the paper's 2-3 clusters).
     g.background_clusters = 3;
+    // A full 13 x 13 covariance needs 14 rows per action; a demonstration that rarely passes (the learned
+    // policy's 20 episodes can hold 11 Pass1 rows) falls back to EM's own diagonal Gaussians, as chat-train
+    // suggests.
+    std::vector<std::size_t> rows_of(ka::NUM_ACTIONS, 0);
+    for (int a : f.demo.action) ++rows_of[static_cast<std::size_t>(a)];
+    for (std::size_t n : rows_of)
+      if (n > 0 && n < ka::NUM_STATE_VARS + 1) g.full_covariance = false;
     auto p = std::make_unique<GaussianHostModel>(f, g);
     std::size_t selectable = 0;
     for (std::size_t k = 1; k < p->fit().clusters_per_action.size(); ++k) selectable += p->fit().clusters_per_action[k];

@@ -177,17 +177,19 @@ int learn_with(const mario::Level& level, std::int64_t episodes, std::int64_t tr
 int mario_eval(const Args& args) {
   if (args.flag("help")) {
     std::printf(
-        "usage: chat-bench eval --domain mario --policy noop|random|forward-jumper|forward-jumper-run|player\n"
+        "usage: chat-bench eval --domain mario --policy noop|random|forward-jumper|forward-jumper-run|player|\n"
+        "         learned-policy [--train-episodes 2000]\n"
         "         [--episodes N=50] [--seed S=0] [--difficulty D=0] [--level-seed L] [--engine-speed] [--json]\n"
         "Episode e plays level seed L if given, else S + e. The policy's RNG is Pcg32(S, agent stream).\n"
         "--engine-speed also times the engine alone (no features, no policy) over the same levels.\n");
     return 0;
   }
   const std::string policy =
-      args.choice("policy", "random", {"noop", "random", "forward-jumper", "forward-jumper-run", "player"});
+      args.choice("policy", "random", {"noop", "random", "forward-jumper", "forward-jumper-run", "player", "learned-policy"});
   const std::int64_t episodes = args.integer("episodes", 50, 1, 10000000);
   const auto seed = static_cast<std::uint64_t>(args.integer("seed", 0, 0, INT64_MAX));
   const auto difficulty = static_cast<std::int32_t>(args.integer("difficulty", 0, 0, 30));
+  const std::int64_t train_episodes = args.integer("train-episodes", 2000, 0, 100000000);
   const bool fixed_level = args.has("level-seed");
   const auto level_seed = static_cast<std::uint64_t>(args.integer("level-seed", 0, 0, INT64_MAX));
   const bool speed = args.flag("engine-speed");
@@ -198,6 +200,17 @@ int mario_eval(const Args& args) {
   auto env = std::make_unique<mario::Env<mario::Px>>();
   Pcg32 rng(seed, AGENT_STREAM);
   mario::ScriptedPlayer player(seed);  // the paper's human demonstrator, scripted (demonstrators.hpp)
+  // chat-train record's learned demonstrator: --train-episodes of Q-learning on the first level, then greedy.
+  auto learned = policy == "learned-policy" ? std::make_unique<mario::Agent<Q16_16, std::size_t{1} << 16>>() : nullptr;
+  if (learned) {
+    mario::generate_level(*level, {fixed_level ? level_seed : seed, difficulty, mario::MAX_LENGTH_TILES, true});
+    Pcg32 train_rng(seed ^ 0x747261696e696e67ULL, AGENT_STREAM);
+    Progress tp("mario eval: training learned-policy episodes", static_cast<std::size_t>(train_episodes));
+    for (std::int64_t e = 0; e < train_episodes; ++e) {
+      learned->run_episode(*env, *level, train_rng);
+      tp.tick(static_cast<std::size_t>(e + 1));
+    }
+  }
   std::vector<double> scores, dist, ticks, fitness;
   double wins = 0, total_ticks = 0, busy = 0;
   Progress progress("mario eval episodes", static_cast<std::size_t>(episodes));
@@ -205,8 +218,9 @@ int mario_eval(const Args& args) {
     const std::uint64_t ls = fixed_level ? level_seed : seed + static_cast<std::uint64_t>(e);
     if (e == 0 || !fixed_level) mario::generate_level(*level, {ls, difficulty, mario::MAX_LENGTH_TILES, true});
     const auto t0 = std::chrono::steady_clock::now();
-    const auto r = policy == "player" ? mario::run_scripted_episode(*env, *level, player)
-                                      : mario::run_policy_episode(*env, *level, parse_policy(policy), rng);
+    const auto r = policy == "player"  ? mario::run_scripted_episode(*env, *level, player)
+                   : learned != nullptr ? learned->run_greedy_episode(*env, *level)
+                                        : mario::run_policy_episode(*env, *level, parse_policy(policy), rng);
     busy += seconds_since(t0);
     scores.push_back(r.score);
     dist.push_back(r.distance_px);

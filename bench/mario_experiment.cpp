@@ -4,7 +4,7 @@
 // method's model in process (chat-train's trainers; core's integer evaluators), and learns --episodes episodes
 // of Q-learning (alpha 1/320, epsilon 0.1, gamma 0.9) on that level with PPR (phi0 = PhiD = 0.9999 per tick,
 // default action a0 = no keys): no-prior, hat1 (J48, always followed), dthat (leaf accuracy >= 0.85), gphat
-// (all 12 actions' Gaussians, posterior >= 0.8), nnhat (softmax >= 0.6), ensemble (gphat voting over
+// (all 12 actions' diagonal Gaussians, posterior >= 0.8), nnhat (softmax >= 0.6), ensemble (gphat voting over
 // 0.5..0.9). Same level and agent seed for every method of a trial. Performance is the episode's score;
 // the jumpstart window (20 episodes) is about phi's half-life (6,931 ticks = 14 episodes of ~500 ticks).
 #include "commands.hpp"
@@ -89,7 +89,9 @@ void run_job(const Options& o, const mario::Level& level, Job& job) {
     threshold = job.method == "dthat" ? o.t_dt : 0.0;
     model = std::move(t);
   } else if (job.method == "gphat" || job.method == "ensemble") {
-    auto g = std::make_unique<GaussianHostModel>(f, chat_train::GaussianFitOptions{});
+    chat_train::GaussianFitOptions go;
+    go.full_covariance = false;  // Weka EM's own diagonal Gaussians: rare actions have fewer rows than 27 + 1
+    auto g = std::make_unique<GaussianHostModel>(f, go);
     double k = 0, n = 0;
     for (auto c : g->fit().clusters_per_action)
       if (c > 0) k += static_cast<double>(c), n += 1;
