@@ -2,8 +2,8 @@
 // fixed_math.hpp: exp, log, sqrt, sin, cos and atan2 on Fixed, integer-only and bit-exact on every target.
 // Internals run in Q30 (or Q32) inside int64_t: exp reduces x = k ln2 + r, |r| <= ln2/2, and evaluates a
 // degree-8 Taylor polynomial; log normalises to m in [1/sqrt2, sqrt2) and sums the atanh series of
-// (m-1)/(m+1); sqrt is an exact rounded integer square root (table + Newton, integer-corrected); sin and cos reduce by multiples of pi/2 and evaluate
-// Taylor polynomials; atan2 is 30-step CORDIC vectoring.
+// (m-1)/(m+1); sqrt is an exact rounded integer square root (table + Newton, integer-corrected); sin and
+// cos reduce by multiples of pi/2 and evaluate Taylor polynomials; atan2 is 30-step CORDIC vectoring.
 // Accuracy: exp within 1 LSB of the correctly rounded value on [-16, 0] (checked exhaustively for Q16.16),
 // relative error below 2^-25 elsewhere; sin and cos within 1 LSB (Q16.16, Q8.24: 0.5 measured); log and
 // atan2 within 2 LSB; sqrt correctly rounded.
