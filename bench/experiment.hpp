@@ -14,7 +14,11 @@
 #include "svg.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <exception>
+#include <mutex>
+#include <thread>
 #include <map>
 #include <sstream>
 #include <string>
@@ -79,6 +83,33 @@ inline std::string stat_json(const Stat& s, const std::vector<double>& per_trial
   return "{\"mean\": " + json_number(s.mean) + ", \"std\": " + json_number(s.std) + ", \"ci95\": " +
          json_number(s.ci95) + ", \"p_vs_no_prior\": " + json_number(s.p_no_prior) + ", \"p_vs_hat\": " +
          json_number(s.p_hat) + ", \"per_trial\": " + json_array(per_trial) + "}";
+}
+
+/// Runs fn(job) for every job on `threads` threads with progress on stderr; the first exception a job throws
+/// is rethrown here after all threads stopped.
+template <class Job, class Fn>
+void run_parallel(std::vector<Job>& jobs, std::int64_t threads, const std::string& label, Fn fn) {
+  std::atomic<std::size_t> next{0};
+  std::size_t done = 0;
+  std::mutex mu;
+  std::exception_ptr failure;
+  Progress progress(label, jobs.size());
+  auto worker = [&] {
+    for (std::size_t i = next++; i < jobs.size(); i = next++) {
+      try {
+        fn(jobs[i]);
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(mu);
+        if (!failure) failure = std::current_exception();
+      }
+      std::lock_guard<std::mutex> lock(mu);
+      progress.tick(++done);
+    }
+  };
+  std::vector<std::thread> pool;
+  for (std::int64_t i = 0; i < threads; ++i) pool.emplace_back(worker);
+  for (auto& th : pool) th.join();
+  if (failure) std::rethrow_exception(failure);
 }
 
 /// Splits "a,b,c" and checks each against the known methods.

@@ -264,31 +264,14 @@ int keepaway_experiment(const Args& args) {
   std::vector<Job> jobs;
   for (std::int64_t t = o.range.first; t < o.range.second; ++t)
     for (const auto& m : o.methods) jobs.push_back(Job{t, m, {}, {}, {}, {}});
-  std::atomic<std::size_t> next{0}, done{0};
-  std::mutex progress_mutex;
-  Progress progress("keepaway experiment (trial, method) runs", jobs.size());
-  std::exception_ptr failure;
-  auto worker = [&] {
-    for (std::size_t i = next++; i < jobs.size(); i = next++) {
-      try {
-        if (o.fixed) {
-          run_job<Q16_16, Q16_16>(o, jobs[i]);
-        } else {
-          run_job<RealD, RealD>(o, jobs[i]);
-        }
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(progress_mutex);
-        if (!failure) failure = std::current_exception();
-      }
-      std::lock_guard<std::mutex> lock(progress_mutex);
-      progress.tick(++done);
-    }
-  };
   const auto t0 = std::chrono::steady_clock::now();
-  std::vector<std::thread> pool;
-  for (std::int64_t i = 0; i < o.threads; ++i) pool.emplace_back(worker);
-  for (auto& th : pool) th.join();
-  if (failure) std::rethrow_exception(failure);
+  ex::run_parallel(jobs, o.threads, "keepaway experiment (trial, method) runs", [&](Job& j) {
+    if (o.fixed) {
+      run_job<Q16_16, Q16_16>(o, j);
+    } else {
+      run_job<RealD, RealD>(o, j);
+    }
+  });
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   // Per method: per-trial metrics.

@@ -168,27 +168,8 @@ int mario_experiment(const Args& args) {
   std::vector<Job> jobs;
   for (std::int64_t t = o.range.first; t < o.range.second; ++t)
     for (const auto& m : o.methods) jobs.push_back(Job{t, m, {}});
-  std::atomic<std::size_t> next{0}, done{0};
-  std::mutex mu;
-  std::exception_ptr failure;
-  Progress progress("mario experiment (trial, method) runs", jobs.size());
-  auto worker = [&] {
-    for (std::size_t i = next++; i < jobs.size(); i = next++) {
-      try {
-        run_job(o, *level, jobs[i]);
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(mu);
-        if (!failure) failure = std::current_exception();
-      }
-      std::lock_guard<std::mutex> lock(mu);
-      progress.tick(++done);
-    }
-  };
   const auto t0 = std::chrono::steady_clock::now();
-  std::vector<std::thread> pool;
-  for (std::int64_t i = 0; i < o.threads; ++i) pool.emplace_back(worker);
-  for (auto& th : pool) th.join();
-  if (failure) std::rethrow_exception(failure);
+  ex::run_parallel(jobs, o.threads, "mario experiment (trial, method) runs", [&](Job& j) { run_job(o, *level, j); });
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   const auto nbins = static_cast<std::size_t>((o.episodes + o.block - 1) / o.block);
