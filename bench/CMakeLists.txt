@@ -8,3 +8,12 @@ target_include_directories(chat-bench PRIVATE ${PROJECT_SOURCE_DIR}/tools)  # ch
 find_package(Threads REQUIRED)
 target_link_libraries(chat-bench PRIVATE Threads::Threads)
 install(TARGETS chat-bench)
+
+# `chat-bench paper --quick`: every experiment at reduced trials, end to end (tables, JSON, CSV, SVG). A smoke
+# run of the whole pipeline, not a check of the paper's numbers; skipped under the sanitizers (10x slower).
+if(CHATRL_BUILD_TESTS AND NOT CHATRL_SANITIZE)
+  add_test(NAME bench:paper-quick
+           COMMAND ${CMAKE_COMMAND} -E env sh -c "rm -rf paper-quick && mkdir paper-quick && '$<TARGET_FILE:chat-bench>' paper --out paper-quick --quick && test -s paper-quick/mario.svg && test -s paper-quick/keepaway_simple-response.json"
+           WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(bench:paper-quick PROPERTIES TIMEOUT 900 LABELS bench)
+endif()

@@ -33,7 +33,7 @@ namespace ex = experiment;
 
 struct Options {
   std::vector<std::string> methods;
-  std::string source, demo_path, json_path, csv_path, svg_path;
+  std::string source, demo_path, json_path, csv_path, svg_path, md_path;
   std::int64_t trials = 10, threads = 2, demo_episodes = 20, jumpstart_episodes = 10;
   std::pair<std::int64_t, std::int64_t> range{0, 10};
   double hours = 20, learned_hours = 2, bin_h = 1;
@@ -232,7 +232,7 @@ int keepaway_experiment(const Args& args) {
         "         [--trials K=10] [--hours H=20] [--seed S=1] [--threads T=2] [--trial-range A:B]\n"
         "         [--scalar fixed|float=fixed] [--params paper|framework=paper] [--era v19|2003=v19]\n"
         "         [--demo-episodes 20] [--jumpstart-episodes 10] [--learned-hours 2] [--phi-decay 0.999]\n"
-        "         [--threshold-gp 0.9] [--threshold-nn 0.6] [--threshold-dt 0.85] [--json F] [--csv F] [--svg F]\n"
+        "         [--threshold-gp 0.9] [--threshold-nn 0.6] [--threshold-dt 0.85] [--json F] [--csv F] [--svg F] [--md F]\n"
         "Methods: no-prior hat1 hat2 gphat nnhat dthat ensemble (CHAT section 6). Jumpstart: mean duration of\n"
         "the first --jumpstart-episodes episodes minus no-prior's; total reward: area under duration vs hours.\n");
     return 0;
@@ -259,6 +259,7 @@ int keepaway_experiment(const Args& args) {
   o.json_path = args.str("json", "");
   o.csv_path = args.str("csv", "");
   o.svg_path = args.str("svg", "");
+  o.md_path = args.str("md", "");
   args.reject_unused();
 
   std::vector<Job> jobs;
@@ -393,12 +394,16 @@ int keepaway_experiment(const Args& args) {
              cell(nanmean(p.acc) * 100, "%.1f %%") + " | " + cell(nanmean(p.clusters), "%.1f") + " |\n";
   }
   json += "\n }}\n";
-  std::printf("Keepaway 3v2, CHAT (%s demonstration, %lld episodes, mean %.2f s), %s parameters, %s rules, %s, "
-              "%lld trials x %.3g h, %.1f s wall\n\n%s",
+  char head[1024];
+  std::snprintf(head, sizeof head, "Keepaway 3v2, CHAT (%s demonstration, %lld episodes, mean %.2f s), %s parameters, %s rules, %s, "
+              "%lld trials x %.3g h, %.1f s wall\n\n",
               o.demo_path.empty() ? o.source.c_str() : o.demo_path.c_str(), static_cast<long long>(o.demo_episodes),
               nanmean(demo_means), ka::to_string(o.params), o.era == ka::Era::v19 ? "v19" : "2003",
               o.fixed ? "fixed point" : "float reference", static_cast<long long>(o.range.second - o.range.first),
-              o.hours, wall, table.c_str());
+              o.hours, wall);
+  const std::string md = std::string(head) + table;
+  std::fputs(md.c_str(), stdout);
+  if (!o.md_path.empty()) write_file_atomic(o.md_path, md);
   if (!o.json_path.empty()) write_file_atomic(o.json_path, json);
   if (!o.csv_path.empty()) write_file_atomic(o.csv_path, csv);
   if (!o.svg_path.empty()) write_file_atomic(o.svg_path, render_svg(plot));

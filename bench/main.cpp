@@ -49,9 +49,59 @@ int demo(const Args& args) {
   return rc;
 }
 
+/// Runs one chat-bench command line (the words after "chat-bench <verb>").
+int run_words(int (*fn)(const Args&), std::vector<std::string> words) {
+  std::vector<char*> argv;
+  for (auto& w : words) argv.push_back(w.data());
+  const Args inner(static_cast<int>(argv.size()), argv.data(), 2, {"help"});
+  return fn(inner);
+}
+
+/// `chat-bench paper --out DIR [--quick]`: every experiment of the paper's sections 5 and 6 that chat-bench
+/// runs, each writing DIR/<name>.md (its table), .json, .csv and .svg.
+int paper(const Args& args) {
+  if (args.flag("help")) {
+    std::printf("usage: chat-bench paper --out DIR [--quick] [--threads T=2]\n"
+                "Keepaway (section 6): the four Table 1 demonstrations x {no-prior, hat1, hat2, gphat} (Tables 2, 3,\n"
+                "Figure 5) and simple-response with dthat, nnhat and the threshold ensemble (Figure 6); Mario (section\n"
+                "5, Figure 1): no-prior, hat1, dthat, gphat, nnhat, ensemble. Full: 10 trials x 20 h / 3000 episodes;\n"
+                "--quick: 2 trials x 1 h / 200 episodes (under 5 minutes on 2 cores).\n");
+    return 0;
+  }
+  const std::string out = args.str("out", "");
+  const bool quick = args.flag("quick");
+  const std::string threads = std::to_string(args.integer("threads", 2, 1, 256));
+  args.reject_unused();
+  if (out.empty()) throw chatrl::bench::UsageError("paper: --out DIR is required");
+  const std::string trials = quick ? "2" : "10", hours = quick ? "1" : "20", episodes = quick ? "200" : "3000";
+  const std::vector<std::pair<std::string, std::string>> sources = {
+      {"simple-response", "no-prior,hat1,hat2,gphat,dthat,nnhat,ensemble"},
+      {"complex-strategy", "no-prior,hat1,hat2,gphat"},
+      {"novice", "no-prior,hat1,hat2,gphat"},
+      {"learned-policy", "no-prior,hat1,hat2,gphat"}};
+  for (const auto& [source, methods] : sources) {
+    std::string name = out + "/keepaway_" + source;
+    std::fprintf(stderr, "paper: keepaway %s -> %s.md\n", source.c_str(), name.c_str());
+    run_words(chatrl::bench::keepaway_experiment,
+              {"chat-bench", "experiment", "--methods", methods, "--source", source, "--trials", trials, "--hours",
+               hours, "--threads", threads, "--json", name + ".json", "--csv", name + ".csv", "--svg", name + ".svg",
+               "--md", name + ".md"});
+  }
+  const std::string name = out + "/mario";
+  std::fprintf(stderr, "paper: mario -> %s.md\n", name.c_str());
+  run_words(chatrl::bench::mario_experiment,
+            {"chat-bench", "experiment", "--methods", "no-prior,hat1,dthat,gphat,nnhat,ensemble", "--trials", trials,
+             "--episodes", episodes, "--block", quick ? "20" : "100", "--threads", threads, "--json", name + ".json",
+             "--csv", name + ".csv", "--svg", name + ".svg", "--md", name + ".md"});
+  std::fprintf(stderr, "paper: done; tables in %s/*.md\n", out.c_str());
+  return 0;
+}
+
 const Command COMMANDS[] = {
     {"demo", nullptr, "CHAT on Keepaway: no-prior vs HAT vs GPHAT, jumpstart and total reward (the main job)", {},
      demo},
+    {"paper", nullptr, "every experiment of the paper's sections 5 and 6 into --out DIR (--quick for CI)", {"quick"},
+     paper},
     {"perf", nullptr, "chatrl's host cost: sim speed, ns per decision and update, sizes", {"json"}, chatrl::bench::perf},
     {"learn", "mountain-car", "SARSA on Mountain Car: steps per episode, fixed vs float", {"json"},
      chatrl::bench::mountain_car_learn},

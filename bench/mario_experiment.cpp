@@ -31,7 +31,7 @@ namespace ex = experiment;
 
 struct Options {
   std::vector<std::string> methods;
-  std::string json_path, csv_path, svg_path;
+  std::string json_path, csv_path, svg_path, md_path;
   std::int64_t trials = 10, threads = 2, demo_episodes = 20, jumpstart_episodes = 20, episodes = 3000, block = 100;
   std::pair<std::int64_t, std::int64_t> range{0, 10};
   std::uint64_t seed = 1, level_seed = 0;
@@ -136,7 +136,7 @@ int mario_experiment(const Args& args) {
         "         [--trials K=10] [--episodes N=3000] [--block B=100] [--seed S=1] [--level-seed L=0]\n"
         "         [--threads T=2] [--trial-range A:B] [--demo-episodes 20] [--jumpstart-episodes 20]\n"
         "         [--phi-decay 0.9999] [--threshold-gp 0.8] [--threshold-nn 0.6] [--threshold-dt 0.85]\n"
-        "         [--json F] [--csv F] [--svg F]\n"
+        "         [--json F] [--csv F] [--svg F] [--md F]\n"
         "Jumpstart: mean score of the first --jumpstart-episodes episodes minus no-prior's; total reward: area\n"
         "under score vs episodes (block means x block width).\n");
     return 0;
@@ -161,6 +161,7 @@ int mario_experiment(const Args& args) {
   o.json_path = args.str("json", "");
   o.csv_path = args.str("csv", "");
   o.svg_path = args.str("svg", "");
+  o.md_path = args.str("md", "");
   args.reject_unused();
 
   auto level = std::make_unique<mario::Level>();
@@ -271,11 +272,15 @@ int mario_experiment(const Args& args) {
              cell(nanmean(p.decisions), "%.0f") + " |\n";
   }
   json += "\n }}\n";
-  std::printf("Mario, CHAT (scripted player, %lld demonstration episodes, mean %.0f points), level seed %llu, "
-              "%lld trials x %lld episodes, %.1f s wall\n\n%s",
+  char head[1024];
+  std::snprintf(head, sizeof head, "Mario, CHAT (scripted player, %lld demonstration episodes, mean %.0f points), level seed %llu, "
+              "%lld trials x %lld episodes, %.1f s wall\n\n",
               static_cast<long long>(o.demo_episodes), nanmean(pm[o.methods.front()].demo),
               static_cast<unsigned long long>(o.level_seed), static_cast<long long>(o.range.second - o.range.first),
-              static_cast<long long>(o.episodes), wall, table.c_str());
+              static_cast<long long>(o.episodes), wall);
+  const std::string md = std::string(head) + table;
+  std::fputs(md.c_str(), stdout);
+  if (!o.md_path.empty()) write_file_atomic(o.md_path, md);
   if (!o.json_path.empty()) write_file_atomic(o.json_path, json);
   if (!o.csv_path.empty()) write_file_atomic(o.csv_path, csv);
   if (!o.svg_path.empty()) write_file_atomic(o.svg_path, render_svg(plot));
