@@ -38,6 +38,8 @@ struct Options {
   std::pair<std::int64_t, std::int64_t> range{0, 10};
   double hours = 20, learned_hours = 2, bin_h = 1;
   double t_gp = 0.9, t_nn = 0.6, t_dt = 0.85, phi_decay = 0.999;
+  confidence::GaussianConfidence gp_mode = confidence::GaussianConfidence::posterior_cluster;
+  std::int64_t gp_background_clusters = 3;
   std::uint64_t seed = 1;
   bool fixed = true;
   ka::ParamSet params = ka::ParamSet::paper;
@@ -147,9 +149,11 @@ std::unique_ptr<HostModel> make_model(const std::string& m, const chat_train::Fi
   if (m == "gphat" || m == "ensemble") {
     chat_train::GaussianFitOptions g;
     g.actions = {1, 2};  // section 4.3: classifiers for Pass1 and Pass2 only; Hold is a0
-    // Hold's rows only form the posterior's background: a fixed 3 clusters instead of Weka's CV search over
-    // ~4,000 rows (50 s per fit); Pass1 and Pass2 keep the CV choice (the paper's 2-3 clusters).
-    g.background_clusters = 3;
+    g.mode = o.gp_mode;
+    // Hold's rows only form the posterior's background: by default a fixed 3 clusters instead of Weka's CV
+    // search over ~1,000-4,000 rows (up to 50 s per fit; --gp-background-clusters -1 runs it); Pass1 and Pass2
+    // keep the CV choice (the paper's 2-3 clusters).
+    g.background_clusters = static_cast<int>(o.gp_background_clusters);
     // A full 13 x 13 covariance needs 14 rows per action; a demonstration that rarely passes (the learned
     // policy's 20 episodes can hold 11 Pass1 rows) falls back to EM's own diagonal Gaussians, as chat-train
     // suggests.
@@ -232,7 +236,9 @@ int keepaway_experiment(const Args& args) {
         "         [--trials K=10] [--hours H=20] [--seed S=1] [--threads T=2] [--trial-range A:B]\n"
         "         [--scalar fixed|float=fixed] [--params paper|framework=paper] [--era v19|2003=v19]\n"
         "         [--demo-episodes 20] [--jumpstart-episodes 10] [--learned-hours 2] [--phi-decay 0.999]\n"
-        "         [--threshold-gp 0.9] [--threshold-nn 0.6] [--threshold-dt 0.85] [--json F] [--csv F] [--svg F] [--md F]\n"
+        "         [--threshold-gp 0.9] [--threshold-nn 0.6] [--threshold-dt 0.85]\n"
+        "         [--gp-confidence posterior-cluster|posterior-action] [--gp-background-clusters 3|-1]\n"
+        "         [--json F] [--csv F] [--svg F] [--md F]\n"
         "Methods: no-prior hat1 hat2 gphat nnhat dthat ensemble (CHAT section 6). Jumpstart: mean duration of\n"
         "the first --jumpstart-episodes episodes minus no-prior's; total reward: area under duration vs hours.\n");
     return 0;
@@ -256,6 +262,11 @@ int keepaway_experiment(const Args& args) {
   o.t_gp = args.real("threshold-gp", 0.9, 0, 1);
   o.t_nn = args.real("threshold-nn", 0.6, 0, 1);
   o.t_dt = args.real("threshold-dt", 0.85, 0, 1);
+  o.gp_background_clusters = args.integer("gp-background-clusters", 3, -1, 64);
+  if (o.gp_background_clusters == 0) throw UsageError("--gp-background-clusters must be -1 (Weka's CV) or 1..64");
+  const std::string gpc = args.choice("gp-confidence", "posterior-cluster", {"posterior-cluster", "posterior-action"});
+  o.gp_mode = gpc == "posterior-action" ? confidence::GaussianConfidence::posterior_action
+                                        : confidence::GaussianConfidence::posterior_cluster;
   o.json_path = args.str("json", "");
   o.csv_path = args.str("csv", "");
   o.svg_path = args.str("svg", "");
