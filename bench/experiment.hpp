@@ -16,6 +16,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstdio>
 #include <exception>
 #include <mutex>
 #include <thread>
@@ -65,6 +66,50 @@ inline double first_mean(const Curve& c, std::size_t n) {
   const std::size_t m = std::min(n, c.y.size());
   for (std::size_t i = 0; i < m; ++i) s += c.y[i];
   return m ? s / static_cast<double>(m) : std::nan("");
+}
+
+/// Mean of the finite values; NaN when there are none.
+inline double nanmean(const std::vector<double>& v) {
+  double s = 0;
+  std::size_t n = 0;
+  for (double x : v)
+    if (std::isfinite(x)) s += x, ++n;
+  return n ? s / static_cast<double>(n) : std::nan("");
+}
+
+/// A table cell: v printed with fmt, or "-" when v is not finite.
+inline std::string cell(double v, const char* fmt) {
+  if (!std::isfinite(v)) return "-";
+  char b[64];
+  std::snprintf(b, sizeof b, fmt, v);
+  return b;
+}
+
+/// The mean over trials of binned curves, with its 95 % CI per bin, and the plot series drawn at bin centres.
+struct MeanCurve {
+  std::vector<double> bin_start, mean, ci95;
+  Series series;
+};
+
+inline MeanCurve mean_curve(const std::string& name, const std::vector<std::vector<double>>& bins, std::size_t nbins,
+                            double width) {
+  MeanCurve c;
+  c.series.name = name;
+  for (std::size_t k = 0; k < nbins; ++k) {
+    std::vector<double> v;
+    for (const auto& b : bins)
+      if (std::isfinite(b[k])) v.push_back(b[k]);
+    const double avg = v.empty() ? std::nan("") : stats::mean(v);
+    const double h = v.size() > 1 ? stats::ci95_halfwidth(v) : 0.0;
+    c.bin_start.push_back(static_cast<double>(k) * width);
+    c.mean.push_back(avg);
+    c.ci95.push_back(h);
+    c.series.x.push_back((static_cast<double>(k) + 0.5) * width);
+    c.series.y.push_back(avg);
+    c.series.lo.push_back(avg - h);
+    c.series.hi.push_back(avg + h);
+  }
+  return c;
 }
 
 struct Stat {

@@ -312,13 +312,8 @@ int keepaway_experiment(const Args& args) {
   const std::string hat = pm.count("hat2") ? "hat2" : (pm.count("hat1") ? "hat1" : "");
   const double np_js = have_np ? stats::mean(pm["no-prior"].js) : std::nan("");
 
-  auto nanmean = [](const std::vector<double>& v) {
-    double s = 0;
-    std::size_t n = 0;
-    for (double x : v)
-      if (std::isfinite(x)) s += x, ++n;
-    return n ? s / static_cast<double>(n) : std::nan("");
-  };
+  using ex::cell;
+  using ex::nanmean;
 
   std::string json = "{\"domain\": \"keepaway\", \"source\": \"" + (o.demo_path.empty() ? o.source : o.demo_path) +
                      "\", \"scalar\": \"" + (o.fixed ? "fixed" : "float") + "\", \"params\": \"" +
@@ -357,23 +352,8 @@ int keepaway_experiment(const Args& args) {
     }
     std::vector<double> js_rel;
     for (double v : p.js) js_rel.push_back(v - np_js);
-    // Mean curve with CI per bin.
-    Series s{m, {}, {}, {}, {}};
-    std::vector<double> curve_mean, curve_ci;
-    for (std::size_t k = 0; k < nbins; ++k) {
-      std::vector<double> v;
-      for (const auto& b : p.bins)
-        if (std::isfinite(b[k])) v.push_back(b[k]);
-      const double mu = v.empty() ? std::nan("") : stats::mean(v);
-      const double h = v.size() > 1 ? stats::ci95_halfwidth(v) : 0.0;
-      curve_mean.push_back(mu);
-      curve_ci.push_back(h);
-      s.x.push_back((static_cast<double>(k) + 0.5) * o.bin_h);
-      s.y.push_back(mu);
-      s.lo.push_back(mu - h);
-      s.hi.push_back(mu + h);
-    }
-    plot.series.push_back(s);
+    const ex::MeanCurve curve = ex::mean_curve(m, p.bins, nbins, o.bin_h);
+    plot.series.push_back(curve.series);
     for (std::size_t t = 0; t < p.bins.size(); ++t)
       for (std::size_t k = 0; k < nbins; ++k)
         csv += m + "," + std::to_string(o.range.first + static_cast<std::int64_t>(t)) + "," +
@@ -386,18 +366,9 @@ int keepaway_experiment(const Args& args) {
             ",\n   \"tree_depth\": " + json_number(nanmean(p.depth)) + ", \"accuracy\": " + json_number(nanmean(p.acc)) +
             ", \"clusters_per_action\": " + json_number(nanmean(p.clusters)) +
             ", \"model_decisions\": " + json_number(nanmean(p.reuse)) +
-            ",\n   \"curve\": {\"bin_start_h\": " + json_array([&] {
-              std::vector<double> x;
-              for (std::size_t k = 0; k < nbins; ++k) x.push_back(static_cast<double>(k) * o.bin_h);
-              return x;
-            }()) + ", \"mean\": " + json_array(curve_mean) + ", \"ci95\": " + json_array(curve_ci) + "}}";
+            ",\n   \"curve\": {\"bin_start_h\": " + json_array(curve.bin_start) + ", \"mean\": " +
+            json_array(curve.mean) + ", \"ci95\": " + json_array(curve.ci95) + "}}";
     first_method = false;
-    auto cell = [](double v, const char* fmt) {
-      char b[64];
-      if (!std::isfinite(v)) return std::string("-");
-      std::snprintf(b, sizeof b, fmt, v);
-      return std::string(b);
-    };
     table += "| " + m + " | " + cell(js.mean, "%+.2f") + " +- " + cell(js.ci95, "%.2f") + " | " +
              cell(js.p_no_prior, "%.2g") + " | " + cell(a5.mean, "%.1f") + " | " + cell(a.mean, "%.1f") + " +- " +
              cell(a.ci95, "%.1f") + " | " + cell(a.p_no_prior, "%.2g") + " | " + cell(a.p_hat, "%.2g") + " | " +

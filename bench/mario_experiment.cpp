@@ -193,13 +193,8 @@ int mario_experiment(const Args& args) {
     p.decisions.push_back(static_cast<double>(j.model_decisions));
     p.demo.push_back(j.demo_score);
   }
-  auto nanmean = [](const std::vector<double>& v) {
-    double s = 0;
-    std::size_t n = 0;
-    for (double x : v)
-      if (std::isfinite(x)) s += x, ++n;
-    return n ? s / static_cast<double>(n) : std::nan("");
-  };
+  using ex::cell;
+  using ex::nanmean;
   const bool have_np = pm.count("no-prior") != 0;
   const double np_js = have_np ? stats::mean(pm["no-prior"].js) : std::nan("");
   const bool have_hat = pm.count("hat1") != 0;
@@ -217,12 +212,6 @@ int mario_experiment(const Args& args) {
             "episode", "score (block mean)", {}};
   std::string csv = "method,trial,block_start_episode,mean_score\n";
   bool first = true;
-  auto cell = [](double v, const char* fmt) {
-    char b[64];
-    if (!std::isfinite(v)) return std::string("-");
-    std::snprintf(b, sizeof b, fmt, v);
-    return std::string(b);
-  };
   for (const auto& m : o.methods) {
     PerMethod& p = pm[m];
     ex::Stat js = ex::stat_of(p.js), a = ex::stat_of(p.area), last = ex::stat_of(p.last);
@@ -235,23 +224,10 @@ int mario_experiment(const Args& args) {
       js.p_hat = stats::welch(p.js, pm["hat1"].js).p;
       a.p_hat = stats::welch(p.area, pm["hat1"].area).p;
     }
-    std::vector<double> js_rel, cm, cc, cx;
+    std::vector<double> js_rel;
     for (double v : p.js) js_rel.push_back(v - np_js);
-    Series s{m, {}, {}, {}, {}};
-    for (std::size_t k = 0; k < nbins; ++k) {
-      std::vector<double> v;
-      for (const auto& b : p.bins)
-        if (std::isfinite(b[k])) v.push_back(b[k]);
-      const double avg = v.empty() ? std::nan("") : stats::mean(v), h = v.size() > 1 ? stats::ci95_halfwidth(v) : 0.0;
-      cm.push_back(avg);
-      cc.push_back(h);
-      cx.push_back(static_cast<double>(k) * width);
-      s.x.push_back((static_cast<double>(k) + 0.5) * width);
-      s.y.push_back(avg);
-      s.lo.push_back(avg - h);
-      s.hi.push_back(avg + h);
-    }
-    plot.series.push_back(s);
+    const ex::MeanCurve curve = ex::mean_curve(m, p.bins, nbins, width);
+    plot.series.push_back(curve.series);
     for (std::size_t t = 0; t < p.bins.size(); ++t)
       for (std::size_t k = 0; k < nbins; ++k)
         csv += m + "," + std::to_string(o.range.first + static_cast<std::int64_t>(t)) + "," +
@@ -262,8 +238,8 @@ int mario_experiment(const Args& args) {
             ex::stat_json(last, p.last) + ",\n   \"accuracy\": " + json_number(nanmean(p.acc)) +
             ", \"tree_depth\": " + json_number(nanmean(p.depth)) + ", \"clusters_per_action\": " +
             json_number(nanmean(p.clusters)) + ", \"model_decisions\": " + json_number(nanmean(p.decisions)) +
-            ",\n   \"curve\": {\"block_start_episode\": " + json_array(cx) + ", \"mean\": " + json_array(cm) +
-            ", \"ci95\": " + json_array(cc) + "}}";
+            ",\n   \"curve\": {\"block_start_episode\": " + json_array(curve.bin_start) + ", \"mean\": " +
+            json_array(curve.mean) + ", \"ci95\": " + json_array(curve.ci95) + "}}";
     first = false;
     table += "| " + m + " | " + cell(js.mean, "%+.0f") + " +- " + cell(js.ci95, "%.0f") + " | " +
              cell(js.p_no_prior, "%.2g") + " | " + cell(js.p_hat, "%.2g") + " | " + cell(a.mean, "%.0f") + " +- " +

@@ -51,24 +51,9 @@ struct Agent {
 
   /// Plays one episode on level from its start, learning online; the loop is bounded by the time limit.
   EpisodeResult run_episode(Env<S>& env, const Level& level, Pcg32& rng, Mode start_mode = Mode::fire) noexcept {
-    env.reset(level, start_mode);
-    Tiles tiles{};
-    tiles[0] = hash_state(env.state(), static_cast<std::uint32_t>(Memory));
-    bool greedy = true;
-    std::size_t action = choose(tiles, rng, greedy);
-    learner.start(tiles, action);
-    const Unit gamma = learner.params().gamma;
-    for (std::int32_t t = 0; t < TIME_LIMIT_TICKS + 1 && !env.done(); ++t) {
-      const W r = W::from_int(env.step(action));
-      if (env.done()) {
-        learner.end(r);
-        break;
-      }
-      tiles[0] = hash_state(env.state(), static_cast<std::uint32_t>(Memory));
-      action = choose(tiles, rng, greedy);
-      learner.step(r, gamma, tiles, action, greedy);
-    }
-    return episode_result(env);
+    return learn_episode(env, level, start_mode, [&](const Tiles& tiles, bool& greedy) {
+      return choose(tiles, rng, greedy);
+    });
   }
 
   /// One episode with CHAT's probabilistic policy reuse (Algorithm 1): ppr decides, per tick, between the
@@ -77,25 +62,11 @@ struct Agent {
   template <class Model, class P>
   EpisodeResult run_episode_ppr(Env<S>& env, const Level& level, Pcg32& rng, Ppr<P, typename Model::Confidence>& ppr,
                                 const Model& model, Mode start_mode = Mode::fire) noexcept {
-    env.reset(level, start_mode);
-    Tiles tiles{};
-    tiles[0] = hash_state(env.state(), static_cast<std::uint32_t>(Memory));
-    bool greedy = true;
-    std::size_t action = choose_ppr(tiles, env.features(), rng, ppr, model, greedy);
-    learner.start(tiles, action);
-    const Unit gamma = learner.params().gamma;
-    for (std::int32_t t = 0; t < TIME_LIMIT_TICKS + 1 && !env.done(); ++t) {
-      const W r = W::from_int(env.step(action));
-      if (env.done()) {
-        learner.end(r);
-        break;
-      }
-      tiles[0] = hash_state(env.state(), static_cast<std::uint32_t>(Memory));
-      action = choose_ppr(tiles, env.features(), rng, ppr, model, greedy);
-      learner.step(r, gamma, tiles, action, greedy);
-    }
+    const EpisodeResult r = learn_episode(env, level, start_mode, [&](const Tiles& tiles, bool& greedy) {
+      return choose_ppr(tiles, env.features(), rng, ppr, model, greedy);
+    });
     ppr.end_episode();
-    return episode_result(env);
+    return r;
   }
 
   /// One episode of the greedy policy on Q, learning nothing (the paper's Figure 2 "without prior").
@@ -117,6 +88,29 @@ struct Agent {
   Learner learner;
 
  private:
+  /// One learning episode: choose(tiles, greedy) picks each action; one-step Q-learning on what was executed.
+  template <class Choose>
+  EpisodeResult learn_episode(Env<S>& env, const Level& level, Mode start_mode, Choose choose_action) noexcept {
+    env.reset(level, start_mode);
+    Tiles tiles{};
+    tiles[0] = hash_state(env.state(), static_cast<std::uint32_t>(Memory));
+    bool greedy = true;
+    std::size_t action = choose_action(tiles, greedy);
+    learner.start(tiles, action);
+    const Unit gamma = learner.params().gamma;
+    for (std::int32_t t = 0; t < TIME_LIMIT_TICKS + 1 && !env.done(); ++t) {
+      const W r = W::from_int(env.step(action));
+      if (env.done()) {
+        learner.end(r);
+        break;
+      }
+      tiles[0] = hash_state(env.state(), static_cast<std::uint32_t>(Memory));
+      action = choose_action(tiles, greedy);
+      learner.step(r, gamma, tiles, action, greedy);
+    }
+    return episode_result(env);
+  }
+
   static std::size_t lowest_argmax(const typename Learner::Values& q) noexcept {
     std::size_t best = 0;
     for (std::size_t a = 1; a < NUM_ACTIONS; ++a)
