@@ -23,3 +23,11 @@ add_test(NAME install:find_package_and_add_subdirectory
          COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DBUILD_DIR=${PROJECT_BINARY_DIR}
                  -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install-check -P ${CMAKE_CURRENT_SOURCE_DIR}/install/check.cmake)
 set_tests_properties(install:find_package_and_add_subdirectory PROPERTIES TIMEOUT 300)
+
+# Fault tests for chat-train's outputs: unwritable directory, file-size limit, full disk (a private tmpfs when
+# unshare -m works), killed inside the write, SIGTERM during the write and during a recording.
+if(CHATRL_BUILD_TOOLS)  # chat-train is defined later (tools/), the generator expression resolves it
+  add_test(NAME tools:faults COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/faults.sh $<TARGET_FILE:chat-train>
+                                     ${CMAKE_CURRENT_BINARY_DIR}/faults)
+  set_tests_properties(tools:faults PROPERTIES TIMEOUT 120 FAIL_REGULAR_EXPRESSION "FAIL:")
+endif()

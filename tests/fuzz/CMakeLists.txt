@@ -23,3 +23,4 @@ chatrl_fuzz_target(fixed)
 chatrl_fuzz_target(agent)
 chatrl_fuzz_target(cli)
 chatrl_fuzz_target(demo)  # chat-train's CSV and ARFF readers (first byte: 0 CSV, 1 ARFF)
+chatrl_fuzz_target(model)  # exported-model parameters (tree, Gaussian, MLP) and states through them

@@ -156,6 +156,14 @@ TEST_CASE("play: bad key files are one located error, exit 2, nothing written", 
     CHECK(tools_test::slurp(old) == "precious\n");
     CHECK_FALSE(std::filesystem::exists(old + ".tmp"));
   }
+  // A key file is capped at MAX_KEYS presses (10 x h*1000000 is exactly the cap; one more is refused).
+  std::string huge;
+  for (int i = 0; i < 10; ++i) huge += "h*1000000 ";
+  tools_test::spit(keys, huge + "\n  h\n");
+  const auto big = run({"play", "--domain", "keepaway", "--keys", keys, "--out", old});
+  CHECK(big.status == chat_train::EXIT_BAD_INPUT);
+  CHECK(big.err == keys + ":2:3: error: more than 10000000 key presses in one file\n");
+  CHECK(tools_test::slurp(old) == "precious\n");
   const std::string missing = s.path("no-keys.txt");
   const auto r = run({"play", "--domain", "mario", "--keys", missing, "--out", old});
   CHECK(r.status == chat_train::EXIT_BAD_INPUT);

@@ -8,6 +8,7 @@
 // Every malformed input throws chat_train::Error naming file, line and column. Host-only.
 #pragma once
 
+#include "atomic_file.hpp"
 #include "error.hpp"
 
 #include <algorithm>
@@ -309,25 +310,11 @@ inline std::string meta_words(const Demo& d) {
   return s;
 }
 
-/// Writes `content` to `path` through `path.tmp` and a rename, so a failure never leaves a partial file and
-/// never touches an existing one.
+/// Writes `content` to `path` through `path.tmp`, fsync and a rename (atomic_file.hpp), so a failure never
+/// leaves a partial file and never touches an existing one; a failure is a located error naming `path`.
 inline void write_file_atomically(const std::string& path, const std::string& content) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw Error(path, 1, 1, std::string("cannot write file: ") + std::strerror(errno));
-    out.write(content.data(), static_cast<std::streamsize>(content.size()));
-    out.flush();
-    if (!out) {
-      std::remove(tmp.c_str());
-      throw Error(path, 1, 1, "write failed");
-    }
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    const int e = errno;
-    std::remove(tmp.c_str());
-    throw Error(path, 1, 1, std::string("cannot rename the temporary file: ") + std::strerror(e));
-  }
+  const std::string why = chatrl::host_io::write_file_atomic(path, content, "chat-train");
+  if (!why.empty()) throw Error(path, 1, 1, why);
 }
 
 inline bool ends_with(const std::string& s, const std::string& suffix) {

@@ -11,6 +11,7 @@
 #include "tree_fit.hpp"
 
 #include <ostream>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -67,6 +68,7 @@ inline int cmd_fit(const std::vector<std::string>& argv, std::ostream& out, std:
   const std::string path = args.required("out");
   const std::string name = args.required("name");
   check_model_name(name);
+  std::ostringstream summary;  // printed after the header is written
   if (model != "tree" && model != "gaussian" && model != "mlp")
     throw Error("--model must be tree, gaussian or mlp, got '" + model + "'");
   const auto checks = static_cast<std::size_t>(args.integer("checks", 0, 0, 10000000));
@@ -95,7 +97,7 @@ inline int cmd_fit(const std::vector<std::string>& argv, std::ostream& out, std:
                 (o.one_vs_all >= 0 ? " --one-vs-all " + std::to_string(o.one_vs_all) : "");
     const TreeFitResult r = fit_tree(f, o, h, checks);
     header = r.header;
-    out << "tree " << name << ": " << r.num_leaves << " leaves, " << r.num_nodes << " nodes, depth " << r.depth
+    summary << "tree " << name << ": " << r.num_leaves << " leaves, " << r.num_nodes << " nodes, depth " << r.depth
         << ", training accuracy " << comment_number(100 * r.training_accuracy) << " % over " << r.rows << " rows\n";
   } else if (model == "gaussian") {
     GaussianFitOptions o;
@@ -145,13 +147,13 @@ inline int cmd_fit(const std::vector<std::string>& argv, std::ostream& out, std:
                 std::to_string(o.em.seed);
     const GaussianFitResult r = fit_gaussian(f, o, h, checks);
     header = r.header;
-    out << "gaussian " << name << ": clusters per action [";
-    for (std::size_t a = 0; a < r.clusters_per_action.size(); ++a) out << (a ? ", " : "") << r.clusters_per_action[a];
-    out << "], " << r.model.clusters.size() << " Gaussians, W in Q" << r.q.w_frac << "; fixed vs double on " << r.rows
+    summary << "gaussian " << name << ": clusters per action [";
+    for (std::size_t a = 0; a < r.clusters_per_action.size(); ++a) summary << (a ? ", " : "") << r.clusters_per_action[a];
+    summary << "], " << r.model.clusters.size() << " Gaussians, W in Q" << r.q.w_frac << "; fixed vs double on " << r.rows
         << " rows: action agreement " << comment_number(100 * r.agreement) << " %, max |confidence error| "
         << comment_number(r.max_confidence_error) << "; training accuracy " << comment_number(100 * r.training_accuracy)
         << " %\n";
-    for (const auto& note : r.notes) out << "  " << note << "\n";
+    for (const auto& note : r.notes) summary << "  " << note << "\n";
   } else {
     MlpFitOptions o;
     o.epochs = static_cast<int>(args.integer("epochs", 300, 1, 100000));
@@ -162,12 +164,13 @@ inline int cmd_fit(const std::vector<std::string>& argv, std::ostream& out, std:
                 " --seed " + std::to_string(o.seed);
     const MlpFitResult r = fit_mlp(f, o, h, checks);
     header = r.header;
-    out << "mlp " << name << ": training accuracy " << comment_number(100 * r.training_accuracy)
+    summary << "mlp " << name << ": training accuracy " << comment_number(100 * r.training_accuracy)
         << " %; int8 vs double on " << r.rows << " rows: argmax agreement " << comment_number(100 * r.agreement)
         << " %, max |probability error| " << comment_number(r.max_probability_error) << " (mean "
         << comment_number(r.mean_probability_error) << ")\n";
   }
   detail::write_file_atomically(path, header);
+  out << summary.str();  // only once the header is in place: a failed write prints nothing on stdout
   return 0;
 }
 

@@ -311,8 +311,8 @@ inline MlpFitResult fit_mlp(const FitData& f, const MlpFitOptions& o, const Head
   s += "    {{" + ints(q.b3, 10) + "\n    }},  // b3\n";
   s += "    " + req(q.logit_scale) + ",  // output accumulator difference -> logit difference, raw Q16.16\n};\n";
   s += "static_assert(params.zp1 == -128 && params.zp2 == -128, \"ReLU outputs use zero point -128 (TFLite)\");\n";
-  s += "static_assert(params.logit_scale.multiplier >= (1 << 30) && params.r1.multiplier >= (1 << 30) &&\n"
-       "              params.r2.multiplier >= (1 << 30), \"Q31 multipliers are normalised to [2^30, 2^31)\");\n";
+  s += "static_assert(confidence::validate_mlp(params) == ModelStatus::ok,\n"
+       "              \"Q31 multipliers in [2^30, 2^31), shifts in range (confidence::validate_mlp)\");\n";
   s += "inline constexpr confidence::Mlp<ModelConfidence, NUM_FEATURES, HIDDEN1, HIDDEN2, NUM_ACTIONS> model{params};\n\n";
   const auto rows = check_rows(n, max_checks);
   std::vector<std::size_t> actions;

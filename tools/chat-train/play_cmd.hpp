@@ -47,6 +47,7 @@ using S = record::S;
 inline constexpr const char* KEEPAWAY_KEYS = "h12q";            ///< Hold, Pass1, Pass2, quit
 inline constexpr const char* MARIO_KEYS = "sadwxqezciuoQ";      ///< the 12 actions in id order, then quit
 inline constexpr long long MAX_REPEAT = 1000000;
+inline constexpr std::size_t MAX_KEYS = 10000000;  ///< a whole key file: 3,000 Mario episodes of 3,000 ticks
 
 /// Mario action of key k (MARIO_KEYS order = action ids 0..11), or -1.
 inline int mario_action_of(int k) {
@@ -88,6 +89,8 @@ inline std::vector<KeyPress> read_keys(const std::string& path, const char* vali
         detail::Field f{tok.substr(2), col + 2, false};
         count = detail::parse_integer(path, ln, f, 1, MAX_REPEAT, "repeat count");
       }
+      if (static_cast<std::size_t>(count) > MAX_KEYS - keys.size())
+        throw Error(path, ln, col, "more than " + std::to_string(MAX_KEYS) + " key presses in one file");
       for (long long n = 0; n < count; ++n) keys.push_back({tok[0], ln, col});
     }
   }

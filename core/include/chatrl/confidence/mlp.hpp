@@ -45,6 +45,20 @@ struct MlpParams {
   Requant logit_scale;  ///< int32 accumulator difference -> logit difference in raw Q16.16
 };
 
+/// Bounds the int8 path is proven for (chat-train's header static_asserts it): every Q31 multiplier normalised
+/// to [2^30, 2^31) (so a requantised non-positive logit difference stays non-positive), every total shift
+/// 31 + shift in [1, 62], ReLU zero points in [-128, 127]. Weights and biases need no check: the int64
+/// accumulators hold any int8 x int32 sum of these sizes.
+template <std::size_t NF, std::size_t H1, std::size_t H2, std::size_t NA>
+constexpr ModelStatus validate_mlp(const MlpParams<NF, H1, H2, NA>& p) noexcept {
+  auto ok = [](Requant r) { return r.multiplier >= (std::int32_t{1} << 30) && r.shift >= -30 && r.shift <= 31; };
+  for (const Requant& r : p.input_scale)
+    if (!ok(r)) return ModelStatus::parameter_range;
+  if (!ok(p.r1) || !ok(p.r2) || !ok(p.logit_scale)) return ModelStatus::parameter_range;
+  if (p.zp1 < -128 || p.zp1 > 127 || p.zp2 < -128 || p.zp2 > 127) return ModelStatus::parameter_range;
+  return ModelStatus::ok;
+}
+
 namespace detail {
 
 /// round(x * m / 2^(31 + shift)), x clamped to int32 first: one 64-bit product, one rounding.
