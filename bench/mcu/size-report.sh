@@ -32,6 +32,7 @@ COMPONENTS=(
   "console write + formatting (Line, decimal)|chatrl-hello|chatrl-empty"
   "mountain car simulator|mountain-car-sim|chatrl-hello"
   "agent: CMAC + Q + SARSA + eps-greedy, weights|mountain-car-demo|mountain-car-sim"
+  "models: GPHAT + J48 + int8 MLP + PPR, checks|model-bench|chatrl-hello"
 )
 
 declare -A text data bss

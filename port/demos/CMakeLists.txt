@@ -3,7 +3,8 @@
 # only, so the host-vs-MCU tests can require byte-identical output. chatrl-empty is the size baseline,
 # chatrl-hello the port smoke test; mountain-car-sim the simulator alone; mountain-car-demo learns and prints one
 # line per episode; mountain-car-bench is the instruction-count harness (bench/mcu/insn-count.sh); mario-demo
-# learns a generated Mario level with Q-learning.
+# learns a generated Mario level with Q-learning; model-bench is the instruction-count harness of the confidence
+# models (GPHAT, PPR with GPHAT, J48 tree, int8 MLP; bench/mcu/insn-count.sh --program model-bench).
 chatrl_add_program(chatrl-empty SOURCES empty.cpp)
 chatrl_add_program(chatrl-hello SOURCES hello.cpp)
 chatrl_add_program(mountain-car-sim SOURCES mountain_car_sim.cpp)
@@ -12,6 +13,7 @@ chatrl_add_program(mountain-car-bench SOURCES mountain_car_bench.cpp)
 chatrl_add_program(mario-demo SOURCES mario_demo.cpp)
 chatrl_add_program(keepaway-gphat-demo SOURCES keepaway_gphat_demo.cpp)
 chatrl_add_program(keepaway-demo SOURCES keepaway_demo.cpp)
+chatrl_add_program(model-bench SOURCES model_bench.cpp)
 
 if(CMAKE_CROSSCOMPILING)
   # Must fail to link (see heap_canary.cpp); only the heap-link-fails test builds it.

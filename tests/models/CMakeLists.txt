@@ -63,6 +63,33 @@ add_test(NAME chat-train.committed.keepaway_gphat
           -P ${CMAKE_CURRENT_SOURCE_DIR}/committed_header.cmake
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(chat-train.committed.keepaway_gphat PROPERTIES TIMEOUT 300)
+# The other committed headers of port/demos/models (port/demos/model_bench.cpp): a J48 tree of the same Keepaway
+# demonstration, and the int8 MLP of a recorded Mario player demonstration (tests/models/data/mario_player.csv:
+# `chat-train record --domain mario --source player --episodes 2 --seed 1`, 1060 rows, 62 KiB).
+add_test(NAME chat-train.committed.keepaway_tree
+  COMMAND ${CMAKE_COMMAND} -DCHAT_TRAIN=$<TARGET_FILE:chat-train> -DMODEL=tree
+          -DIN=tests/models/data/keepaway_simple_response.csv -DNAME=keepaway_tree
+          -DEXPECTED=${PROJECT_SOURCE_DIR}/port/demos/models/keepaway_tree.hpp
+          -DSCRATCH=${CMAKE_CURRENT_BINARY_DIR}/committed_keepaway_tree.hpp
+          "-DOPTIONS=--checks 128"
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/committed_header.cmake
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+add_test(NAME chat-train.committed.mario_mlp
+  COMMAND ${CMAKE_COMMAND} -DCHAT_TRAIN=$<TARGET_FILE:chat-train> -DMODEL=mlp
+          -DIN=tests/models/data/mario_player.csv -DNAME=mario_mlp
+          -DEXPECTED=${PROJECT_SOURCE_DIR}/port/demos/models/mario_mlp.hpp
+          -DSCRATCH=${CMAKE_CURRENT_BINARY_DIR}/committed_mario_mlp.hpp
+          "-DOPTIONS=--checks 64"
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/committed_header.cmake
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(chat-train.committed.keepaway_tree chat-train.committed.mario_mlp PROPERTIES TIMEOUT 300)
+# The committed Mario demonstration is what `record` makes today (same options, same bytes).
+add_test(NAME chat-train.committed.mario_player_csv
+  COMMAND ${CMAKE_COMMAND} -DCHAT_TRAIN=$<TARGET_FILE:chat-train> -DEXPECTED=${MODELS_DATA}/mario_player.csv
+          -DSCRATCH=${CMAKE_CURRENT_BINARY_DIR}/committed_mario_player.csv
+          "-DRECORD=--domain;mario;--source;player;--episodes;2;--seed;1"
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/committed_recording.cmake)
+set_tests_properties(chat-train.committed.mario_player_csv PROPERTIES TIMEOUT 120)
 
 # The whole path as a test: record -> fit -> the small firmware (tests/models/device) for Cortex-M4 and the host
 # -> QEMU and host runs, byte-identical. Needs arm-none-eabi-g++ and qemu-system-arm; default follows
