@@ -103,6 +103,7 @@ class Engine {
     num_order_ = num_added_ = 0;
     num_shell_checks_ = num_fire_checks_ = 0;
     for (auto& s : slot_used_) s = false;
+    tmpl_first_ = 0;
     for (std::size_t i = 0; i < MAX_TEMPLATES; ++i) {
       tmpl_last_visible_[i] = -2;
       tmpl_dead_[i] = false;
@@ -268,9 +269,11 @@ class Engine {
   void spawn() noexcept {
     const std::int32_t cam = trunc_int(x_cam_);
     const std::int32_t x0 = cam / TILE_PX - 1, x1 = (cam + VIEW_W_PX) / TILE_PX + 1;
-    for (std::uint16_t i = 0; i < level_.num_templates; ++i) {
+    // Templates are sorted by x: start at the first with x >= x0 (a cursor that follows the camera both ways).
+    while (tmpl_first_ > 0 && level_.templates[tmpl_first_ - 1].x >= x0) --tmpl_first_;
+    while (tmpl_first_ < level_.num_templates && level_.templates[tmpl_first_].x < x0) ++tmpl_first_;
+    for (std::uint16_t i = tmpl_first_; i < level_.num_templates; ++i) {
       const Template& t = level_.templates[i];
-      if (t.x < x0) continue;
       if (t.x > x1) break;
       const std::int32_t dir = spawn_dir(t.x);
       if (tmpl_last_visible_[i] != tick_ - 1 && !tmpl_live_[i] && !tmpl_dead_[i]) spawn_template(i, t, dir);
@@ -923,6 +926,7 @@ class Engine {
   std::array<std::uint8_t, MAX_SPRITES> order_{}, added_{}, shell_checks_{}, fire_checks_{};
   std::size_t num_order_ = 0, num_added_ = 0, num_shell_checks_ = 0, num_fire_checks_ = 0;
   std::array<std::int32_t, MAX_TEMPLATES> tmpl_last_visible_{};
+  std::uint16_t tmpl_first_ = 0;  ///< spawn(): first template with x >= the camera's first column
   std::array<bool, MAX_TEMPLATES> tmpl_dead_{}, tmpl_live_{};
 };
 

@@ -111,48 +111,52 @@ class FeatureTracker {
     f[feature::CAN_JUMP] = (!m.on_ground || m.may_jump) ? 1 : 0;
     f[feature::ON_GROUND] = m.on_ground ? 1 : 0;
 
-    // The merged scene around Mario's cell: cols 6..12, rows 9 - 3 - h + 1 .. 12 (h = 1 small, 2 large).
+    // The merged scene around Mario's cell: cols 6..12, rows 9 - 3 - h + 1 .. 12 (h = 1 small, 2 large), tiles
+    // overwritten by the sprites in pool order. Tiles never read as an enemy (TILE_OBS has no 80 or 93) and no
+    // sprite reads as an obstacle, so only the sprite layer is built: the enemy features come from the cells a
+    // sprite wrote last, the three obstacle cells from the tiles where no sprite is.
     const std::int32_t mx = trunc_int(m.x) / TILE_PX, my = trunc_int(m.y) / TILE_PX;
     const std::int32_t h = m.mode() == Mode::small ? 1 : 2;
     const std::int32_t y_first = 9 - 3 - h + 1;
-    std::array<std::int8_t, 7 * 8> scene{};  // [col 6..12][row y_first..12]
     const std::int32_t rows = 12 - y_first + 1;
-    for (std::int32_t sx = 0; sx < 7; ++sx)
-      for (std::int32_t sy = 0; sy < rows; ++sy)
-        scene[static_cast<std::size_t>(sx * 8 + sy)] = tile_value(e.level(), mx + sx - 3, my + y_first + sy - 9);
+    std::array<std::int8_t, 7 * 8> sprite_layer{};  // [col 6..12][row y_first..12], 0 = no sprite
+    std::array<std::uint8_t, MAX_SPRITES> written{};  // each written cell once
+    std::size_t num_written = 0;
     for (std::size_t i = 0; i < e.num_sprites(); ++i) {
       const Body<S>& b = e.sprite(i);
       const std::int8_t v = sprite_scene_value(b.kind);
       if (v == 0 || b.map_x < 0 || b.map_y < 0) continue;
       const std::int32_t sx = b.map_x - mx + 3, sy = b.map_y - my + 9 - y_first;
       if (sx < 0 || sx >= 7 || sy < 0 || sy >= rows) continue;
-      scene[static_cast<std::size_t>(sx * 8 + sy)] = v;
+      const auto cell = static_cast<std::size_t>(sx * 8 + sy);
+      if (sprite_layer[cell] == 0 && num_written < written.size()) written[num_written++] = static_cast<std::uint8_t>(cell);
+      sprite_layer[cell] = v;
     }
     std::int32_t total = 0;
-    for (std::int32_t sx = 0; sx < 7; ++sx) {
-      for (std::int32_t sy = 0; sy < rows; ++sy) {
-        const std::int8_t v = scene[static_cast<std::size_t>(sx * 8 + sy)];
-        if (v != OBS_ENEMY && v != OBS_SPIKY) continue;
-        const std::int32_t x = sx + 6, y = sy + y_first;
-        const std::int32_t dx = x - 9, dy = y - 9;
-        const std::int32_t dist_y = y >= 9 ? y - 9 : 9 - h - y + 1;
-        const std::int32_t adx = dx < 0 ? -dx : dx;
-        std::int32_t level = -1;
-        if (adx <= 1 && dist_y <= 1) level = 0;
-        else if (adx <= 3 && dist_y <= 3) level = 1;
-        const std::uint8_t d = direction_code(dx, dy);
-        if (level < 0 || d == 8) continue;
-        f[(level == 0 ? feature::ENEMY_NEAR : feature::ENEMY_MID) + d] = 1;
-        ++total;
-      }
+    for (std::size_t k = 0; k < num_written; ++k) {
+      const std::size_t cell = written[k];
+      const std::int8_t v = sprite_layer[cell];
+      if (v != OBS_ENEMY && v != OBS_SPIKY) continue;
+      const std::int32_t x = static_cast<std::int32_t>(cell / 8) + 6, y = static_cast<std::int32_t>(cell % 8) + y_first;
+      const std::int32_t dx = x - 9, dy = y - 9;
+      const std::int32_t dist_y = y >= 9 ? y - 9 : 9 - h - y + 1;
+      const std::int32_t adx = dx < 0 ? -dx : dx;
+      std::int32_t level = -1;
+      if (adx <= 1 && dist_y <= 1) level = 0;
+      else if (adx <= 3 && dist_y <= 3) level = 1;
+      const std::uint8_t d = direction_code(dx, dy);
+      if (level < 0 || d == 8) continue;
+      f[(level == 0 ? feature::ENEMY_NEAR : feature::ENEMY_MID) + d] = 1;
+      ++total;
     }
     f[feature::KILLED_BY_STOMP] = c.kills_stomp > last_kills_stomp_ ? 1 : 0;
     f[feature::KILLED_BY_FIRE] = (total < last_total_enemies_ && c.kills_fire > last_kills_fire_) ? 1 : 0;
     last_total_enemies_ = total;
     last_kills_fire_ = c.kills_fire;
     last_kills_stomp_ = c.kills_stomp;
-    for (std::int32_t r = 0; r < 3; ++r) {
-      const std::int8_t v = scene[static_cast<std::size_t>(4 * 8 + (10 - r) - y_first)];
+    for (std::int32_t r = 0; r < 3; ++r) {  // column 10 (one tile ahead), rows 10, 9, 8
+      const std::int8_t sv = sprite_layer[static_cast<std::size_t>(4 * 8 + (10 - r) - y_first)];
+      const std::int8_t v = sv != 0 ? sv : tile_value(e.level(), mx + 1, my + 1 - r);
       f[feature::OBSTACLE + static_cast<std::size_t>(r)] =
           (v == OBS_BRICK || v == OBS_SOLID || v == OBS_PIPE || v == OBS_LADDER) ? 1 : 0;
     }
