@@ -13,7 +13,21 @@ install(TARGETS chat-bench)
 # run of the whole pipeline, not a check of the paper's numbers; skipped under the sanitizers (10x slower).
 if(CHATRL_BUILD_TESTS AND NOT CHATRL_SANITIZE)
   add_test(NAME bench:paper-quick
-           COMMAND ${CMAKE_COMMAND} -E env sh -c "rm -rf paper-quick && mkdir paper-quick && '$<TARGET_FILE:chat-bench>' paper --out paper-quick --quick && test -s paper-quick/mario.svg && test -s paper-quick/keepaway_simple-response.json"
+           COMMAND ${CMAKE_COMMAND} -E env sh -c "rm -rf paper-quick && mkdir paper-quick && '$<TARGET_FILE:chat-bench>' paper --out paper-quick --quick && test -s paper-quick/mario.svg && test -s paper-quick/keepaway_simple-response.json && test -s paper-quick/mario_figure2.svg && test -s paper-quick/mario_figure3.json && test -s paper-quick/mario_figure4.csv"
            WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(bench:paper-quick PROPERTIES TIMEOUT 900 LABELS bench)
+endif()
+
+# `chat-bench merge`: slices 0:1 + 1:2 of a tiny Keepaway and Mario experiment merge to the unsliced 0:2 run's
+# JSON (wall time aside), CSV and SVG; overlapping, missing, mismatched and malformed slices are refused.
+if(CHATRL_BUILD_TESTS)
+  add_test(NAME bench:merge
+           COMMAND ${CMAKE_COMMAND} -E env sh -c "rm -rf merge-check && mkdir merge-check && cd merge-check && sh '${CMAKE_CURRENT_SOURCE_DIR}/merge_check.sh' '$<TARGET_FILE:chat-bench>'"
+           WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(bench:merge PROPERTIES TIMEOUT 120 LABELS bench)
+  # `chat-bench soak` on 1e5 cycles (about 1 s): no weight saturates, the report is written.
+  add_test(NAME bench:soak-small
+           COMMAND ${CMAKE_COMMAND} -E env sh -c "'$<TARGET_FILE:chat-bench>' soak --domain keepaway --steps 100000 --json soak-small.json && grep -q '\"ok\": true' soak-small.json"
+           WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(bench:soak-small PROPERTIES TIMEOUT 120 LABELS bench)
 endif()

@@ -23,10 +23,16 @@ struct UsageError : std::runtime_error {
 
 class Args {
  public:
-  /// Parses argv[first..]; `flags` names the options that take no value.
-  Args(int argc, char** argv, int first, std::set<std::string> flags) : flags_(std::move(flags)) {
+  /// Parses argv[first..]; `flags` names the options that take no value. Words that are not options are an
+  /// error unless `positional` (then positional() returns them in order).
+  Args(int argc, char** argv, int first, std::set<std::string> flags, bool positional = false)
+      : flags_(std::move(flags)) {
     for (int i = first; i < argc; ++i) {
       std::string a = argv[i];
+      if (positional && (a.rfind("--", 0) != 0 || a.size() < 3)) {
+        positional_.push_back(a);
+        continue;
+      }
       if (a.rfind("--", 0) != 0 || a.size() < 3) throw UsageError("unexpected argument '" + a + "'");
       std::string key = a.substr(2);
       if (flags_.count(key) != 0) {
@@ -84,6 +90,7 @@ class Args {
     return v;
   }
   bool flag(const std::string& key) const { return has(key); }
+  const std::vector<std::string>& positional() const { return positional_; }
 
   /// Call after reading every option: an option nobody read is a typo, and an error.
   void reject_unused() const {
@@ -94,6 +101,7 @@ class Args {
  private:
   std::set<std::string> flags_;
   std::map<std::string, std::string> values_;
+  std::vector<std::string> positional_;
   mutable std::set<std::string> used_;
 };
 

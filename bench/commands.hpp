@@ -14,6 +14,9 @@ int keepaway_experiment(const Args& args);  // keepaway_experiment.cpp
 int mario_eval(const Args& args);          // mario_commands.cpp
 int mario_learn(const Args& args);         // mario_commands.cpp
 int mario_experiment(const Args& args);    // mario_experiment.cpp
+int mario_figure(const Args& args);        // mario_figures.cpp
 int perf(const Args& args);                // perf_commands.cpp
+int keepaway_soak(const Args& args);       // soak_commands.cpp
+int merge(const Args& args);               // merge_commands.cpp
 
 }  // namespace chatrl::bench

@@ -10,6 +10,7 @@
 // jumpstart window defaults to the first 10 episodes.
 #include "commands.hpp"
 #include "experiment.hpp"
+#include "merge.hpp"
 #include "models.hpp"
 
 #include "chatrl/confidence/ensemble.hpp"
@@ -226,23 +227,8 @@ void run_job(const Options& o, Job& job) {
   }
 }
 
-}  // namespace
-
-int keepaway_experiment(const Args& args) {
-  if (args.flag("help")) {
-    std::printf(
-        "usage: chat-bench experiment --domain keepaway [--methods LIST=no-prior,hat1,hat2,gphat]\n"
-        "         [--source simple-response|complex-strategy|novice|learned-policy=simple-response | --demo FILE]\n"
-        "         [--trials K=10] [--hours H=20] [--seed S=1] [--threads T=2] [--trial-range A:B]\n"
-        "         [--scalar fixed|float=fixed] [--params paper|framework=paper] [--era v19|2003=v19]\n"
-        "         [--demo-episodes 20] [--jumpstart-episodes 10] [--learned-hours 2] [--phi-decay 0.999]\n"
-        "         [--threshold-gp 0.9] [--threshold-nn 0.6] [--threshold-dt 0.85]\n"
-        "         [--gp-confidence posterior-cluster|posterior-action] [--gp-background-clusters 3|-1]\n"
-        "         [--json F] [--csv F] [--svg F] [--md F]\n"
-        "Methods: no-prior hat1 hat2 gphat nnhat dthat ensemble (CHAT section 6). Jumpstart: mean duration of\n"
-        "the first --jumpstart-episodes episodes minus no-prior's; total reward: area under duration vs hours.\n");
-    return 0;
-  }
+/// The options of a command line (`--help` handled by the caller).
+Options parse_options(const Args& args) {
   Options o;
   o.methods = ex::parse_methods(args.str("methods", "no-prior,hat1,hat2,gphat"));
   o.demo_path = args.str("demo", "");
@@ -272,41 +258,99 @@ int keepaway_experiment(const Args& args) {
   o.svg_path = args.str("svg", "");
   o.md_path = args.str("md", "");
   args.reject_unused();
+  return o;
+}
 
-  std::vector<Job> jobs;
-  for (std::int64_t t = o.range.first; t < o.range.second; ++t)
-    for (const auto& m : o.methods) jobs.push_back(Job{t, m, {}, {}, {}, {}});
-  const auto t0 = std::chrono::steady_clock::now();
-  ex::run_parallel(jobs, o.threads, "keepaway experiment (trial, method) runs", [&](Job& j) {
-    if (o.fixed) {
-      run_job<Q16_16, Q16_16>(o, j);
-    } else {
-      run_job<RealD, RealD>(o, j);
-    }
-  });
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+/// Every option that changes a result, as canonical strings (numbers as %.17g): what merge compares and the
+/// command line it re-parses.
+std::string settings_of(const Options& o) {
+  std::string methods;
+  for (const auto& m : o.methods) methods += (methods.empty() ? "" : ",") + m;
+  std::vector<std::pair<std::string, std::string>> kv = {
+      {"methods", methods},
+      {"source", o.source},
+      {"trials", std::to_string(o.trials)},
+      {"hours", exact_number(o.hours)},
+      {"seed", std::to_string(o.seed)},
+      {"scalar", o.fixed ? "fixed" : "float"},
+      {"params", ka::to_string(o.params)},
+      {"era", o.era == ka::Era::v19 ? "v19" : "2003"},
+      {"demo-episodes", std::to_string(o.demo_episodes)},
+      {"jumpstart-episodes", std::to_string(o.jumpstart_episodes)},
+      {"learned-hours", exact_number(o.learned_hours)},
+      {"phi-decay", exact_number(o.phi_decay)},
+      {"threshold-gp", exact_number(o.t_gp)},
+      {"threshold-nn", exact_number(o.t_nn)},
+      {"threshold-dt", exact_number(o.t_dt)},
+      {"gp-confidence", o.gp_mode == confidence::GaussianConfidence::posterior_action ? "posterior-action"
+                                                                                      : "posterior-cluster"},
+      {"gp-background-clusters", std::to_string(o.gp_background_clusters)}};
+  if (!o.demo_path.empty()) kv.insert(kv.begin() + 2, {"demo", o.demo_path});
+  return settings_json(kv);
+}
 
-  // Per method: per-trial metrics.
-  const auto nbins = static_cast<std::size_t>(std::ceil(o.hours / o.bin_h - 1e-9));
+/// One (trial, method) run reduced to what the statistics need; merge reads these back from "raw".
+struct Row {
+  std::int64_t trial = 0;
+  std::string method;
+  std::vector<double> bins;
+  double js = 0, area5 = 0, area = 0, final_bin = 0, depth = 0, acc = 0, clusters = 0, reuse = 0, demo_mean = 0;
+};
+
+std::size_t num_bins(const Options& o) { return static_cast<std::size_t>(std::ceil(o.hours / o.bin_h - 1e-9)); }
+
+Row row_of(const Options& o, const Job& j) {
+  Row r;
+  r.trial = j.trial;
+  r.method = j.method;
+  r.bins = ex::binned(j.curve, o.bin_h, num_bins(o));
+  r.js = ex::first_mean(j.curve, static_cast<std::size_t>(o.jumpstart_episodes));
+  r.area5 = ex::area(r.bins, o.bin_h, std::min(5.0, o.hours));
+  r.area = ex::area(r.bins, o.bin_h, o.hours);
+  r.final_bin = r.bins.empty() ? std::nan("") : r.bins.back();
+  r.depth = j.ms.depth;
+  r.acc = j.ms.accuracy;
+  r.clusters = j.ms.clusters;
+  r.reuse = static_cast<double>(j.counts.model);
+  r.demo_mean = j.ds.mean_duration_s;
+  return r;
+}
+
+std::string raw_json(const std::vector<Row>& rows) {
+  std::string s = "[";
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const Row& r = rows[i];
+    s += std::string(i ? ",\n  " : "\n  ") + "{\"trial\": " + std::to_string(r.trial) + ", \"method\": \"" + r.method +
+         "\", \"jumpstart\": " + exact_number(r.js) + ", \"area5\": " + exact_number(r.area5) + ", \"area\": " +
+         exact_number(r.area) + ", \"final_bin\": " + exact_number(r.final_bin) + ", \"depth\": " +
+         exact_number(r.depth) + ", \"accuracy\": " + exact_number(r.acc) + ", \"clusters\": " +
+         exact_number(r.clusters) + ", \"model_decisions\": " + exact_number(r.reuse) + ", \"demo_mean\": " +
+         exact_number(r.demo_mean) + ", \"bins\": " + exact_array(r.bins) + "}";
+  }
+  return s + "]";
+}
+
+/// Tables, JSON, CSV and SVG from the rows (trial order, then method order), for a run or a merge.
+MergeOutputs summarize(const Options& o, const std::vector<Row>& rows, double wall) {
+  const std::size_t nbins = num_bins(o);
   struct PerMethod {
     std::vector<double> js, area5, area, final_bin, depth, acc, clusters, reuse;
     std::vector<std::vector<double>> bins;
   };
   std::map<std::string, PerMethod> pm;
   std::vector<double> demo_means;
-  for (const Job& j : jobs) {
-    PerMethod& p = pm[j.method];
-    const auto b = ex::binned(j.curve, o.bin_h, nbins);
-    p.bins.push_back(b);
-    p.js.push_back(ex::first_mean(j.curve, static_cast<std::size_t>(o.jumpstart_episodes)));
-    p.area5.push_back(ex::area(b, o.bin_h, std::min(5.0, o.hours)));
-    p.area.push_back(ex::area(b, o.bin_h, o.hours));
-    p.final_bin.push_back(b.empty() ? std::nan("") : b.back());
-    p.depth.push_back(j.ms.depth);
-    p.acc.push_back(j.ms.accuracy);
-    p.clusters.push_back(j.ms.clusters);
-    p.reuse.push_back(static_cast<double>(j.counts.model));
-    if (j.method == o.methods.front()) demo_means.push_back(j.ds.mean_duration_s);
+  for (const Row& r : rows) {
+    PerMethod& p = pm[r.method];
+    p.bins.push_back(r.bins);
+    p.js.push_back(r.js);
+    p.area5.push_back(r.area5);
+    p.area.push_back(r.area);
+    p.final_bin.push_back(r.final_bin);
+    p.depth.push_back(r.depth);
+    p.acc.push_back(r.acc);
+    p.clusters.push_back(r.clusters);
+    p.reuse.push_back(r.reuse);
+    if (r.method == o.methods.front()) demo_means.push_back(r.demo_mean);
   }
   const bool have_np = pm.count("no-prior") != 0;
   const std::string hat = pm.count("hat2") ? "hat2" : (pm.count("hat1") ? "hat1" : "");
@@ -375,7 +419,8 @@ int keepaway_experiment(const Args& args) {
              cell(fin.mean, "%.2f") + " | " + cell(nanmean(p.depth), "%.1f") + " | " +
              cell(nanmean(p.acc) * 100, "%.1f %%") + " | " + cell(nanmean(p.clusters), "%.1f") + " |\n";
   }
-  json += "\n }}\n";
+  json += "\n },\n \"trials_total\": " + std::to_string(o.trials) + ", \"settings\": " + settings_of(o) +
+          ",\n \"raw\": " + raw_json(rows) + "}\n";
   char head[1024];
   std::snprintf(head, sizeof head, "Keepaway 3v2, CHAT (%s demonstration, %lld episodes, mean %.2f s), %s parameters, %s rules, %s, "
               "%lld trials x %.3g h, %.1f s wall\n\n",
@@ -383,12 +428,107 @@ int keepaway_experiment(const Args& args) {
               nanmean(demo_means), ka::to_string(o.params), o.era == ka::Era::v19 ? "v19" : "2003",
               o.fixed ? "fixed point" : "float reference", static_cast<long long>(o.range.second - o.range.first),
               o.hours, wall);
-  const std::string md = std::string(head) + table;
-  std::fputs(md.c_str(), stdout);
-  if (!o.md_path.empty()) write_file_atomic(o.md_path, md);
-  if (!o.json_path.empty()) write_file_atomic(o.json_path, json);
-  if (!o.csv_path.empty()) write_file_atomic(o.csv_path, csv);
-  if (!o.svg_path.empty()) write_file_atomic(o.svg_path, render_svg(plot));
+  MergeOutputs out;
+  out.md = std::string(head) + table;
+  out.json = json;
+  out.csv = csv;
+  out.svg = render_svg(plot);
+  return out;
+}
+
+void write_outputs(const MergeOutputs& paths, const MergeOutputs& out) {
+  std::fputs(out.md.c_str(), stdout);
+  if (!paths.md.empty()) write_file_atomic(paths.md, out.md);
+  if (!paths.json.empty()) write_file_atomic(paths.json, out.json);
+  if (!paths.csv.empty()) write_file_atomic(paths.csv, out.csv);
+  if (!paths.svg.empty()) write_file_atomic(paths.svg, out.svg);
+}
+
+}  // namespace
+
+int keepaway_experiment(const Args& args) {
+  if (args.flag("help")) {
+    std::printf(
+        "usage: chat-bench experiment --domain keepaway [--methods LIST=no-prior,hat1,hat2,gphat]\n"
+        "         [--source simple-response|complex-strategy|novice|learned-policy=simple-response | --demo FILE]\n"
+        "         [--trials K=10] [--hours H=20] [--seed S=1] [--threads T=2] [--trial-range A:B]\n"
+        "         [--scalar fixed|float=fixed] [--params paper|framework=paper] [--era v19|2003=v19]\n"
+        "         [--demo-episodes 20] [--jumpstart-episodes 10] [--learned-hours 2] [--phi-decay 0.999]\n"
+        "         [--threshold-gp 0.9] [--threshold-nn 0.6] [--threshold-dt 0.85]\n"
+        "         [--gp-confidence posterior-cluster|posterior-action] [--gp-background-clusters 3|-1]\n"
+        "         [--json F] [--csv F] [--svg F] [--md F]\n"
+        "Methods: no-prior hat1 hat2 gphat nnhat dthat ensemble (CHAT section 6). Jumpstart: mean duration of\n"
+        "the first --jumpstart-episodes episodes minus no-prior's; total reward: area under duration vs hours.\n");
+    return 0;
+  }
+  const Options o = parse_options(args);
+
+  std::vector<Job> jobs;
+  for (std::int64_t t = o.range.first; t < o.range.second; ++t)
+    for (const auto& m : o.methods) jobs.push_back(Job{t, m, {}, {}, {}, {}});
+  const auto t0 = std::chrono::steady_clock::now();
+  ex::run_parallel(jobs, o.threads, "keepaway experiment (trial, method) runs", [&](Job& j) {
+    if (o.fixed) {
+      run_job<Q16_16, Q16_16>(o, j);
+    } else {
+      run_job<RealD, RealD>(o, j);
+    }
+  });
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::vector<Row> rows;
+  for (const Job& j : jobs) rows.push_back(row_of(o, j));
+  write_outputs({o.json_path, o.csv_path, o.svg_path, o.md_path}, summarize(o, rows, wall));
+  return 0;
+}
+
+int keepaway_merge(const std::vector<MergeSlice>& slices, const MergeOutputs& paths) {
+  const json::Reader first(slices.front().root, slices.front().path);
+  std::vector<std::string> words = settings_words(first);
+  words.push_back("--trial-range");
+  words.push_back("0:" + std::to_string(slices.back().second));
+  std::vector<char*> argv;
+  for (auto& w : words) argv.push_back(w.data());
+  Options o;
+  try {
+    o = parse_options(Args(static_cast<int>(argv.size()), argv.data(), 2, {"help"}));
+  } catch (const UsageError& e) {
+    first.fail(std::string("settings: ") + e.what());
+  }
+  if (o.trials != slices.back().second) first.fail("trials_total does not match settings.trials");
+  std::vector<Row> rows;
+  double wall = 0;
+  for (const MergeSlice& sl : slices) {
+    const json::Reader r(sl.root, sl.path);
+    const json::Value& raw = r.at(sl.root, "raw");
+    if (!raw.is(json::Value::Kind::array)) r.fail("member \"raw\" is not an array");
+    std::size_t k = 0;
+    for (std::int64_t t = sl.first; t < sl.second; ++t)
+      for (const auto& m : o.methods) {
+        if (k >= raw.items.size()) r.fail("raw holds fewer rows than its trials x methods");
+        const json::Value& v = raw.items[k++];
+        Row row;
+        row.trial = static_cast<std::int64_t>(r.number(v, "trial"));
+        row.method = r.string(v, "method");
+        if (row.trial != t || row.method != m)
+          r.fail("raw row " + std::to_string(k - 1) + " is (" + std::to_string(row.trial) + ", " + row.method +
+                 "), expected (" + std::to_string(t) + ", " + m + ")");
+        row.js = r.number(v, "jumpstart");
+        row.area5 = r.number(v, "area5");
+        row.area = r.number(v, "area");
+        row.final_bin = r.number(v, "final_bin");
+        row.depth = r.number(v, "depth");
+        row.acc = r.number(v, "accuracy");
+        row.clusters = r.number(v, "clusters");
+        row.reuse = r.number(v, "model_decisions");
+        row.demo_mean = r.number(v, "demo_mean");
+        row.bins = r.numbers(v, "bins");
+        if (row.bins.size() != num_bins(o)) r.fail("raw row " + std::to_string(k - 1) + " has the wrong number of bins");
+        rows.push_back(std::move(row));
+      }
+    if (k != raw.items.size()) r.fail("raw holds more rows than its trials x methods");
+    wall += sl.wall_s;
+  }
+  write_outputs(paths, summarize(o, rows, wall));
   return 0;
 }
 

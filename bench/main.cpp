@@ -64,8 +64,9 @@ int paper(const Args& args) {
     std::printf("usage: chat-bench paper --out DIR [--quick] [--threads T=2]\n"
                 "Keepaway (section 6): the four Table 1 demonstrations x {no-prior, hat1, hat2, gphat} (Tables 2, 3,\n"
                 "Figure 5) and simple-response with dthat, nnhat and the threshold ensemble (Figure 6); Mario (section\n"
-                "5, Figure 1): no-prior, hat1, dthat, gphat, nnhat, ensemble. Full: 10 trials x 20 h / 3000 episodes;\n"
-                "--quick: 2 trials x 1 h / 200 episodes (under 5 minutes on 2 cores).\n");
+                "5, Figure 1): no-prior, hat1, dthat, gphat, nnhat, ensemble; Mario Figures 2-4 (chat-bench figure).\n"
+                "Full: 10 trials x 20 h / 3000 episodes; --quick: 2 trials x 1 h / 200 episodes, figures at 100\n"
+                "episodes and 5 demonstration episodes (about 5 minutes on 2 cores).\n");
     return 0;
   }
   const std::string out = args.str("out", "");
@@ -93,6 +94,25 @@ int paper(const Args& args) {
             {"chat-bench", "experiment", "--methods", "no-prior,hat1,dthat,gphat,nnhat,ensemble", "--trials", trials,
              "--episodes", episodes, "--block", quick ? "20" : "100", "--threads", threads, "--json", name + ".json",
              "--csv", name + ".csv", "--svg", name + ".svg", "--md", name + ".md"});
+  // Figures 2-4 (section 5). Full: 10 trials; Figure 3 at 2000 episodes and three PhiD values (CPU: each value
+  // is a learning run). --quick: 2 trials, 5 demonstration episodes (the model fits dominate), 100 episodes.
+  const std::vector<std::pair<std::string, std::vector<std::string>>> figures = {
+      {"2", quick ? std::vector<std::string>{"--episodes", "100", "--every", "50"}
+                  : std::vector<std::string>{"--episodes", "3000", "--every", "500"}},
+      {"3", quick ? std::vector<std::string>{"--episodes", "100", "--block", "20", "--phi-values", "0.9991,0.9999"}
+                  : std::vector<std::string>{"--episodes", "2000", "--block", "100", "--phi-values",
+                                             "0.9991,0.9995,0.9999"}},
+      {"4", quick ? std::vector<std::string>{"--train-episodes", "100"}
+                  : std::vector<std::string>{"--train-episodes", "3000"}}};
+  for (const auto& [fig, extra] : figures) {
+    const std::string fname = out + "/mario_figure" + fig;
+    std::fprintf(stderr, "paper: mario figure %s -> %s.md\n", fig.c_str(), fname.c_str());
+    std::vector<std::string> words = {"chat-bench", "figure", "--fig", fig, "--trials", trials, "--demo-episodes",
+                                      quick ? "5" : "20", "--threads", threads, "--json", fname + ".json", "--csv",
+                                      fname + ".csv", "--svg", fname + ".svg", "--md", fname + ".md"};
+    words.insert(words.end(), extra.begin(), extra.end());
+    run_words(chatrl::bench::mario_figure, words);
+  }
   std::fprintf(stderr, "paper: done; tables in %s/*.md\n", out.c_str());
   return 0;
 }
@@ -115,6 +135,12 @@ const Command COMMANDS[] = {
      chatrl::bench::mario_eval},
     {"experiment", "mario", "CHAT section 5: no-prior, HAT, GPHAT, NNHAT, DTHAT, ensemble on Mario", {},
      chatrl::bench::mario_experiment},
+    {"merge", nullptr, "combine experiment JSON slices (--trial-range runs) into one run's outputs", {},
+     chatrl::bench::merge},
+    {"soak", "keepaway", "long fixed-point learning run: weight saturation, Q bound, duration drift", {},
+     chatrl::bench::keepaway_soak},
+    {"figure", "mario", "CHAT section 5, Figures 2-4: validation with/without prior, PhiD sweep, consistency", {},
+     chatrl::bench::mario_figure},
     {"learn", "mario", "Q-learning Mario on the 27-feature state: score per episode block", {"json"},
      chatrl::bench::mario_learn},
 };
@@ -143,7 +169,7 @@ int main(int argc, char** argv) {
       if (c.domain != nullptr && domain != c.domain) continue;
       auto flags = c.flags;
       flags.insert("help");
-      Args args(argc, argv, 2, flags);
+      Args args(argc, argv, 2, flags, verb == "merge");  // merge takes its slice files as words
       if (c.domain != nullptr) (void)args.str("domain", "");
       return c.run(args);
     }

@@ -9,6 +9,8 @@
 // the jumpstart window (20 episodes) is about phi's half-life (6,931 ticks = 14 episodes of ~500 ticks).
 #include "commands.hpp"
 #include "experiment.hpp"
+#include "merge.hpp"
+#include "mario_common.hpp"
 #include "models.hpp"
 
 #include "chatrl/confidence/ensemble.hpp"
@@ -38,35 +40,7 @@ struct Options {
   double t_gp = 0.8, t_nn = 0.6, t_dt = 0.85, phi_decay = 0.9999;
 };
 
-constexpr std::size_t MEMORY = std::size_t{1} << 16;
-using Agent = mario::Agent<Q16_16, MEMORY>;
-using P = Probability;
-using Ref = ModelRef<P, mario::NUM_FEATURES, mario::NUM_ACTIONS>;
-
-Demonstration record(const mario::Level& level, std::uint64_t seed, std::int64_t episodes, double& mean_score) {
-  Demonstration d;
-  d.domain = "mario";
-  d.num_actions = mario::NUM_ACTIONS;
-  for (std::size_t i = 0; i < mario::NUM_FEATURES; ++i) d.feature_names.push_back("f" + std::to_string(i));
-  auto env = std::make_unique<mario::Env<mario::Px>>();
-  mario::ScriptedPlayer player(seed);
-  double total = 0;
-  for (std::int64_t e = 0; e < episodes; ++e) {
-    env->reset(level);
-    player.reset();
-    for (std::int32_t t = 0; t < mario::TIME_LIMIT_TICKS + 1 && !env->done(); ++t) {
-      const auto& f = env->features();
-      const std::size_t a = player.act(f);
-      for (auto v : f) d.x.push_back(static_cast<double>(v));
-      d.action.push_back(static_cast<int>(a));
-      d.episode.push_back(e);
-      env->step(a);
-    }
-    total += env->score();
-  }
-  mean_score = total / static_cast<double>(episodes);
-  return d;
-}
+using namespace mario_common;  // Agent, Env, P, record, fit_method, make_ppr, learn_episode
 
 struct Job {
   std::int64_t trial;
@@ -79,68 +53,24 @@ struct Job {
 void run_job(const Options& o, const mario::Level& level, Job& job) {
   const std::uint64_t seed = o.seed * 1000003ULL + static_cast<std::uint64_t>(job.trial);
   const Demonstration demo = record(level, seed, o.demo_episodes, job.demo_score);
-  const chat_train::FitData f = fit_data(demo);
-  std::unique_ptr<HostModel> model;
-  double threshold = 0;
-  if (job.method == "hat1" || job.method == "dthat") {
-    auto t = std::make_unique<TreeModel>(f, -1, mario::NUM_FEATURES);
-    job.depth = static_cast<double>(t->depth());
-    job.accuracy = t->accuracy();
-    threshold = job.method == "dthat" ? o.t_dt : 0.0;
-    model = std::move(t);
-  } else if (job.method == "gphat" || job.method == "ensemble") {
-    chat_train::GaussianFitOptions go;
-    go.full_covariance = false;  // Weka EM's own diagonal Gaussians: rare actions have fewer rows than 27 + 1
-    auto g = std::make_unique<GaussianHostModel>(f, go);
-    double k = 0, n = 0;
-    for (auto c : g->fit().clusters_per_action)
-      if (c > 0) k += static_cast<double>(c), n += 1;
-    job.clusters = n > 0 ? k / n : 0;
-    job.accuracy = g->fit().training_accuracy;
-    threshold = job.method == "gphat" ? o.t_gp : 0.0;
-    model = std::move(g);
-  } else if (job.method == "nnhat") {
-    model = std::make_unique<MlpHostModel>(f, chat_train::MlpFitOptions{});
-    threshold = o.t_nn;
-  }
+  const Fitted fit = fit_method(job.method, fit_data(demo), o.t_gp, o.t_nn, o.t_dt);
+  job.depth = fit.depth;
+  job.accuracy = fit.accuracy;
+  job.clusters = fit.clusters;
   auto agent = std::make_unique<Agent>();
-  auto env = std::make_unique<mario::Env<mario::Px>>();
+  auto env = std::make_unique<Env>();
   Pcg32 rng(seed, 0x61676e74ULL);
-  auto pp = PprParams<P, P>{P::from_double(o.phi_decay), P::from_double(o.phi_decay), P::from_double(threshold),
-                            mario::ACTION_NONE, P::from_ratio(1, 10)};
-  Ppr<P, P> ppr(pp);
-  const std::array<P, 5> ts = {P::from_ratio(5, 10), P::from_ratio(6, 10), P::from_ratio(7, 10), P::from_ratio(8, 10),
-                               P::from_ratio(9, 10)};
+  Ppr<P, P> ppr = make_ppr(o.phi_decay, fit.threshold);
   for (std::int64_t e = 0; e < o.episodes; ++e) {
-    mario::EpisodeResult r;
-    if (!model) {
-      r = agent->run_episode(*env, level, rng);
-    } else if (job.method == "ensemble") {
-      const confidence::ThresholdEnsemble<Ref, 5> ens(Ref(model.get()), ts, mario::ACTION_NONE);
-      r = agent->run_episode_ppr(*env, level, rng, ppr, ens);
-    } else {
-      r = agent->run_episode_ppr(*env, level, rng, ppr, Ref(model.get()));
-    }
+    const mario::EpisodeResult r = learn_episode(*agent, *env, level, rng, ppr, job.method, fit.model.get());
     job.curve.t.push_back(static_cast<double>(e));
     job.curve.y.push_back(r.score);
   }
   job.model_decisions = ppr.counts().model;
 }
 
-}  // namespace
-
-int mario_experiment(const Args& args) {
-  if (args.flag("help")) {
-    std::printf(
-        "usage: chat-bench experiment --domain mario [--methods LIST=no-prior,hat1,gphat,nnhat,dthat]\n"
-        "         [--trials K=10] [--episodes N=3000] [--block B=100] [--seed S=1] [--level-seed L=0]\n"
-        "         [--threads T=2] [--trial-range A:B] [--demo-episodes 20] [--jumpstart-episodes 20]\n"
-        "         [--phi-decay 0.9999] [--threshold-gp 0.8] [--threshold-nn 0.6] [--threshold-dt 0.85]\n"
-        "         [--json F] [--csv F] [--svg F] [--md F]\n"
-        "Jumpstart: mean score of the first --jumpstart-episodes episodes minus no-prior's; total reward: area\n"
-        "under score vs episodes (block means x block width).\n");
-    return 0;
-  }
+/// The options of a command line (`--help` handled by the caller).
+Options parse_options(const Args& args) {
   Options o;
   o.methods = ex::parse_methods(args.str("methods", "no-prior,hat1,gphat,nnhat,dthat"));
   for (const auto& m : o.methods)
@@ -163,35 +93,87 @@ int mario_experiment(const Args& args) {
   o.svg_path = args.str("svg", "");
   o.md_path = args.str("md", "");
   args.reject_unused();
+  return o;
+}
 
-  auto level = std::make_unique<mario::Level>();
-  mario::generate_level(*level, {o.level_seed, 0, mario::MAX_LENGTH_TILES, true});
-  std::vector<Job> jobs;
-  for (std::int64_t t = o.range.first; t < o.range.second; ++t)
-    for (const auto& m : o.methods) jobs.push_back(Job{t, m, {}});
-  const auto t0 = std::chrono::steady_clock::now();
-  ex::run_parallel(jobs, o.threads, "mario experiment (trial, method) runs", [&](Job& j) { run_job(o, *level, j); });
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+/// Every option that changes a result, as canonical strings: what merge compares and re-parses.
+std::string settings_of(const Options& o) {
+  std::string methods;
+  for (const auto& m : o.methods) methods += (methods.empty() ? "" : ",") + m;
+  return settings_json({{"methods", methods},
+                        {"trials", std::to_string(o.trials)},
+                        {"episodes", std::to_string(o.episodes)},
+                        {"block", std::to_string(o.block)},
+                        {"seed", std::to_string(o.seed)},
+                        {"level-seed", std::to_string(o.level_seed)},
+                        {"demo-episodes", std::to_string(o.demo_episodes)},
+                        {"jumpstart-episodes", std::to_string(o.jumpstart_episodes)},
+                        {"phi-decay", exact_number(o.phi_decay)},
+                        {"threshold-gp", exact_number(o.t_gp)},
+                        {"threshold-nn", exact_number(o.t_nn)},
+                        {"threshold-dt", exact_number(o.t_dt)}});
+}
 
-  const auto nbins = static_cast<std::size_t>((o.episodes + o.block - 1) / o.block);
+/// One (trial, method) run reduced to what the statistics need; merge reads these back from "raw".
+struct Row {
+  std::int64_t trial = 0;
+  std::string method;
+  std::vector<double> bins;
+  double js = 0, area = 0, last = 0, acc = 0, depth = 0, clusters = 0, decisions = 0, demo = 0;
+};
+
+std::size_t num_bins(const Options& o) { return static_cast<std::size_t>((o.episodes + o.block - 1) / o.block); }
+
+Row row_of(const Options& o, const Job& j) {
+  const double width = static_cast<double>(o.block);
+  Row r;
+  r.trial = j.trial;
+  r.method = j.method;
+  r.bins = ex::binned(j.curve, width, num_bins(o));
+  r.js = ex::first_mean(j.curve, static_cast<std::size_t>(o.jumpstart_episodes));
+  r.area = ex::area(r.bins, width, static_cast<double>(o.episodes));
+  r.last = r.bins.back();
+  r.acc = j.accuracy;
+  r.depth = j.depth;
+  r.clusters = j.clusters;
+  r.decisions = static_cast<double>(j.model_decisions);
+  r.demo = j.demo_score;
+  return r;
+}
+
+std::string raw_json(const std::vector<Row>& rows) {
+  std::string s = "[";
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const Row& r = rows[i];
+    s += std::string(i ? ",\n  " : "\n  ") + "{\"trial\": " + std::to_string(r.trial) + ", \"method\": \"" + r.method +
+         "\", \"jumpstart\": " + exact_number(r.js) + ", \"area\": " + exact_number(r.area) + ", \"last\": " +
+         exact_number(r.last) + ", \"accuracy\": " + exact_number(r.acc) + ", \"depth\": " + exact_number(r.depth) +
+         ", \"clusters\": " + exact_number(r.clusters) + ", \"model_decisions\": " + exact_number(r.decisions) +
+         ", \"demo_score\": " + exact_number(r.demo) + ", \"bins\": " + exact_array(r.bins) + "}";
+  }
+  return s + "]";
+}
+
+/// Tables, JSON, CSV and SVG from the rows (trial order, then method order), for a run or a merge.
+MergeOutputs summarize(const Options& o, const std::vector<Row>& rows, double wall) {
+  const std::size_t nbins = num_bins(o);
   const double width = static_cast<double>(o.block);
   struct PerMethod {
     std::vector<double> js, area, last, acc, depth, clusters, decisions, demo;
     std::vector<std::vector<double>> bins;
   };
   std::map<std::string, PerMethod> pm;
-  for (const Job& j : jobs) {
-    PerMethod& p = pm[j.method];
-    const auto b = ex::binned(j.curve, width, nbins);
-    p.bins.push_back(b);
-    p.js.push_back(ex::first_mean(j.curve, static_cast<std::size_t>(o.jumpstart_episodes)));
-    p.area.push_back(ex::area(b, width, static_cast<double>(o.episodes)));
-    p.last.push_back(b.back());
-    p.acc.push_back(j.accuracy);
-    p.depth.push_back(j.depth);
-    p.clusters.push_back(j.clusters);
-    p.decisions.push_back(static_cast<double>(j.model_decisions));
-    p.demo.push_back(j.demo_score);
+  for (const Row& r : rows) {
+    PerMethod& p = pm[r.method];
+    p.bins.push_back(r.bins);
+    p.js.push_back(r.js);
+    p.area.push_back(r.area);
+    p.last.push_back(r.last);
+    p.acc.push_back(r.acc);
+    p.depth.push_back(r.depth);
+    p.clusters.push_back(r.clusters);
+    p.decisions.push_back(r.decisions);
+    p.demo.push_back(r.demo);
   }
   using ex::cell;
   using ex::nanmean;
@@ -247,19 +229,107 @@ int mario_experiment(const Args& args) {
              cell(last.mean, "%.0f") + " | " + cell(nanmean(p.acc) * 100, "%.1f %%") + " | " +
              cell(nanmean(p.decisions), "%.0f") + " |\n";
   }
-  json += "\n }}\n";
+  json += "\n },\n \"trials_total\": " + std::to_string(o.trials) + ", \"settings\": " + settings_of(o) +
+          ",\n \"raw\": " + raw_json(rows) + "}\n";
   char head[1024];
   std::snprintf(head, sizeof head, "Mario, CHAT (scripted player, %lld demonstration episodes, mean %.0f points), level seed %llu, "
               "%lld trials x %lld episodes, %.1f s wall\n\n",
               static_cast<long long>(o.demo_episodes), nanmean(pm[o.methods.front()].demo),
               static_cast<unsigned long long>(o.level_seed), static_cast<long long>(o.range.second - o.range.first),
               static_cast<long long>(o.episodes), wall);
-  const std::string md = std::string(head) + table;
-  std::fputs(md.c_str(), stdout);
-  if (!o.md_path.empty()) write_file_atomic(o.md_path, md);
-  if (!o.json_path.empty()) write_file_atomic(o.json_path, json);
-  if (!o.csv_path.empty()) write_file_atomic(o.csv_path, csv);
-  if (!o.svg_path.empty()) write_file_atomic(o.svg_path, render_svg(plot));
+  MergeOutputs out;
+  out.md = std::string(head) + table;
+  out.json = json;
+  out.csv = csv;
+  out.svg = render_svg(plot);
+  return out;
+}
+
+void write_outputs(const MergeOutputs& paths, const MergeOutputs& out) {
+  std::fputs(out.md.c_str(), stdout);
+  if (!paths.md.empty()) write_file_atomic(paths.md, out.md);
+  if (!paths.json.empty()) write_file_atomic(paths.json, out.json);
+  if (!paths.csv.empty()) write_file_atomic(paths.csv, out.csv);
+  if (!paths.svg.empty()) write_file_atomic(paths.svg, out.svg);
+}
+
+}  // namespace
+
+int mario_experiment(const Args& args) {
+  if (args.flag("help")) {
+    std::printf(
+        "usage: chat-bench experiment --domain mario [--methods LIST=no-prior,hat1,gphat,nnhat,dthat]\n"
+        "         [--trials K=10] [--episodes N=3000] [--block B=100] [--seed S=1] [--level-seed L=0]\n"
+        "         [--threads T=2] [--trial-range A:B] [--demo-episodes 20] [--jumpstart-episodes 20]\n"
+        "         [--phi-decay 0.9999] [--threshold-gp 0.8] [--threshold-nn 0.6] [--threshold-dt 0.85]\n"
+        "         [--json F] [--csv F] [--svg F] [--md F]\n"
+        "Jumpstart: mean score of the first --jumpstart-episodes episodes minus no-prior's; total reward: area\n"
+        "under score vs episodes (block means x block width).\n");
+    return 0;
+  }
+  const Options o = parse_options(args);
+
+  auto level = std::make_unique<mario::Level>();
+  mario::generate_level(*level, {o.level_seed, 0, mario::MAX_LENGTH_TILES, true});
+  std::vector<Job> jobs;
+  for (std::int64_t t = o.range.first; t < o.range.second; ++t)
+    for (const auto& m : o.methods) jobs.push_back(Job{t, m, {}});
+  const auto t0 = std::chrono::steady_clock::now();
+  ex::run_parallel(jobs, o.threads, "mario experiment (trial, method) runs", [&](Job& j) { run_job(o, *level, j); });
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::vector<Row> rows;
+  for (const Job& j : jobs) rows.push_back(row_of(o, j));
+  write_outputs({o.json_path, o.csv_path, o.svg_path, o.md_path}, summarize(o, rows, wall));
+  return 0;
+}
+
+int mario_merge(const std::vector<MergeSlice>& slices, const MergeOutputs& paths) {
+  const json::Reader first(slices.front().root, slices.front().path);
+  std::vector<std::string> words = settings_words(first);
+  words.push_back("--trial-range");
+  words.push_back("0:" + std::to_string(slices.back().second));
+  std::vector<char*> argv;
+  for (auto& w : words) argv.push_back(w.data());
+  Options o;
+  try {
+    o = parse_options(Args(static_cast<int>(argv.size()), argv.data(), 2, {"help"}));
+  } catch (const UsageError& e) {
+    first.fail(std::string("settings: ") + e.what());
+  }
+  if (o.trials != slices.back().second) first.fail("trials_total does not match settings.trials");
+  std::vector<Row> rows;
+  double wall = 0;
+  for (const MergeSlice& sl : slices) {
+    const json::Reader r(sl.root, sl.path);
+    const json::Value& raw = r.at(sl.root, "raw");
+    if (!raw.is(json::Value::Kind::array)) r.fail("member \"raw\" is not an array");
+    std::size_t k = 0;
+    for (std::int64_t t = sl.first; t < sl.second; ++t)
+      for (const auto& m : o.methods) {
+        if (k >= raw.items.size()) r.fail("raw holds fewer rows than its trials x methods");
+        const json::Value& v = raw.items[k++];
+        Row row;
+        row.trial = static_cast<std::int64_t>(r.number(v, "trial"));
+        row.method = r.string(v, "method");
+        if (row.trial != t || row.method != m)
+          r.fail("raw row " + std::to_string(k - 1) + " is (" + std::to_string(row.trial) + ", " + row.method +
+                 "), expected (" + std::to_string(t) + ", " + m + ")");
+        row.js = r.number(v, "jumpstart");
+        row.area = r.number(v, "area");
+        row.last = r.number(v, "last");
+        row.acc = r.number(v, "accuracy");
+        row.depth = r.number(v, "depth");
+        row.clusters = r.number(v, "clusters");
+        row.decisions = r.number(v, "model_decisions");
+        row.demo = r.number(v, "demo_score");
+        row.bins = r.numbers(v, "bins");
+        if (row.bins.size() != num_bins(o)) r.fail("raw row " + std::to_string(k - 1) + " has the wrong number of bins");
+        rows.push_back(std::move(row));
+      }
+    if (k != raw.items.size()) r.fail("raw holds more rows than its trials x methods");
+    wall += sl.wall_s;
+  }
+  write_outputs(paths, summarize(o, rows, wall));
   return 0;
 }
 
