@@ -1,27 +1,27 @@
 // SPDX-License-Identifier: MIT
 // model_bench.cpp: the cost of one confidence-model decision (bench/mcu/insn-count.sh --program model-bench). Each
 // call runs in a chatrl_bench_begin()/end() window after a "bench <label>" line: gphat_predict (Keepaway GPHAT,
-// models/keepaway_gphat.hpp, 27 full-covariance Gaussians) and its parts gphat_score_cluster (one g_c(x)) and
+// models/keepaway_gphat.hpp, 27 full-covariance Gaussians) and its parts gphat_score_cluster (one unpruned g_c(x)) and
 // gphat_decide (27 exps, one divide); ppr_gphat_<branch> (Ppr::select with it, phi0 = PhiD = 0.999, a0 = Hold;
 // branch model / a0 / q); tree_predict (Keepaway J48, models/keepaway_tree.hpp, same demonstration), again as
 // tree_depth_<d> by the decision nodes walked; mlp_predict (Mario int8 MLP 27-50-50-12, models/mario_mlp.hpp).
 // States: keepaway_tree.hpp's 128 check vectors (Keepaway), mario_mlp.hpp's 64 (Mario). Outside the windows every
 // model is checked against its header's check vectors; integers only, so ctest diffs host and MCU output
-// (mcu:<cpu>:model-bench); exit 0 when all checks agree. Flash 41 KiB (parameters and checks), no static RAM.
-#include "models/keepaway_gphat.hpp"
-#include "models/keepaway_tree.hpp"
-#include "models/mario_mlp.hpp"
-
+// (mcu:<cpu>:model-bench); exit 0 when all checks agree. Flash 42 KiB (parameters and checks), no static RAM.
+#include <array>
 #include <chatrl/confidence/gaussian.hpp>
 #include <chatrl/confidence/tree.hpp>
 #include <chatrl/fixed.hpp>
 #include <chatrl/port/io.hpp>
 #include <chatrl/ppr.hpp>
 #include <chatrl/rng.hpp>
-
-#include <array>
 #include <cstddef>
 #include <cstdint>
+#include <type_traits>
+
+#include "models/keepaway_gphat.hpp"
+#include "models/keepaway_tree.hpp"
+#include "models/mario_mlp.hpp"
 
 namespace {
 
@@ -125,13 +125,19 @@ int main() {
       gphat_sum += pred.action + static_cast<std::uint32_t>(pred.confidence.raw());
     });
   }
-  std::array<std::int64_t, gm::NUM_FEATURES> xr{};
-  const chatrl::confidence::detail::GaussianView view = gm::model.view();
+  namespace cd = chatrl::confidence::detail;
+  std::array<std::int32_t, gm::NUM_FEATURES> xr{}, scratch{};
+  const cd::GaussianView view = gm::model.view();
+  constexpr std::size_t TRI = gm::NUM_FEATURES * (gm::NUM_FEATURES + 1) / 2;
   for (std::size_t i = 0; i < kt::NUM_CHECKS; i += 16) {
     for (std::size_t j = 0; j < gm::NUM_FEATURES; ++j) xr[j] = kt::check_input_raw[i][j];
     for (std::size_t c = 0; c < gm::NUM_CLUSTERS; c += 6) {
-      measure("gphat_score_cluster", [&] {
-        std::int64_t g = chatrl::confidence::detail::gaussian_score_raw(view, c, xr.data());
+      measure("gphat_score_cluster", [&] {  // one full (unpruned) g_c(x), as predict computes it
+        std::int64_t g =
+            cd::gaussian_score_core<true>(std::integral_constant<std::size_t, gm::NUM_FEATURES>{},
+                                          std::integral_constant<int, cd::gaussian_shift(gm::W_FRAC_BITS)>{},
+                                          &gm::params.mean_raw[c * gm::NUM_FEATURES], &gm::params.whiten_raw[c * TRI],
+                                          gm::params.log_weight_raw[c], xr.data(), scratch.data(), INT64_MIN);
         chatrl::port::do_not_optimize(g);
       });
     }
@@ -141,7 +147,7 @@ int main() {
     measure("gphat_decide", [&] {
       std::size_t action = 0;
       std::int32_t confidence = 0;
-      chatrl::confidence::detail::gaussian_decide_raw(view, g.data(), action, confidence);
+      cd::gaussian_decide_raw(view, g.data(), action, confidence);
       chatrl::port::do_not_optimize(action);
       chatrl::port::do_not_optimize(confidence);
     });
@@ -231,7 +237,7 @@ int main() {
       .text(" ppr_exploit ")
       .uint(c.exploit)
       .end();
-  const bool ok = gphat_agree == gm::NUM_CHECKS && tree_agree == kt::NUM_CHECKS && tree_err == 0 &&
-                  mlp_agree == mm::NUM_CHECKS;
+  const bool ok =
+      gphat_agree == gm::NUM_CHECKS && tree_agree == kt::NUM_CHECKS && tree_err == 0 && mlp_agree == mm::NUM_CHECKS;
   return ok ? 0 : 1;
 }

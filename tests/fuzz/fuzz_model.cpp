@@ -143,6 +143,12 @@ void fuzz_mlp(Bytes& in, bool repair) {
     fix(p.logit_scale);
     p.zp1 = -128 + static_cast<std::int32_t>(static_cast<std::uint32_t>(p.zp1) % 256U);
     p.zp2 = -128 + static_cast<std::int32_t>(static_cast<std::uint32_t>(p.zp2) % 256U);
+    auto bias = [](auto& b) {  // inside validate_mlp's bias bound (int32 accumulators stay exact)
+      for (std::int32_t& v : b) v %= std::int32_t{1} << 30;
+    };
+    bias(p.b1);
+    bias(p.b2);
+    bias(p.b3);
   }
   const ModelStatus st = cf::validate_mlp(p);
   if (repair && st != ModelStatus::ok) __builtin_trap();

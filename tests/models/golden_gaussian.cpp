@@ -32,6 +32,14 @@ void check_gaussian(const Model& model, const std::int32_t (&inputs)[NC][NF], co
     for (std::size_t j = 0; j < NF; ++j) x[j] = chatrl::Q16_16::from_raw(inputs[i][j]);
     const auto p = model.predict(x);
     const auto r = reference.predict(x);
+    {  // predict stops hopeless clusters early: the decision on all full scores must be the same, bit for bit
+      const auto g = model.log_scores_raw(x);
+      std::size_t full_action = 0;
+      std::int32_t full_confidence = 0;
+      chatrl::confidence::detail::gaussian_decide_raw(model.view(), g.data(), full_action, full_confidence);
+      CHECK(full_action == p.action);
+      CHECK(full_confidence == p.confidence.raw());
+    }
     const double want = confidences[i] / 1073741824.0;
     CHECK(p.action < Model::NUM_ACTIONS);
     CHECK(p.confidence.raw() >= 0);

@@ -288,7 +288,7 @@ inline GaussianFitResult fit_gaussian(const FitData& f, const GaussianFitOptions
   for (std::size_t r = 0; r < n; ++r) {
     gaussian_decide(m, d.row(r), act_double[r], conf_double[r]);
     for (std::size_t j = 0; j < nf; ++j) xr[j] = f.raw[r * nf + j];
-    for (std::size_t c = 0; c < g.size(); ++c) g[c] = chatrl::confidence::detail::gaussian_score_raw(view, c, xr.data());
+    chatrl::confidence::detail::gaussian_scores_raw(view, xr.data(), g.data());  // the device's (pruned) scores
     std::int32_t craw = 0;
     chatrl::confidence::detail::gaussian_decide_raw(view, g.data(), act_fixed[r], craw);
     if (act_fixed[r] == act_double[r]) ++agree;

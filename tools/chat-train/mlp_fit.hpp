@@ -177,15 +177,17 @@ struct MlpQuantised {
   std::int32_t zp1 = -128, zp2 = -128;
   double s_in = 0, s1 = 0, s2 = 0, s3 = 0;  ///< s3: the output accumulators' scale s2 * s_w3
 
+  std::vector<std::int32_t> b1f, b2f, b3f;  ///< biases with the input zero point folded in (as the device's Mlp)
+
   /// The device's answer (core kernels) for raw Q16.16 inputs.
   void predict(const DenseNet& net, const std::int32_t* xr, std::size_t& action, std::int32_t& conf) const {
     using namespace chatrl::confidence::detail;
     std::vector<std::int8_t> in(net.n0), h1(net.n1), h2(net.n2);
-    std::vector<std::int64_t> out(net.n3);
+    std::vector<std::int32_t> out(net.n3);
     for (std::size_t j = 0; j < net.n0; ++j) in[j] = clamp_i8(requantize(std::int64_t{xr[j]} - offset[j], in_scale[j]), -128);
-    fully_connected_s8(in.data(), net.n0, 0, w1.data(), b1.data(), net.n1, r1, zp1, zp1, h1.data());
-    fully_connected_s8(h1.data(), net.n1, zp1, w2.data(), b2.data(), net.n2, r2, zp2, zp2, h2.data());
-    fully_connected_s32(h2.data(), net.n2, zp2, w3.data(), b3.data(), net.n3, out.data());
+    fully_connected_s8(in.data(), net.n0, w1.data(), b1f.data(), net.n1, int8_output(r1, zp1, zp1), h1.data());
+    fully_connected_s8(h1.data(), net.n1, w2.data(), b2f.data(), net.n2, int8_output(r2, zp2, zp2), h2.data());
+    fully_connected_s32(h2.data(), net.n2, w3.data(), b3f.data(), net.n3, out.data());
     softmax_max_s32(out.data(), net.n3, logit_scale, action, conf);
   }
 };
@@ -217,17 +219,27 @@ inline MlpQuantised quantise_mlp(const DenseNet& net, const FitData& f) {
     for (double v : w) out.push_back(static_cast<std::int8_t>(std::max(-127.0, std::min(127.0, std::nearbyint(v / s)))));
     return s;
   };
-  auto biases = [](const std::vector<double>& b, double scale, std::vector<std::int32_t>& out) {
+  auto biases = [](const std::vector<double>& b, double scale, std::size_t n_in, std::vector<std::int32_t>& out) {
+    const double lim =
+        static_cast<double>(std::min<std::int64_t>(1000000000, chatrl::confidence::detail::mlp_bias_limit(n_in)));
     for (double v : b) {
       const double r = std::nearbyint(v / scale);
-      if (std::fabs(r) > 1e9) throw Error("an MLP bias does not fit int32 at its scale");
+      if (std::fabs(r) > lim) throw Error("an MLP bias does not fit int32 at its scale");
       out.push_back(static_cast<std::int32_t>(r));
     }
   };
   const double sw1 = weights(net.w1, q.w1), sw2 = weights(net.w2, q.w2), sw3 = weights(net.w3, q.w3);
-  biases(net.b1, q.s_in * sw1, q.b1);
-  biases(net.b2, q.s1 * sw2, q.b2);
-  biases(net.b3, q.s2 * sw3, q.b3);
+  biases(net.b1, q.s_in * sw1, net.n0, q.b1);
+  biases(net.b2, q.s1 * sw2, net.n1, q.b2);
+  biases(net.b3, q.s2 * sw3, net.n2, q.b3);
+  auto fold = [](const std::vector<std::int8_t>& w, const std::vector<std::int32_t>& b, std::size_t n_in,
+                 std::int32_t zp_in, std::vector<std::int32_t>& out) {
+    out.assign(b.size(), 0);
+    chatrl::confidence::detail::fold_bias(w.data(), b.data(), n_in, b.size(), zp_in, out.data());
+  };
+  fold(q.w1, q.b1, net.n0, 0, q.b1f);
+  fold(q.w2, q.b2, net.n1, q.zp1, q.b2f);
+  fold(q.w3, q.b3, net.n2, q.zp2, q.b3f);
   q.r1 = encode_multiplier(q.s_in * sw1 / q.s1);
   q.r2 = encode_multiplier(q.s1 * sw2 / q.s2);
   q.s3 = q.s2 * sw3;

@@ -22,6 +22,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <type_traits>
 
 namespace chatrl {
 
@@ -85,5 +86,55 @@ struct ModelInfo {
   const char* input_sha256;       ///< sha256 of the training file's bytes, lower-case hex
   const char* options;            ///< the fit options that matter for reproducing the model
 };
+
+namespace detail {
+
+/// A state variable as the models read it: raw Q16.16 (format 1's inputs), i.e. convert<Q16_16>(v).raw(), with
+/// the identity spelled out so that no build leaves a call per feature for it.
+template <class S>
+constexpr std::int32_t model_input_raw(const S& v) noexcept {
+  if constexpr (std::is_same_v<S, Q16_16>) {
+    return v.raw();
+  } else {
+    return convert<Q16_16>(v).raw();
+  }
+}
+
+/// floor(n / d), d > 0, exact. When d < 2^32 and the quotient fits 32 bits (every model's softmax
+/// normalisation) by two 32-bit divisions on 16-bit digits (Hacker's Delight, divlu), which Cortex-M3/M4 run
+/// in hardware; otherwise the 64-bit divide. The evaluators' one shared piece of integer arithmetic.
+constexpr std::uint64_t div_u64(std::uint64_t n, std::uint64_t d) noexcept {
+  constexpr std::uint32_t B = 65536;
+  if (d == 0) return 0;
+  const auto u1 = static_cast<std::uint32_t>(n >> 32), u0 = static_cast<std::uint32_t>(n);
+  if ((d >> 32) != 0 || u1 >= d) return n / d;
+  auto v = static_cast<std::uint32_t>(d);
+  int s = 0;  // leading zeros of v, by halving
+  if (v <= 0xFFFFU) { s += 16; v <<= 16; }
+  if (v <= 0xFFFFFFU) { s += 8; v <<= 8; }
+  if (v <= 0xFFFFFFFU) { s += 4; v <<= 4; }
+  if (v <= 0x3FFFFFFFU) { s += 2; v <<= 2; }
+  if (v <= 0x7FFFFFFFU) { s += 1; v <<= 1; }
+  const std::uint32_t vn1 = v >> 16, vn0 = v & 0xFFFFU;
+  const std::uint32_t un32 = s == 0 ? u1 : (u1 << s) | (u0 >> (32 - s));
+  const std::uint32_t un10 = u0 << s, un1 = un10 >> 16, un0 = un10 & 0xFFFFU;
+  std::uint32_t q1 = un32 / vn1, rhat = un32 - q1 * vn1;
+  while (q1 >= B || q1 * vn0 > (rhat << 16) + un1) {  // at most twice
+    --q1;
+    rhat += vn1;
+    if (rhat >= B) break;
+  }
+  const std::uint32_t un21 = (un32 << 16) + un1 - q1 * v;
+  std::uint32_t q0 = un21 / vn1;
+  rhat = un21 - q0 * vn1;
+  while (q0 >= B || q0 * vn0 > (rhat << 16) + un0) {
+    --q0;
+    rhat += vn1;
+    if (rhat >= B) break;
+  }
+  return (std::uint64_t{q1} << 16) + q0;
+}
+
+}  // namespace detail
 
 }  // namespace chatrl

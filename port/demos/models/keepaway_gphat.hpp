@@ -3,7 +3,7 @@
 // Regenerate: chat-train fit --model gaussian --in tests/models/data/keepaway_simple_response.csv --out port/demos/models/keepaway_gphat.hpp --name keepaway_gphat --actions 1,2 --checks 32
 // Demonstration: domain=keepaway, 994 rows, 13 features, 3 actions.
 // Gaussian (GPHAT): Weka 3.6 EM per action (-N -1 -I 100 -M 1e-06 -S 100), clusters per action [13, 9, 5], full covariance, ridge max(0.00390625, 0.01 std), confidence posterior_cluster.
-// Fixed vs double on all 994 rows: action agreement 100 %, max |confidence error| 5.86403888e-05.
+// Fixed vs double on all 994 rows: action agreement 100 %, max |confidence error| 5.50967064e-05.
 #pragma once
 
 #include <chatrl/confidence/gaussian.hpp>

@@ -3,9 +3,11 @@
 // demonstrations. g_c(x) = ln P(c) - 1/2 ln|2 pi Sigma_c| - 1/2 r_c^2, r_c = |W_c (x - mu_c)| with W_c^T W_c =
 // Sigma_c^-1 (W lower triangular). Eq. (1)'s C_c = exp(2 g_c); the default confidence is the posterior over all
 // clusters of all actions, exp(g_c*) / sum_c exp(g_c), computed in log space (research notes chat-method.md
-// section 5.4); the action is that of the best selectable cluster c*. Fixed path: integer only, int64
-// accumulators, one 64-bit divide; Real instantiation: the same formulas in floating point (the reference).
-// Cost: NUM_CLUSTERS * NF (NF + 3) / 2 multiply-adds and NUM_CLUSTERS exps; no heap.
+// section 5.4); the action is that of the best selectable cluster c*. Fixed path: integer only; per cluster
+// d = x - mu once, per row of W an exact int64 sum of int32 products and one rounding; a cluster stops early
+// once it provably cannot change the decision or the confidence (exact); one 64 / 32-bit divide. Real
+// instantiation: the same formulas in floating point (the reference). Cost: at most NUM_CLUSTERS * NF (NF + 1) / 2
+// multiply-adds and NUM_CLUSTERS exps; no heap.
 #pragma once
 
 #include "chatrl/confidence/model.hpp"
@@ -16,6 +18,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <type_traits>
 
 namespace chatrl::confidence {
 
@@ -87,35 +90,104 @@ constexpr std::int64_t clamp64(std::int64_t v, std::int64_t lim) noexcept {
 }
 
 inline constexpr int GAUSSIAN_Z_FRAC = 20;  ///< W (x - mu) in Q20; saturates at +-2^11 whitened units
+inline constexpr std::int64_t GAUSSIAN_CUT = std::int64_t{24} << 16;  ///< exp(-24) = 3.8e-11: below the Q1.30 LSB
+/// The score of a cluster the pruned kernel stopped early: below every use (exp underflow, never the best).
+inline constexpr std::int64_t GAUSSIAN_PRUNED = INT64_MIN / 4;
+/// Host kernels keep x - mu for at most this many features on the stack (more: recomputed per term, same values).
+inline constexpr std::size_t GAUSSIAN_SCRATCH = 64;
 
-/// g_c(x), raw Q16.16 in int64, for raw Q16.16 inputs xr[0..NF).
+/// The clamp of d = x - mu (raw Q16.16): 2^27 (2048 units) for up to 32 features, halved per doubling beyond,
+/// so a row's int64 sum of nf products W d (|W| < 2^31) cannot overflow.
+constexpr std::int32_t gaussian_d_limit(std::size_t nf) noexcept {
+  std::int32_t lim = std::int32_t{1} << 27;
+  for (std::size_t n = 32; n < nf && lim > 1; n *= 2) lim /= 2;
+  return lim;
+}
+
+/// One cluster's g_c(x) = log_w - r2 / 2 (rounded toward -inf), raw Q16.16: d_j = x_j - mu_j once per feature
+/// (clamped to gaussian_d_limit), then per row k an exact int64 sum of int32 x int32 products, ONE rounding to z_k in Q20 (clamped to int32) and r2 += round(z_k^2) in Q16. Sizes are std::size_t (host tools) or std::integral_constant (a
+/// header's model, so the shift and the loop bounds are constants): one body, the same numbers. Since r2 only
+/// grows, log_w - r2 / 2 bounds g_c from above: once it is below stop_below the kernel returns GAUSSIAN_PRUNED.
+/// Cache: keep d in d_scratch[0..nf) (else recompute it per term). xr: raw Q16.16 inputs (int32 or int64).
+template <bool Cache, class NF, class Shift, class X>
+constexpr std::int64_t gaussian_score_core(NF nf, Shift shift, const std::int32_t* mean, const std::int32_t* w,
+                                           std::int64_t log_weight, const X* xr, std::int32_t* d_scratch,
+                                           std::int64_t stop_below) noexcept {
+  const std::int64_t lim = gaussian_d_limit(nf);
+  const std::int64_t half = shift > 0 ? std::int64_t{1} << (shift - 1) : 0;
+  auto d = [&](std::size_t j) { return static_cast<std::int32_t>(clamp64(std::int64_t{xr[j]} - mean[j], lim)); };
+  // log_w - floor(r2 / 2) < stop_below  <=>  r2 > r2_stop = 2 (log_w - stop_below) + 1; the loop counts the
+  // budget r2_stop - r2 down and stops when it goes negative.
+  const std::int64_t r2_stop =
+      stop_below < GAUSSIAN_PRUNED - GAUSSIAN_CUT ? INT64_MAX : 2 * (log_weight - stop_below) + 1;
+  std::int64_t budget = r2_stop;
+  if (budget < 0) return GAUSSIAN_PRUNED;
+  for (std::size_t k = 0; k < nf; ++k) {
+    std::int64_t acc = 0;  // |W d| <= 2^58: exact for 32 terms (gaussian_d_limit)
+    if constexpr (Cache) {
+      d_scratch[k] = d(k);  // d_k is first needed by row k: a pruned cluster skips the rest
+      const std::int32_t* dj = d_scratch;
+      for (const std::int32_t* end = w + k + 1; w != end; ++w, ++dj) acc += std::int64_t{*w} * *dj;
+      w -= k + 1;
+    } else {
+      for (std::size_t j = 0; j <= k; ++j) acc += std::int64_t{w[j]} * d(j);
+    }
+    w += k + 1;
+    const auto z = static_cast<std::int32_t>(clamp64((acc + half) >> shift, INT32_MAX));
+    budget -= (std::int64_t{z} * z + (std::int64_t{1} << (2 * GAUSSIAN_Z_FRAC - 17))) >> (2 * GAUSSIAN_Z_FRAC - 16);
+    if (budget < 0) return GAUSSIAN_PRUNED;
+  }
+  const std::int64_t r2 = r2_stop - budget;  // each term <= 2^38
+  return log_weight - (r2 >> 1) - (r2 & 1);
+}
+
+/// All clusters' scores g[0..nc), stopping a cluster early once it can affect neither the decision nor the
+/// confidence: its bound is below the running maximum - 24 (exp underflows in gaussian_decide_raw) and, for a
+/// selectable cluster, below the running best selectable score. gaussian_decide_raw of these scores equals its
+/// result on the full scores exactly.
+template <bool Cache, class NF, class NC, class Shift, class X>
+constexpr void gaussian_scores_core(const GaussianView& v, NF nf, NC nc, Shift shift, const X* xr,
+                                    std::int32_t* d_scratch, std::int64_t* g) noexcept {
+  const std::size_t tri = nf * (nf + 1) / 2;
+  std::int64_t g_max = GAUSSIAN_PRUNED, g_best = GAUSSIAN_PRUNED;
+  for (std::size_t c = 0; c < nc; ++c) {
+    const bool selectable = v.selectable[c] != 0;
+    std::int64_t stop = g_max - GAUSSIAN_CUT;
+    if (selectable && g_best < stop) stop = g_best;
+    g[c] = gaussian_score_core<Cache>(nf, shift, v.mean_raw + c * nf, v.whiten_raw + c * tri, v.log_weight_raw[c], xr,
+                                      d_scratch, stop);
+    if (g[c] > g_max) g_max = g[c];
+    if (selectable && g[c] > g_best) g_best = g[c];
+  }
+}
+
+constexpr int gaussian_shift(int w_frac) noexcept { return w_frac + 16 - GAUSSIAN_Z_FRAC; }  // W d -> Q20
+
+/// g_c(x), raw Q16.16 in int64, for raw Q16.16 inputs xr[0..NF): the full (never pruned) score, size-erased.
 constexpr std::int64_t gaussian_score_raw(const GaussianView& v, std::size_t c, const std::int64_t* xr) noexcept {
-  constexpr std::int64_t D_LIMIT = (std::int64_t{1} << 32) - 1;  // |W raw| < 2^31, so |W d| < 2^63
-  constexpr std::int64_t ACC_LIMIT = std::int64_t{1} << 61;
-  constexpr std::int64_t Z_LIMIT = (std::int64_t{1} << 31) - 1;  // z^2 < 2^62
   const std::size_t nf = v.num_features, tri = nf * (nf + 1) / 2;
+  std::array<std::int32_t, GAUSSIAN_SCRATCH> d{};
   const std::int32_t* mean = v.mean_raw + c * nf;
   const std::int32_t* w = v.whiten_raw + c * tri;
-  std::int64_t r2 = 0;  // Q16; each term <= 2^38
-  for (std::size_t k = 0; k < nf; ++k) {
-    std::int64_t z = 0;
-    const std::int32_t* row = w + k * (k + 1) / 2;
-    for (std::size_t j = 0; j <= k; ++j) {
-      const std::int64_t d = clamp64(xr[j] - mean[j], D_LIMIT);
-      const std::int64_t t = chatrl::detail::shift_round<round_nearest>(std::int64_t{row[j]} * d, v.w_frac + 16 - GAUSSIAN_Z_FRAC);
-      z = clamp64(z + clamp64(t, ACC_LIMIT), ACC_LIMIT);
-    }
-    z = clamp64(z, Z_LIMIT);
-    r2 += chatrl::detail::shift_round<round_nearest>(z * z, 2 * GAUSSIAN_Z_FRAC - 16);
-  }
-  return std::int64_t{v.log_weight_raw[c]} - (r2 >> 1) - (r2 & 1);  // g - r2 / 2, rounded toward -inf
+  if (nf <= GAUSSIAN_SCRATCH)
+    return gaussian_score_core<true>(nf, gaussian_shift(v.w_frac), mean, w, v.log_weight_raw[c], xr, d.data(), INT64_MIN);
+  return gaussian_score_core<false>(nf, gaussian_shift(v.w_frac), mean, w, v.log_weight_raw[c], xr, d.data(), INT64_MIN);
+}
+
+/// Every cluster's score as the device's predict computes it (pruned; see gaussian_scores_core), size-erased.
+constexpr void gaussian_scores_raw(const GaussianView& v, const std::int64_t* xr, std::int64_t* g) noexcept {
+  std::array<std::int32_t, GAUSSIAN_SCRATCH> d{};
+  if (v.num_features <= GAUSSIAN_SCRATCH)
+    gaussian_scores_core<true>(v, v.num_features, v.num_clusters, gaussian_shift(v.w_frac), xr, d.data(), g);
+  else
+    gaussian_scores_core<false>(v, v.num_features, v.num_clusters, gaussian_shift(v.w_frac), xr, d.data(), g);
 }
 
 /// The decision from the scores g[0..NC): best selectable cluster's action and the confidence (raw Q1.30).
 constexpr void gaussian_decide_raw(const GaussianView& v, const std::int64_t* g, std::size_t& action,
                                    std::int32_t& confidence_raw) noexcept {
   using E = Fixed<std::int32_t, 26>;  // exp of d in [-24, 0]; Q26 keeps 1.5e-8 resolution
-  constexpr std::int64_t CUT = std::int64_t{24} << 16;  // exp(-24) = 3.8e-11: below the Q1.30 LSB
+  constexpr std::int64_t CUT = GAUSSIAN_CUT;
   action = 0;
   confidence_raw = 0;
   std::size_t best = v.num_clusters;
@@ -146,7 +218,9 @@ constexpr void gaussian_decide_raw(const GaussianView& v, const std::int64_t* g,
     if (mine) num += e;
   }
   if (sum <= 0 || num <= 0) return;
-  std::int64_t q = chatrl::detail::div_round<truncate>(num * (std::int64_t{1} << 30), sum);  // num <= sum: q <= 2^30
+  // num <= sum: q <= 2^30, and two 32-bit divisions when sum < 2^32 (up to 64 clusters)
+  auto q = static_cast<std::int64_t>(chatrl::detail::div_u64(static_cast<std::uint64_t>(num) << 30,
+                                                             static_cast<std::uint64_t>(sum)));
   if (q > MODEL_CONFIDENCE_ONE_RAW) q = MODEL_CONFIDENCE_ONE_RAW;
   confidence_raw = static_cast<std::int32_t>(q);
 }
@@ -172,7 +246,14 @@ class Gaussian {
   template <class S>
   constexpr Prediction<Conf> predict(const std::array<S, NumFeatures>& x) const noexcept {
     if constexpr (is_fixed_v<Conf>) {
-      const auto g = log_scores_raw(x);
+      std::array<std::int32_t, NumFeatures> xr{};
+      for (std::size_t j = 0; j < NumFeatures; ++j) xr[j] = chatrl::detail::model_input_raw(x[j]);
+      std::array<std::int32_t, NumFeatures> d{};
+      std::array<std::int64_t, NumClusters> g{};
+      detail::gaussian_scores_core<true>(view(), std::integral_constant<std::size_t, NumFeatures>{},
+                                         std::integral_constant<std::size_t, NumClusters>{},
+                                         std::integral_constant<int, detail::gaussian_shift(WFrac)>{}, xr.data(),
+                                         d.data(), g.data());
       std::size_t action = 0;
       std::int32_t c = 0;
       detail::gaussian_decide_raw(view(), g.data(), action, c);
@@ -182,13 +263,18 @@ class Gaussian {
     }
   }
 
-  /// g_c(x) for every cluster, raw Q16.16 in int64 (the fixed path's log scores).
+  /// g_c(x) for every cluster, raw Q16.16 in int64 (the fixed path's log scores, none pruned).
   template <class S>
   constexpr std::array<std::int64_t, NumClusters> log_scores_raw(const std::array<S, NumFeatures>& x) const noexcept {
-    std::array<std::int64_t, NumFeatures> xr{};
-    for (std::size_t j = 0; j < NumFeatures; ++j) xr[j] = convert<Q16_16>(x[j]).raw();
+    std::array<std::int32_t, NumFeatures> xr{};
+    for (std::size_t j = 0; j < NumFeatures; ++j) xr[j] = chatrl::detail::model_input_raw(x[j]);
+    std::array<std::int32_t, NumFeatures> d{};
     std::array<std::int64_t, NumClusters> g{};
-    for (std::size_t c = 0; c < NumClusters; ++c) g[c] = detail::gaussian_score_raw(view(), c, xr.data());
+    for (std::size_t c = 0; c < NumClusters; ++c)
+      g[c] = detail::gaussian_score_core<true>(std::integral_constant<std::size_t, NumFeatures>{},
+                                               std::integral_constant<int, detail::gaussian_shift(WFrac)>{},
+                                               p_.mean_raw.data() + c * NumFeatures, p_.whiten_raw.data() + c * Params::TRI,
+                                               p_.log_weight_raw[c], xr.data(), d.data(), INT64_MIN);
     return g;
   }
 

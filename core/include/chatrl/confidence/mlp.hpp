@@ -4,11 +4,15 @@
 // input is quantised per feature ((x - offset) * multiplier, standardisation folded in, zero point 0); weights
 // int8 symmetric per tensor; biases int32 at scale s_in * s_w; accumulators int32; requantisation by a Q31
 // multiplier and shift with one rounding (CMSIS_NN_USE_SINGLE_ROUNDING); ReLU is the clamp at the output zero
-// point (-128). Deviation from TFLite, for accuracy: the output layer is not requantised to int8; the softmax
-// reads its int32 accumulators (scale s_h2 * s_w3) and runs chatrl::exp in Q26, so neither near-ties nor a
-// wide logit range cost the int8 logits' 1/255-of-range resolution (measured in tools/chat-train/README.md). The Real instantiation runs
-// the same formulas without rounding or clamping: the float reference. Cost: NF*H1 + H1*H2 + H2*NA int8 MACs,
-// NA exps, one 64-bit divide; activations on the stack (H1 + H2 + NA bytes), no heap.
+// point (-128). As in CMSIS-NN, each layer's input zero point is folded into its bias (b' = b - zp_in sum w,
+// at compile time for a header's model), the accumulators are int32 and four output rows share each input load;
+// the results equal the int64 formulation's bit for bit (validate_mlp bounds the biases so int32 is exact).
+// Deviation from TFLite, for accuracy: the output layer is not requantised to int8; the softmax reads its int32
+// accumulators (scale s_h2 * s_w3) and runs chatrl::exp in Q26, so neither near-ties nor a wide logit range
+// cost the int8 logits' 1/255-of-range resolution (measured in tools/chat-train/README.md). The Real
+// instantiation runs the same formulas without rounding or clamping: the float reference. Cost: NF*H1 + H1*H2 +
+// H2*NA int8 MACs, NA exps, one 64 / 32-bit divide (two 32-bit divisions); activations on the stack (H1 + H2 +
+// NA bytes), folded biases in the model object (4 (H1 + H2 + NA) bytes), no heap.
 #pragma once
 
 #include "chatrl/confidence/model.hpp"
@@ -19,6 +23,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <type_traits>
 
 namespace chatrl::confidence {
 
@@ -45,10 +50,20 @@ struct MlpParams {
   Requant logit_scale;  ///< int32 accumulator difference -> logit difference in raw Q16.16
 };
 
+namespace detail {
+
+/// |bias| bound that keeps every int32 accumulator of an n_in-input layer exact: |in|, |w|, |zp_in| <= 128, so
+/// the folded bias b - zp_in sum w and each partial sum stay within |b| + 2 * 128 * 128 * n_in <= INT32_MAX.
+constexpr std::int64_t mlp_bias_limit(std::size_t n_in) noexcept {
+  return std::int64_t{INT32_MAX} - std::int64_t{2 * 128 * 128} * static_cast<std::int64_t>(n_in);
+}
+
+}  // namespace detail
+
 /// Bounds the int8 path is proven for (chat-train's header static_asserts it): every Q31 multiplier normalised
 /// to [2^30, 2^31) (so a requantised non-positive logit difference stays non-positive), every total shift
-/// 31 + shift in [1, 62], ReLU zero points in [-128, 127]. Weights and biases need no check: the int64
-/// accumulators hold any int8 x int32 sum of these sizes.
+/// 31 + shift in [1, 62], ReLU zero points in [-128, 127], every bias within detail::mlp_bias_limit of its
+/// layer (the int32 accumulators, zero point folded into the bias, then never overflow).
 template <std::size_t NF, std::size_t H1, std::size_t H2, std::size_t NA>
 constexpr ModelStatus validate_mlp(const MlpParams<NF, H1, H2, NA>& p) noexcept {
   auto ok = [](Requant r) { return r.multiplier >= (std::int32_t{1} << 30) && r.shift >= -30 && r.shift <= 31; };
@@ -56,64 +71,158 @@ constexpr ModelStatus validate_mlp(const MlpParams<NF, H1, H2, NA>& p) noexcept 
     if (!ok(r)) return ModelStatus::parameter_range;
   if (!ok(p.r1) || !ok(p.r2) || !ok(p.logit_scale)) return ModelStatus::parameter_range;
   if (p.zp1 < -128 || p.zp1 > 127 || p.zp2 < -128 || p.zp2 > 127) return ModelStatus::parameter_range;
+  auto biases_ok = [](const auto& b, std::size_t n_in) {
+    for (const std::int32_t v : b)
+      if (v > detail::mlp_bias_limit(n_in) || v < -detail::mlp_bias_limit(n_in)) return false;
+    return true;
+  };
+  if (!biases_ok(p.b1, NF) || !biases_ok(p.b2, H1) || !biases_ok(p.b3, H2)) return ModelStatus::parameter_range;
   return ModelStatus::ok;
 }
 
 namespace detail {
 
+/// A Requant prepared for a loop: the total right shift s = 31 + shift (clamped to [1, 62]) and 2^(s-1).
+struct RequantStep {
+  std::int32_t multiplier;
+  int shift;
+  std::int64_t half;
+};
+
+constexpr RequantStep requant_step(Requant r) noexcept {
+  int s = 31 + r.shift;
+  if (s < 1) s = 1;
+  if (s > 62) s = 62;
+  return {r.multiplier, s, std::int64_t{1} << (s - 1)};
+}
+
+/// round(x * m / 2^s), ties away from zero: exactly chatrl::detail::shift_round<round_nearest>(x * m, s), as
+/// floor((p + 2^(s-1) - [p < 0]) / 2^s) with p = x * m (one SMULL). For s >= 32 (every hidden layer) the
+/// floor is taken on the high word with a 32-bit shift. |result| < 3 * 2^29 when s >= 32.
+constexpr std::int64_t requantize(std::int32_t x, const RequantStep& r) noexcept {
+  const std::int64_t p = std::int64_t{x} * r.multiplier;  // |p| < 2^62
+  const std::int64_t t = p + (p < 0 ? r.half - 1 : r.half);
+  if (r.shift >= 32) return static_cast<std::int32_t>(t >> 32) >> (r.shift - 32);
+  return t >> r.shift;
+}
+
 /// round(x * m / 2^(31 + shift)), x clamped to int32 first: one 64-bit product, one rounding.
 constexpr std::int64_t requantize(std::int64_t x, Requant r) noexcept {
   if (x > INT32_MAX) x = INT32_MAX;
   if (x < INT32_MIN) x = INT32_MIN;
-  int s = 31 + r.shift;
-  if (s < 1) s = 1;
-  if (s > 62) s = 62;
-  return chatrl::detail::shift_round<round_nearest>(x * std::int64_t{r.multiplier}, s);
+  return requantize(static_cast<std::int32_t>(x), requant_step(r));
 }
 
 constexpr std::int8_t clamp_i8(std::int64_t v, std::int64_t lo) noexcept {
   return static_cast<std::int8_t>(v < lo ? lo : (v > 127 ? 127 : v));
 }
 
-/// Size-erased int8 fully connected layer: out[o] = clamp(requant(b[o] + sum (in[i] - zp_in) w[o][i]) + zp_out).
-constexpr void fully_connected_s8(const std::int8_t* in, std::size_t n_in, std::int32_t zp_in, const std::int8_t* w,
-                                  const std::int32_t* b, std::size_t n_out, Requant r, std::int32_t zp_out,
-                                  std::int32_t act_min, std::int8_t* out) noexcept {
+/// An int8 layer's output stage: clamp(requantize(acc) + zp_out, act_min, 127), with the requantised value
+/// first saturated to +-3 * 2^29 (no change to the result: int8 clamps it anyway) so the rest is int32.
+struct Int8Output {
+  RequantStep r;
+  std::int32_t zp_out;   ///< clamped to [-128, 127]
+  std::int32_t act_min;  ///< clamped to [-128, 127]
+  constexpr std::int8_t operator()(std::int32_t acc) const noexcept {
+    constexpr std::int64_t LIM = std::int64_t{3} << 29;
+    std::int64_t v = requantize(acc, r);
+    if (r.shift < 32) v = v > LIM ? LIM : (v < -LIM ? -LIM : v);  // s >= 32: already inside
+    const std::int32_t y = static_cast<std::int32_t>(v) + zp_out;
+    return static_cast<std::int8_t>(y < act_min ? act_min : (y > 127 ? 127 : y));
+  }
+};
+
+constexpr std::int32_t clamp_zp(std::int32_t v) noexcept { return v < -128 ? -128 : (v > 127 ? 127 : v); }
+
+constexpr Int8Output int8_output(Requant r, std::int32_t zp_out, std::int32_t act_min) noexcept {
+  return {requant_step(r), clamp_zp(zp_out), clamp_zp(act_min)};
+}
+
+/// The input zero point folded into the bias (as CMSIS-NN does): b'[o] = b[o] - zp_in sum_i w[o][i], clamped
+/// to +-(INT32_MAX - 128 * 128 * n_in), which changes nothing for validated biases and keeps every int32
+/// accumulator of fully_connected exact for any. Computed once (at compile time for a header's model).
+constexpr void fold_bias(const std::int8_t* w, const std::int32_t* b, std::size_t n_in, std::size_t n_out,
+                         std::int32_t zp_in, std::int32_t* out) noexcept {
+  const std::int64_t lim = std::int64_t{INT32_MAX} - std::int64_t{128 * 128} * static_cast<std::int64_t>(n_in);
+  const std::int64_t zp = clamp_zp(zp_in);
   for (std::size_t o = 0; o < n_out; ++o) {
-    std::int64_t acc = b[o];  // |acc| <= 255 * 128 * n_in + |b|: int32 for n_in <= 65k (bias checked at export)
-    for (std::size_t i = 0; i < n_in; ++i) acc += (std::int64_t{in[i]} - zp_in) * std::int64_t{w[o * n_in + i]};
-    out[o] = clamp_i8(requantize(acc, r) + zp_out, act_min);
+    std::int64_t sum = 0;
+    for (std::size_t i = 0; i < n_in; ++i) sum += w[o * n_in + i];
+    std::int64_t v = std::int64_t{b[o]} - zp * sum;
+    v = v > lim ? lim : (v < -lim ? -lim : v);
+    out[o] = static_cast<std::int32_t>(v);
   }
 }
 
-/// Output layer: int32 accumulators acc[o] = b[o] + sum (in[i] - zp_in) w[o][i] (the logits at scale s_in s_w).
-constexpr void fully_connected_s32(const std::int8_t* in, std::size_t n_in, std::int32_t zp_in, const std::int8_t* w,
-                                   const std::int32_t* b, std::size_t n_out, std::int64_t* acc) noexcept {
-  for (std::size_t o = 0; o < n_out; ++o) {
-    std::int64_t a = b[o];
-    for (std::size_t i = 0; i < n_in; ++i) a += (std::int64_t{in[i]} - zp_in) * std::int64_t{w[o * n_in + i]};
-    acc[o] = a;
+/// Size-erased int8 fully connected layer on folded biases: sink(o, acc[o]) with acc[o] = bias[o] + sum_i in[i]
+/// w[o][i] in int32 (= b[o] + sum (in[i] - zp_in) w[o][i], exactly). Four output rows per pass, so each input
+/// load serves four multiply-adds; the last n_out % 4 rows one at a time. Sizes are std::size_t (host tools) or
+/// std::integral_constant (a header's model: the row offsets become constants): one body, the same numbers.
+template <class NIn, class NOut, class Sink>
+constexpr void fully_connected(const std::int8_t* in, NIn n_in, const std::int8_t* w, const std::int32_t* bias,
+                               NOut n_out, const Sink& sink) noexcept {
+  const std::size_t full = n_out - n_out % 4;
+  for (std::size_t o = 0; o < full; o += 4) {
+    const std::int8_t* w0 = w + o * n_in;
+    const std::int8_t* w1 = w0 + n_in;
+    const std::int8_t* w2 = w1 + n_in;
+    const std::int8_t* w3 = w2 + n_in;
+    std::int32_t a0 = bias[o], a1 = bias[o + 1], a2 = bias[o + 2], a3 = bias[o + 3];
+    for (std::size_t i = 0; i < n_in; ++i) {
+      const std::int32_t v = in[i];
+      a0 += v * w0[i];
+      a1 += v * w1[i];
+      a2 += v * w2[i];
+      a3 += v * w3[i];
+    }
+    sink(o, a0);
+    sink(o + 1, a1);
+    sink(o + 2, a2);
+    sink(o + 3, a3);
   }
+  if (full == n_out) return;
+  for (std::size_t o = full; o < n_out; ++o) {
+    const std::int8_t* w0 = w + o * n_in;
+    std::int32_t a0 = bias[o];
+    for (std::size_t i = 0; i < n_in; ++i) a0 += std::int32_t{in[i]} * w0[i];
+    sink(o, a0);
+  }
+}
+
+/// Hidden layer: out[o] = clamp(requant(b'[o] + sum in[i] w[o][i]) + zp_out, act_min, 127).
+constexpr void fully_connected_s8(const std::int8_t* in, std::size_t n_in, const std::int8_t* w,
+                                  const std::int32_t* bias, std::size_t n_out, Int8Output stage,
+                                  std::int8_t* out) noexcept {
+  fully_connected(in, n_in, w, bias, n_out, [out, stage](std::size_t o, std::int32_t acc) { out[o] = stage(acc); });
+}
+
+/// Output layer: the int32 accumulators acc[o] = b'[o] + sum in[i] w[o][i] (the logits at scale s_in s_w).
+constexpr void fully_connected_s32(const std::int8_t* in, std::size_t n_in, const std::int8_t* w,
+                                   const std::int32_t* bias, std::size_t n_out, std::int32_t* acc) noexcept {
+  fully_connected(in, n_in, w, bias, n_out, [acc](std::size_t o, std::int32_t a) { acc[o] = a; });
 }
 
 /// Softmax maximum over accumulators acc[0..n): action = first argmax, confidence raw Q1.30.
-constexpr void softmax_max_s32(const std::int64_t* acc, std::size_t n, Requant scale, std::size_t& action,
+constexpr void softmax_max_s32(const std::int32_t* acc, std::size_t n, Requant scale, std::size_t& action,
                                std::int32_t& confidence_raw) noexcept {
   using E = Fixed<std::int32_t, 26>;
   constexpr std::int64_t CUT = std::int64_t{24} << 16;
+  const RequantStep step = requant_step(scale);
   action = 0;
   for (std::size_t i = 1; i < n; ++i)
     if (acc[i] > acc[action]) action = i;
   std::int64_t sum = 0;
   for (std::size_t i = 0; i < n; ++i) {
-    const std::int64_t diff = acc[i] - acc[action];  // <= 0
+    const std::int64_t diff = std::int64_t{acc[i]} - acc[action];  // <= 0
     if (diff <= INT32_MIN) continue;                 // beyond requantize's input range: negligible
-    const std::int64_t d = requantize(diff, scale);  // logit difference, Q16
+    const std::int64_t d = requantize(static_cast<std::int32_t>(diff), step);  // logit difference, Q16
     if (d < -CUT) continue;
     sum += exp(E::from_wide_raw(d * 1024)).raw();
   }
-  const std::int64_t one = std::int64_t{1} << 26;  // the argmax term, exp(0)
-  std::int64_t c = sum > 0 ? chatrl::detail::div_round<truncate>(one * (std::int64_t{1} << 30), sum) : 0;
+  // exp(0) = 2^26 (the argmax term) over the sum: floor(2^56 / sum), sum in [2^26, n 2^26].
+  std::int64_t c = sum > 0 ? static_cast<std::int64_t>(chatrl::detail::div_u64((std::uint64_t{1} << 56),
+                                                                                 static_cast<std::uint64_t>(sum)))
+                           : 0;
   if (c > MODEL_CONFIDENCE_ONE_RAW) c = MODEL_CONFIDENCE_ONE_RAW;
   confidence_raw = static_cast<std::int32_t>(c);
 }
@@ -131,7 +240,13 @@ class Mlp {
   static constexpr std::size_t NUM_FEATURES = NumFeatures;
   static constexpr std::size_t NUM_ACTIONS = NumActions;
 
-  constexpr explicit Mlp(const Params& p) noexcept : p_(p) {}
+  /// Folds each layer's input zero point into its bias (detail::fold_bias): at compile time for a header's
+  /// constexpr model, so the device reads the folded biases from flash.
+  constexpr explicit Mlp(const Params& p) noexcept : p_(p) {
+    detail::fold_bias(p.w1.data(), p.b1.data(), NumFeatures, H1, 0, b1_.data());
+    detail::fold_bias(p.w2.data(), p.b2.data(), H1, H2, p.zp1, b2_.data());
+    detail::fold_bias(p.w3.data(), p.b3.data(), H2, NumActions, p.zp2, b3_.data());
+  }
 
   template <class S>
   constexpr Prediction<Conf> predict(const std::array<S, NumFeatures>& x) const noexcept {
@@ -148,18 +263,27 @@ class Mlp {
 
   /// The output accumulators (logits at scale s_h2 s_w3).
   template <class S>
-  constexpr std::array<std::int64_t, NumActions> logits_s32(const std::array<S, NumFeatures>& x) const noexcept {
+  constexpr std::array<std::int32_t, NumActions> logits_s32(const std::array<S, NumFeatures>& x) const noexcept {
     std::array<std::int8_t, NumFeatures> in{};
     for (std::size_t j = 0; j < NumFeatures; ++j)
       in[j] = detail::clamp_i8(
-          detail::requantize(std::int64_t{convert<Q16_16>(x[j]).raw()} - p_.input_offset_raw[j], p_.input_scale[j]),
+          detail::requantize(std::int64_t{chatrl::detail::model_input_raw(x[j])} - p_.input_offset_raw[j], p_.input_scale[j]),
           -128);
     std::array<std::int8_t, H1> h1{};
     std::array<std::int8_t, H2> h2{};
-    std::array<std::int64_t, NumActions> out{};
-    detail::fully_connected_s8(in.data(), NumFeatures, 0, p_.w1.data(), p_.b1.data(), H1, p_.r1, p_.zp1, p_.zp1, h1.data());
-    detail::fully_connected_s8(h1.data(), H1, p_.zp1, p_.w2.data(), p_.b2.data(), H2, p_.r2, p_.zp2, p_.zp2, h2.data());
-    detail::fully_connected_s32(h2.data(), H2, p_.zp2, p_.w3.data(), p_.b3.data(), NumActions, out.data());
+    std::array<std::int32_t, NumActions> out{};
+    using NF = std::integral_constant<std::size_t, NumFeatures>;
+    using N1 = std::integral_constant<std::size_t, H1>;
+    using N2 = std::integral_constant<std::size_t, H2>;
+    using NA = std::integral_constant<std::size_t, NumActions>;
+    const detail::Int8Output s1 = detail::int8_output(p_.r1, p_.zp1, p_.zp1);
+    const detail::Int8Output s2 = detail::int8_output(p_.r2, p_.zp2, p_.zp2);
+    detail::fully_connected(in.data(), NF{}, p_.w1.data(), b1_.data(), N1{},
+                            [&h1, &s1](std::size_t o, std::int32_t acc) { h1[o] = s1(acc); });
+    detail::fully_connected(h1.data(), N1{}, p_.w2.data(), b2_.data(), N2{},
+                            [&h2, &s2](std::size_t o, std::int32_t acc) { h2[o] = s2(acc); });
+    detail::fully_connected(h2.data(), N2{}, p_.w3.data(), b3_.data(), NA{},
+                            [&out](std::size_t o, std::int32_t acc) { out[o] = acc; });
     return out;
   }
 
@@ -203,6 +327,9 @@ class Mlp {
   }
 
   const Params& p_;
+  std::array<std::int32_t, H1> b1_{};  ///< the biases with the input zero point folded in (fold_bias)
+  std::array<std::int32_t, H2> b2_{};
+  std::array<std::int32_t, NumActions> b3_{};
 };
 
 }  // namespace chatrl::confidence

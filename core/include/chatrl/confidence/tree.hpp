@@ -2,9 +2,10 @@
 // confidence/tree.hpp: a flattened J48 (C4.5) tree, DTHAT / HAT (CHAT section 3): the state walks binary
 // numeric splits `x[f] <= threshold` to a leaf whose confidence is the fraction of training data it classifies
 // correctly. Nodes are 8 bytes in pre-order (left child = i + 1, right child stored), so the walk is a bounded
-// loop: it stops after NUM_NODES steps even on corrupt data, and validate_tree() proves at compile time that
-// every child lies after its parent. Comparisons are on raw Q16.16 integers (the grid the trainer fit on), so
-// the fixed and the Real instantiation agree exactly; cost: one convert + compare per level, no heap.
+// loop: it follows only children after the current node, so it stops within NUM_NODES steps even on corrupt
+// data, and validate_tree() proves at compile time that every child lies after its parent. Comparisons are on
+// raw Q16.16 integers (the grid the trainer fit on), so the fixed and the Real instantiation agree exactly;
+// cost: one convert (of the feature the node tests) and one compare per level, no heap.
 #pragma once
 
 #include "chatrl/confidence/model.hpp"
@@ -47,19 +48,32 @@ constexpr ModelStatus validate_tree(const std::array<TreeNode, NumNodes>& nodes)
 
 namespace detail {
 
-/// Size-erased walk (host tools evaluate run-time-sized trees with the device's code): the leaf that raw
-/// Q16.16 inputs xr reach in nodes[0..num_nodes). Bounded by num_nodes steps; a corrupt index ends the walk.
-constexpr std::size_t tree_leaf_raw(const TreeNode* nodes, std::size_t num_nodes, std::size_t num_features,
-                                    const std::int32_t* xr) noexcept {
+/// The walk, on whatever gives raw Q16.16 feature j (`read(j)`): the leaf reached in nodes[0..num_nodes).
+/// Only the feature a node tests is read (and converted), once per level. Bounded: the node index strictly
+/// grows and stays below num_nodes, so at most num_nodes steps; a corrupt index ends the walk.
+template <class Read>
+constexpr std::size_t tree_walk(const TreeNode* nodes, std::size_t num_nodes, std::size_t num_features,
+                                const Read& read) noexcept {
+  if (num_nodes == 0) return 0;
   std::size_t i = 0;
-  for (std::size_t step = 0; step < num_nodes; ++step) {
+  while (nodes[i].feature < num_features) {  // else a leaf (or a corrupt index: treated as a leaf)
     const TreeNode& n = nodes[i];
-    if (n.feature >= num_features) break;  // a leaf (or a corrupt index: treated as a leaf)
-    const std::size_t to = xr[n.feature] <= n.value ? i + 1 : std::size_t{n.next};
-    if (to >= num_nodes || to <= i) break;
+    std::size_t to = i + 1;
+    if (read(n.feature) > n.value) {
+      to = n.next;
+      if (to <= i) break;
+    }
+    if (to >= num_nodes) break;  // i < to < num_nodes on every step: at most num_nodes - 1 steps
     i = to;
   }
   return i;
+}
+
+/// Size-erased walk (host tools evaluate run-time-sized trees with the device's code): the leaf that raw
+/// Q16.16 inputs xr reach in nodes[0..num_nodes).
+constexpr std::size_t tree_leaf_raw(const TreeNode* nodes, std::size_t num_nodes, std::size_t num_features,
+                                    const std::int32_t* xr) noexcept {
+  return tree_walk(nodes, num_nodes, num_features, [xr](std::size_t j) { return xr[j]; });
 }
 
 }  // namespace detail
@@ -89,9 +103,8 @@ class Tree {
   /// Index of the leaf x reaches (for tests and for the host's leaf statistics).
   template <class S>
   constexpr std::size_t leaf_index(const std::array<S, NumFeatures>& x) const noexcept {
-    std::array<std::int32_t, NumFeatures> xr{};
-    for (std::size_t j = 0; j < NumFeatures; ++j) xr[j] = convert<Q16_16>(x[j]).raw();
-    return detail::tree_leaf_raw(nodes_.data(), NumNodes, NumFeatures, xr.data());
+    return detail::tree_walk(nodes_.data(), NumNodes, NumFeatures,
+                             [&x](std::size_t j) { return chatrl::detail::model_input_raw(x[j]); });
   }
 
   constexpr const Nodes& nodes() const noexcept { return nodes_; }
