@@ -42,6 +42,6 @@ TEST_CASE("io: atomic writes replace whole files and never clobber on failure", 
   chatrl::bench::write_file_atomic(path, "new\n");
   CHECK(slurp(path) == "new\n");
   CHECK_THROWS_WITH(chatrl::bench::write_file_atomic("no/such/dir/x.json", "x"),
-                    Catch::Contains("no/such/dir/x.json: error: cannot write"));
+                    Catch::Contains("no/such/dir/x.json: error: cannot create no/such/dir/x.json.tmp: No such file"));
   std::remove(path.c_str());
 }
