@@ -5,10 +5,13 @@
 // bit 7 "repair" (the parameters are forced into validate_*'s domain, so the valid path is reached
 // often). Invariants: validate_* never has UB; the tree walk and the Gaussian kernels are total for any
 // parameters (action < NUM_ACTIONS, confidence in [0, 1]); the MLP is total for every validated parameter set;
-// the same model answers the same state the same way twice.
+// the same model answers the same state the same way twice; the PPR step with the model picks an action in
+// range, the model's own where it was asked and confident.
 #include "chatrl/confidence/gaussian.hpp"
 #include "chatrl/confidence/mlp.hpp"
 #include "chatrl/confidence/tree.hpp"
+#include "chatrl/ppr.hpp"
+#include "chatrl/rng.hpp"
 
 #include <array>
 #include <cstddef>
@@ -58,6 +61,24 @@ void check_states(const Model& m, Bytes& in) {
     if (a.action >= Model::NUM_ACTIONS || a.confidence < P{} || a.confidence > P::one()) __builtin_trap();
     const auto b = m.predict(x);
     if (b.action != a.action || b.confidence != a.confidence) __builtin_trap();
+    // The PPR step (Algorithm 1) with this model, fuzzed parameters and Q-values: always an action in range,
+    // the model's own action exactly when it is asked and confident.
+    std::array<Q16_16, Model::NUM_ACTIONS> q{};
+    for (auto& v : q) v = Q16_16::from_raw(in.take<std::int32_t>());
+    const auto raw_p = [&] { return P::from_raw(static_cast<std::int32_t>(in.take<std::uint32_t>() % (P::one().raw() + 1U))); };
+    const std::uint8_t mode = in.take<std::uint8_t>();
+    chatrl::PprParams<P, P> params{raw_p(), raw_p(), raw_p(), in.take<std::uint8_t>() % (Model::NUM_ACTIONS + 2), raw_p(),
+                                   (mode & 1) ? chatrl::PhiDecay::per_episode : chatrl::PhiDecay::per_step,
+                                   (mode & 2) ? chatrl::LowConfidence::own_policy : chatrl::LowConfidence::default_action};
+    chatrl::Ppr<P, P> ppr(params);
+    chatrl::Pcg32 rng(in.take<std::uint64_t>(), 0);
+    for (int k = 0; k < 4; ++k) {
+      chatrl::PprBranch branch{};
+      const std::size_t act = ppr.select(m, x, q, rng, branch);
+      if (act >= Model::NUM_ACTIONS) __builtin_trap();
+      if (branch == chatrl::PprBranch::model && (act != a.action || a.confidence < params.threshold)) __builtin_trap();
+    }
+    if (ppr.phi() < P{} || ppr.phi() > P::one()) __builtin_trap();
   }
 }
 
