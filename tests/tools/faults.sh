@@ -91,8 +91,8 @@ reset model.hpp
 mkfifo model.hpp.tmp
 "$tool" fit --model tree --in demo.csv --name t --out model.hpp > out5.txt 2> err5.txt &
 pid=$!
-for _ in $(seq 1 40); do  # the fit takes ~30 ms, then blocks opening the FIFO (no reader)
-  grep -qiE "fifo|pipe" /proc/$pid/wchan 2> /dev/null && break
+for _ in $(seq 1 400); do  # the fit takes ~30 ms (more under ASan), then blocks opening the FIFO (no reader)
+  grep -qiE "wait_for_partner|fifo|pipe" /proc/$pid/wchan 2> /dev/null && break
   sleep 0.05
 done
 kill -TERM $pid
