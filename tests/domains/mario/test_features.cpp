@@ -181,3 +181,93 @@ TEST_CASE("mario features: the first tick reports direction 8 and canJump = 0 on
   CHECK(zero_can_jump == 1);
   CHECK(first_zero == 14);  // MarioAI tick 13 counted from 0
 }
+
+namespace {
+
+/// The merged scene exactly as LevelScene builds it (tiles of the 7-column window, then every sprite written
+/// over them in pool order) and the enemy and obstacle features read off it: the straightforward form the
+/// tracker's sprite-layer shortcut must reproduce bit for bit.
+struct SceneReference {
+  std::array<std::uint8_t, 16> enemy{};  // ENEMY_NEAR 0..7, ENEMY_MID 0..7
+  std::array<std::uint8_t, 3> obstacle{};
+  std::int32_t total = 0;
+};
+
+SceneReference reference_scene(const mario::Engine<Px>& e) {
+  const auto& m = e.mario();
+  const std::int32_t mx = mario::trunc_int(m.x) / mario::TILE_PX, my = mario::trunc_int(m.y) / mario::TILE_PX;
+  const std::int32_t h = m.mode() == mario::Mode::small ? 1 : 2;
+  const std::int32_t y_first = 9 - 3 - h + 1, rows = 12 - y_first + 1;
+  std::array<std::int8_t, 56> scene{};
+  const auto& lv = e.level();
+  for (std::int32_t sx = 0; sx < 7; ++sx)
+    for (std::int32_t sy = 0; sy < rows; ++sy) {
+      const std::int32_t x = mx + sx - 3, y = my + y_first + sy - 9;
+      std::int8_t v = 0;
+      if (x >= 0 && x < lv.x_exit && y >= 0 && y < mario::HEIGHT_TILES) {
+        const std::uint8_t t = lv.tiles[static_cast<std::size_t>(mario::Level::cell(x, y))];
+        v = mario::TILE_OBS[t < mario::NUM_TILES ? t : 0];
+      }
+      scene[static_cast<std::size_t>(sx * 8 + sy)] = v;
+    }
+  for (std::size_t i = 0; i < e.num_sprites(); ++i) {
+    const auto& b = e.sprite(i);
+    const std::int8_t v = mario::sprite_scene_value(b.kind);
+    if (v == 0 || b.map_x < 0 || b.map_y < 0) continue;
+    const std::int32_t sx = b.map_x - mx + 3, sy = b.map_y - my + 9 - y_first;
+    if (sx < 0 || sx >= 7 || sy < 0 || sy >= rows) continue;
+    scene[static_cast<std::size_t>(sx * 8 + sy)] = v;
+  }
+  SceneReference r;
+  for (std::int32_t sx = 0; sx < 7; ++sx)
+    for (std::int32_t sy = 0; sy < rows; ++sy) {
+      const std::int8_t v = scene[static_cast<std::size_t>(sx * 8 + sy)];
+      if (v != mario::OBS_ENEMY && v != mario::OBS_SPIKY) continue;
+      const std::int32_t x = sx + 6, y = sy + y_first, dx = x - 9, dy = y - 9;
+      const std::int32_t dist_y = y >= 9 ? y - 9 : 9 - h - y + 1, adx = dx < 0 ? -dx : dx;
+      const int level = (adx <= 1 && dist_y <= 1) ? 0 : (adx <= 3 && dist_y <= 3) ? 1 : -1;
+      const std::uint8_t d = mario::direction_code(dx, dy);
+      if (level < 0 || d == 8) continue;
+      r.enemy[static_cast<std::size_t>(level * 8 + d)] = 1;
+      ++r.total;
+    }
+  for (std::int32_t k = 0; k < 3; ++k) {
+    const std::int8_t v = scene[static_cast<std::size_t>(4 * 8 + (10 - k) - y_first)];
+    r.obstacle[static_cast<std::size_t>(k)] =
+        (v == mario::OBS_BRICK || v == mario::OBS_SOLID || v == mario::OBS_PIPE || v == mario::OBS_LADDER) ? 1 : 0;
+  }
+  return r;
+}
+
+}  // namespace
+
+TEST_CASE("mario features: the sprite-layer scene equals the full merged scene over random play", "[mario][features]") {
+  auto level = std::make_unique<mario::Level>();
+  auto env = std::make_unique<mario::Env<Px>>();
+  chatrl::Pcg32 rng(20261213, 5);
+  std::int64_t ticks = 0, enemy_ticks = 0, obstacle_ticks = 0;
+  for (std::uint64_t seed = 0; seed < 12; ++seed) {
+    mario::generate_level(*level, {seed, static_cast<std::int32_t>(seed % 3), mario::MAX_LENGTH_TILES, true});
+    env->reset(*level);
+    std::size_t action = 0;
+    for (int t = 0; t < 3000 && !env->done(); ++t) {
+      if (t % 6 == 0) action = rng.below(static_cast<std::uint32_t>(mario::NUM_ACTIONS));
+      if (t % 3 == 0) action = 6;  // RIGHT_JUMP often, so Mario meets enemies, pipes and gaps
+      env->step(action);
+      const mario::Features& f = env->features();
+      const SceneReference r = reference_scene(env->engine());
+      for (std::size_t k = 0; k < 8; ++k) {
+        REQUIRE(f[mario::feature::ENEMY_NEAR + k] == r.enemy[k]);
+        REQUIRE(f[mario::feature::ENEMY_MID + k] == r.enemy[8 + k]);
+      }
+      for (std::size_t k = 0; k < 3; ++k) REQUIRE(f[mario::feature::OBSTACLE + k] == r.obstacle[k]);
+      ++ticks;
+      enemy_ticks += r.total > 0;
+      obstacle_ticks += r.obstacle[0] + r.obstacle[1] + r.obstacle[2] > 0;
+    }
+  }
+  // The comparison covered real situations, not empty scenes.
+  CHECK(ticks > 10000);
+  CHECK(enemy_ticks > 500);
+  CHECK(obstacle_ticks > 1000);
+}
