@@ -482,36 +482,11 @@ int keepaway_experiment(const Args& args) {
 }
 
 int keepaway_merge(const std::vector<MergeSlice>& slices, const MergeOutputs& paths) {
-  const json::Reader first(slices.front().root, slices.front().path);
-  std::vector<std::string> words = settings_words(first);
-  words.push_back("--trial-range");
-  words.push_back("0:" + std::to_string(slices.back().second));
-  std::vector<char*> argv;
-  for (auto& w : words) argv.push_back(w.data());
-  Options o;
-  try {
-    o = parse_options(Args(static_cast<int>(argv.size()), argv.data(), 2, {"help"}));
-  } catch (const UsageError& e) {
-    first.fail(std::string("settings: ") + e.what());
-  }
-  if (o.trials != slices.back().second) first.fail("trials_total does not match settings.trials");
-  std::vector<Row> rows;
+  const Options o = merged_options<Options>(slices, parse_options);
   double wall = 0;
-  for (const MergeSlice& sl : slices) {
-    const json::Reader r(sl.root, sl.path);
-    const json::Value& raw = r.at(sl.root, "raw");
-    if (!raw.is(json::Value::Kind::array)) r.fail("member \"raw\" is not an array");
-    std::size_t k = 0;
-    for (std::int64_t t = sl.first; t < sl.second; ++t)
-      for (const auto& m : o.methods) {
-        if (k >= raw.items.size()) r.fail("raw holds fewer rows than its trials x methods");
-        const json::Value& v = raw.items[k++];
-        Row row;
-        row.trial = static_cast<std::int64_t>(r.number(v, "trial"));
-        row.method = r.string(v, "method");
-        if (row.trial != t || row.method != m)
-          r.fail("raw row " + std::to_string(k - 1) + " is (" + std::to_string(row.trial) + ", " + row.method +
-                 "), expected (" + std::to_string(t) + ", " + m + ")");
+  const std::vector<Row> rows = merged_rows<Row>(
+      slices, o, num_bins(o),
+      [](const json::Reader& r, const json::Value& v, Row& row) {
         row.js = r.number(v, "jumpstart");
         row.area5 = r.number(v, "area5");
         row.area = r.number(v, "area");
@@ -521,13 +496,8 @@ int keepaway_merge(const std::vector<MergeSlice>& slices, const MergeOutputs& pa
         row.clusters = r.number(v, "clusters");
         row.reuse = r.number(v, "model_decisions");
         row.demo_mean = r.number(v, "demo_mean");
-        row.bins = r.numbers(v, "bins");
-        if (row.bins.size() != num_bins(o)) r.fail("raw row " + std::to_string(k - 1) + " has the wrong number of bins");
-        rows.push_back(std::move(row));
-      }
-    if (k != raw.items.size()) r.fail("raw holds more rows than its trials x methods");
-    wall += sl.wall_s;
-  }
+      },
+      wall);
   write_outputs(paths, summarize(o, rows, wall));
   return 0;
 }
