@@ -54,35 +54,22 @@ add_test(NAME chat-train.binary.bad-input
 # From demonstration to device (tools/chat-train/README.md). The MCU demo port/demos/keepaway_gphat_demo.cpp
 # includes a committed header, since a cross build cannot run chat-train: it must be what chat-train makes of the
 # committed demonstration now (run from the source tree, as the header's "Regenerate:" line says).
-add_test(NAME chat-train.committed.keepaway_gphat
-  COMMAND ${CMAKE_COMMAND} -DCHAT_TRAIN=$<TARGET_FILE:chat-train> -DMODEL=gaussian
-          -DIN=tests/models/data/keepaway_simple_response.csv -DNAME=keepaway_gphat
-          -DEXPECTED=${PROJECT_SOURCE_DIR}/port/demos/models/keepaway_gphat.hpp
-          -DSCRATCH=${CMAKE_CURRENT_BINARY_DIR}/committed_keepaway_gphat.hpp
-          "-DOPTIONS=--actions 1,2 --checks 32"
-          -P ${CMAKE_CURRENT_SOURCE_DIR}/committed_header.cmake
-  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-set_tests_properties(chat-train.committed.keepaway_gphat PROPERTIES TIMEOUT 300)
+function(chatrl_committed_header name model input options)
+  add_test(NAME chat-train.committed.${name}
+    COMMAND ${CMAKE_COMMAND} -DCHAT_TRAIN=$<TARGET_FILE:chat-train> -DMODEL=${model} -DIN=${input} -DNAME=${name}
+            -DEXPECTED=${PROJECT_SOURCE_DIR}/port/demos/models/${name}.hpp
+            -DSCRATCH=${CMAKE_CURRENT_BINARY_DIR}/committed_${name}.hpp
+            "-DOPTIONS=${options}"
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/committed_header.cmake
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(chat-train.committed.${name} PROPERTIES TIMEOUT 300)
+endfunction()
+chatrl_committed_header(keepaway_gphat gaussian tests/models/data/keepaway_simple_response.csv "--actions 1,2 --checks 32")
 # The other committed headers of port/demos/models (port/demos/model_bench.cpp): a J48 tree of the same Keepaway
 # demonstration, and the int8 MLP of a recorded Mario player demonstration (tests/models/data/mario_player.csv:
 # `chat-train record --domain mario --source player --episodes 2 --seed 1`, 1060 rows, 62 KiB).
-add_test(NAME chat-train.committed.keepaway_tree
-  COMMAND ${CMAKE_COMMAND} -DCHAT_TRAIN=$<TARGET_FILE:chat-train> -DMODEL=tree
-          -DIN=tests/models/data/keepaway_simple_response.csv -DNAME=keepaway_tree
-          -DEXPECTED=${PROJECT_SOURCE_DIR}/port/demos/models/keepaway_tree.hpp
-          -DSCRATCH=${CMAKE_CURRENT_BINARY_DIR}/committed_keepaway_tree.hpp
-          "-DOPTIONS=--checks 128"
-          -P ${CMAKE_CURRENT_SOURCE_DIR}/committed_header.cmake
-  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-add_test(NAME chat-train.committed.mario_mlp
-  COMMAND ${CMAKE_COMMAND} -DCHAT_TRAIN=$<TARGET_FILE:chat-train> -DMODEL=mlp
-          -DIN=tests/models/data/mario_player.csv -DNAME=mario_mlp
-          -DEXPECTED=${PROJECT_SOURCE_DIR}/port/demos/models/mario_mlp.hpp
-          -DSCRATCH=${CMAKE_CURRENT_BINARY_DIR}/committed_mario_mlp.hpp
-          "-DOPTIONS=--checks 64"
-          -P ${CMAKE_CURRENT_SOURCE_DIR}/committed_header.cmake
-  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-set_tests_properties(chat-train.committed.keepaway_tree chat-train.committed.mario_mlp PROPERTIES TIMEOUT 300)
+chatrl_committed_header(keepaway_tree tree tests/models/data/keepaway_simple_response.csv "--checks 128")
+chatrl_committed_header(mario_mlp mlp tests/models/data/mario_player.csv "--checks 64")
 # The committed Mario demonstration is what `record` makes today (same options, same bytes).
 add_test(NAME chat-train.committed.mario_player_csv
   COMMAND ${CMAKE_COMMAND} -DCHAT_TRAIN=$<TARGET_FILE:chat-train> -DEXPECTED=${MODELS_DATA}/mario_player.csv
