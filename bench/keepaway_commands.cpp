@@ -46,6 +46,25 @@ void append_kwy(std::string& log, const ka::EpisodeRecord& r) {
   log.append(line, n);
 }
 
+/// What the players perceive (--vision, --see): see spec.hpp Rules and domains/keepaway/README.md, "Perception".
+struct Perception {
+  std::string vision = "quantised";  // exact | quantised (the ball) | all (the ball, and the players for the holder)
+  bool see_150ms = false;
+  template <class S>
+  void apply(ka::Rules<S>& r) const {
+    r.quantised_vision = vision != "exact";
+    r.see_players = vision == "all";
+    r.see_cadence = see_150ms;
+  }
+};
+
+Perception parse_perception(const Args& args) {
+  Perception p;
+  p.vision = args.choice("vision", "quantised", {"quantised", "exact", "all"});
+  p.see_150ms = args.choice("see", "cycle", {"cycle", "150ms"}) == "150ms";
+  return p;
+}
+
 struct EvalResult {
   std::vector<double> durations_s;
   std::size_t taken = 0;
@@ -54,11 +73,10 @@ struct EvalResult {
 };
 
 template <class S, class Brain>
-EvalResult run_eval_with(Brain& brain, std::int64_t episodes, std::uint64_t seed, ka::Era era, bool vision, bool see,
+EvalResult run_eval_with(Brain& brain, std::int64_t episodes, std::uint64_t seed, ka::Era era, const Perception& pc,
                          bool want_kwy) {
   ka::Game<S> game(era, seed);
-  game.sim().rules_mut().quantised_vision = vision;
-  game.sim().rules_mut().see_cadence = see;
+  pc.apply(game.sim().rules_mut());
   EvalResult r;
   if (want_kwy) r.kwy = ka::KWY_HEADER;
   const auto t0 = std::chrono::steady_clock::now();
@@ -74,13 +92,13 @@ EvalResult run_eval_with(Brain& brain, std::int64_t episodes, std::uint64_t seed
 
 /// Benchmark policies (random, hold, hand) and the scripted Table 1 demonstrators (demonstrators.hpp).
 template <class S>
-EvalResult run_eval(const std::string& policy, std::int64_t episodes, std::uint64_t seed, ka::Era era, bool vision,
-                    bool see, bool want_kwy) {
+EvalResult run_eval(const std::string& policy, std::int64_t episodes, std::uint64_t seed, ka::Era era,
+                    const Perception& pc, bool want_kwy) {
   if (policy == "learned-policy") {
     if constexpr (std::is_same_v<S, Q16_16>) {
       // chat-train record's learned demonstrator: 3 simulated hours of framework-parameter SARSA, then greedy.
       auto keepers = chat_train::record::train_keepers(3.0, seed, era, std::cerr);
-      return run_eval_with<S>(*keepers, episodes, seed, era, vision, see, want_kwy);
+      return run_eval_with<S>(*keepers, episodes, seed, era, pc, want_kwy);
     } else {
       throw UsageError("--policy learned-policy runs on the fixed-point path only (--scalar fixed)");
     }
@@ -90,13 +108,13 @@ EvalResult run_eval(const std::string& policy, std::int64_t episodes, std::uint6
                               : policy == "complex-strategy" ? ka::DemonstratorKind::complex_strategy
                                                              : ka::DemonstratorKind::novice,
                               seed);
-    return run_eval_with<S>(brain, episodes, seed, era, vision, see, want_kwy);
+    return run_eval_with<S>(brain, episodes, seed, era, pc, want_kwy);
   }
   ka::BenchmarkPolicy<S> brain(policy == "random" ? ka::PolicyKind::random
                                : policy == "hold" ? ka::PolicyKind::hold
                                                   : ka::PolicyKind::hand,
                                seed);
-  return run_eval_with<S>(brain, episodes, seed, era, vision, see, want_kwy);
+  return run_eval_with<S>(brain, episodes, seed, era, pc, want_kwy);
 }
 
 double median(std::vector<double> v) {
@@ -114,7 +132,8 @@ struct LearnOptions {
   std::uint64_t seed;
   ka::ParamSet params;
   ka::Era era;
-  bool vision, see, fixed;
+  Perception perception;
+  bool fixed;
 };
 
 struct Trial {
@@ -129,8 +148,7 @@ Trial run_learning_trial(const LearnOptions& o, std::int64_t trial, bool want_kw
   using Keepers = ka::LearningKeepers<W>;
   const std::uint64_t seed = o.seed * 1000003ULL + static_cast<std::uint64_t>(trial);
   auto game = std::make_unique<ka::Game<S>>(o.era, seed);
-  game->sim().rules_mut().quantised_vision = o.vision;
-  game->sim().rules_mut().see_cadence = o.see;
+  o.perception.apply(game->sim().rules_mut());
   auto keepers = std::make_unique<Keepers>(Keepers::params_of(o.params), seed);  // ~0.9 MB: on the heap
   Trial t;
   if (want_kwy) t.kwy = ka::KWY_HEADER;
@@ -221,7 +239,7 @@ int keepaway_eval(const Args& args) {
         "usage: chat-bench eval --domain keepaway --policy random|hold|hand|simple-response|complex-strategy|novice|\n"
         "         learned-policy\n"
         "         [--episodes N=2000] [--seed S=1]\n"
-        "         [--era v19|2003] [--vision quantised|exact] [--see cycle|150ms] [--scalar fixed|double] [--kwy FILE]\n"
+        "         [--era v19|2003] [--vision quantised|exact|all] [--see cycle|150ms] [--scalar fixed|double] [--kwy FILE]\n"
         "         [--json]\n"
         "Runs the framework's benchmark keeper policy against the hand-coded takers; reports episode durations.\n");
     return 0;
@@ -232,15 +250,14 @@ int keepaway_eval(const Args& args) {
   const std::int64_t episodes = args.integer("episodes", 2000, 1, 100000000);
   const auto seed = static_cast<std::uint64_t>(args.integer("seed", 1, 0, INT64_MAX));
   const ka::Era era = parse_era(args);
-  const bool vision = args.choice("vision", "quantised", {"quantised", "exact"}) == "quantised";
-  const bool see = args.choice("see", "cycle", {"cycle", "150ms"}) == "150ms";
+  const Perception pc = parse_perception(args);
   const bool fixed = args.choice("scalar", "fixed", {"fixed", "double"}) == "fixed";
   const std::string kwy_path = args.str("kwy", "");
   const bool json = args.flag("json");
   args.reject_unused();
 
-  const EvalResult r = fixed ? run_eval<Q16_16>(policy, episodes, seed, era, vision, see, !kwy_path.empty())
-                             : run_eval<RealD>(policy, episodes, seed, era, vision, see, !kwy_path.empty());
+  const EvalResult r = fixed ? run_eval<Q16_16>(policy, episodes, seed, era, pc, !kwy_path.empty())
+                             : run_eval<RealD>(policy, episodes, seed, era, pc, !kwy_path.empty());
   if (!kwy_path.empty()) write_file_atomic(kwy_path, r.kwy);
   const Summary s = summarize(r.durations_s);
   const double se = s.n > 1 ? s.std / std::sqrt(static_cast<double>(s.n)) : std::nan("");
@@ -255,7 +272,7 @@ int keepaway_eval(const Args& args) {
                 "\"seed\": %llu, \"episodes\": %lld, \"mean_duration_s\": %s, \"std_duration_s\": %s, "
                 "\"stderr_duration_s\": %s, \"median_duration_s\": %s, \"takeover_fraction\": %s, "
                 "\"simulated_hours_per_s\": %s}\n",
-                policy_name.c_str(), ka::to_string(era), vision ? "quantised" : "exact", see ? "150ms" : "cycle",
+                policy_name.c_str(), ka::to_string(era), pc.vision.c_str(), pc.see_150ms ? "150ms" : "cycle",
                 fixed ? "fixed" : "double",
                 static_cast<unsigned long long>(seed), static_cast<long long>(episodes), json_number(s.mean).c_str(),
                 json_number(s.std).c_str(), json_number(se).c_str(), json_number(median(r.durations_s)).c_str(),
@@ -272,7 +289,7 @@ int keepaway_learn(const Args& args) {
   if (args.flag("help")) {
     std::printf(
         "usage: chat-bench learn --domain keepaway --method no-prior [--hours H=20] [--trials K=5] [--seed S=1]\n"
-        "         [--params paper|framework] [--era v19|2003] [--vision quantised|exact] [--see cycle|150ms]\n"
+        "         [--params paper|framework] [--era v19|2003] [--vision quantised|exact|all] [--see cycle|150ms]\n"
         "         [--scalar fixed|double]\n"
         "         [--threads T=2] [--kwy FILE] [--svg FILE] [--json]\n"
         "SMDP SARSA keepers (13 variables x 32 tilings); paper: alpha 0.05, epsilon 0.1; framework: alpha 0.125,\n"
@@ -288,8 +305,7 @@ int keepaway_learn(const Args& args) {
   o.params = args.choice("params", "paper", {"paper", "framework"}) == "framework" ? ka::ParamSet::framework
                                                                                   : ka::ParamSet::paper;
   o.era = parse_era(args);
-  o.vision = args.choice("vision", "quantised", {"quantised", "exact"}) == "quantised";
-  o.see = args.choice("see", "cycle", {"cycle", "150ms"}) == "150ms";
+  o.perception = parse_perception(args);
   o.fixed = args.choice("scalar", "fixed", {"fixed", "double"}) == "fixed";
   const std::string kwy_path = args.str("kwy", ""), svg_path = args.str("svg", "");
   const bool json = args.flag("json");
@@ -346,6 +362,15 @@ int keepaway_learn(const Args& args) {
       s.hi.push_back(m + hw);
     }
     plot.series.push_back(s);
+    if (o.params == ka::ParamSet::framework && o.era == ka::Era::v19 && hours >= 20) {
+      // The real system's trial L2 (rcssserver 19 + the framework's learner, research notes 6.1), per bin of
+      // simulated hours (0, 1, 2, 3-4, 5-6, 7-9, 10-12, 13-15, 16-20) at the bins' centres.
+      plot.series.push_back(Series{"real system (L2)",
+                                   {0.5, 1.5, 2.5, 4.0, 6.0, 8.5, 11.5, 14.5, 18.5},
+                                   {4.6, 6.1, 6.6, 7.2, 7.8, 9.0, 10.3, 10.6, 10.5},
+                                   {},
+                                   {}});
+    }
     write_file_atomic(svg_path, render_svg(plot));
   }
 
@@ -375,7 +400,7 @@ int keepaway_learn(const Args& args) {
     }
     std::printf("{\"domain\": \"keepaway\", \"method\": \"no-prior\", \"params\": \"%s\", \"era\": \"%s\", "
                 "\"vision\": \"%s\", \"see\": \"%s\", \"scalar\": \"%s\", \"hours\": %s, \"trials\": %lld, \"seed\": %llu,\n",
-                ka::to_string(o.params), ka::to_string(o.era), o.vision ? "quantised" : "exact", o.see ? "150ms" : "cycle",
+                ka::to_string(o.params), ka::to_string(o.era), o.perception.vision.c_str(), o.perception.see_150ms ? "150ms" : "cycle",
                 o.fixed ? "fixed" : "double", json_number(o.hours).c_str(), static_cast<long long>(o.trials),
                 static_cast<unsigned long long>(o.seed));
     std::printf(" \"curve\": %s,\n \"curve_winsum\": %s,\n", curve.c_str(), winsum.c_str());

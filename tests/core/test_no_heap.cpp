@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
 // The allocation-free promise, checked at run time on the host: 10^5 agent steps (tile coding, PPR with a
-// confidence model, SARSA updates, Mountain Car physics) with every operator new counted and glibc's
-// allocated-bytes figure compared before and after. (The MCU link enforces the same with --wrap.)
+// confidence model, SARSA updates, Mountain Car physics), 2 x 10^4 learning Keepaway cycles (both perception
+// models) and two learning Mario episodes, with every operator new counted and glibc's allocated-bytes figure
+// compared before and after. (The MCU link enforces the same with --wrap.)
 #include <catch2/catch.hpp>
 
 #include <atomic>
@@ -14,6 +15,9 @@
 #endif
 
 #include "chatrl/confidence/model.hpp"
+#include "chatrl/domains/keepaway/agent.hpp"
+#include "chatrl/domains/keepaway/players.hpp"
+#include "chatrl/domains/mario/agent.hpp"
 #include "chatrl/domains/mountain_car/agent.hpp"
 #include "chatrl/ppr.hpp"
 
@@ -92,4 +96,44 @@ TEST_CASE("no_heap: 10^5 agent steps with PPR and SARSA allocate nothing", "[no_
   CHECK(news == 0);
   CHECK(ppr.counts().total() >= steps);  // one decision per step, plus one at each start
   CHECK(ppr.counts().total() <= steps + episodes);
+}
+
+TEST_CASE("no_heap: learning Keepaway cycles and Mario episodes allocate nothing", "[no_heap]") {
+  namespace ka = chatrl::domains::keepaway;
+  namespace mario = chatrl::domains::mario;
+  using Keepers = ka::LearningKeepers<chatrl::Q16_16, std::size_t{1} << 10>;
+  // Static, as in the MCU demos (about 130 KiB together); the cycles and episodes below must not allocate.
+  static Keepers keepers(Keepers::params_of(ka::ParamSet::framework), 11);
+  static ka::Game<chatrl::Q16_16> game(ka::Era::v19, 11);
+  static mario::Level level;
+  static mario::Env<mario::Px> env;
+  static mario::Agent<chatrl::Q16_16, std::size_t{1} << 10> agent;
+  mario::LevelConfig config;
+  config.seed = 1;
+  mario::generate_level(level, config);
+  chatrl::Pcg32 rng(11);
+
+#if defined(__GLIBC__)
+  const auto bytes_before = mallinfo2().uordblks;
+#endif
+  const auto news_before = g_news.load();
+  int ends = 0;
+  for (int c = 0; c < 20000; ++c) {
+    if (c == 10000) {  // the other perception model: 150 ms sees, players seen by the ball holder
+      game.sim().rules_mut().see_cadence = true;
+      game.sim().rules_mut().see_players = true;
+    }
+    if (game.cycle(keepers) != ka::EndCause::none) ++ends;
+  }
+  std::int64_t ticks = 0;
+  for (int e = 0; e < 2; ++e) ticks += agent.run_episode(env, level, rng).ticks;
+  const auto news = g_news.load() - news_before;
+#if defined(__GLIBC__)
+  const auto bytes_after = mallinfo2().uordblks;
+  CHECK(bytes_after == bytes_before);
+#endif
+  CAPTURE(ends, ticks);
+  CHECK(news == 0);
+  CHECK(ends > 100);   // about 15 episodes per 1,000 cycles: the cycles really played episodes
+  CHECK(ticks > 100);  // and Mario really moved
 }

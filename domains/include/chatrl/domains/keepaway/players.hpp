@@ -122,12 +122,9 @@ class Players {
     const S d = norm(rel);
     if (d < S::from_ratio(1, 100)) return v;
     const S tenth = S::from_ratio(1, 10);
-    const S dq = S::from_int((exp(S::from_int((log(d) / tenth).round_to_int()) * tenth) / tenth).round_to_int()) * tenth;
-    const S deg = S::from_int((heading(rel) * P::DEG_PER_RAD).round_to_int());
-    const S a = deg * P::RAD_PER_DEG;
-    const Vec2<S> u = polar(S::one(), a);
+    Vec2<S> u{};
+    v.ball.pos = p.pos + seen_offset(rel, d, u);
     const Vec2<S> n{-u.y, u.x};
-    v.ball.pos = p.pos + u * dq;
     const Vec2<S> vrel = w.ball.vel - p.vel;
     const S step_r = S::from_ratio(2, 100) * d;
     const S vr = dot(vrel, u), vt = dot(vrel, n);
@@ -136,6 +133,30 @@ class Players {
     const S vt_q = S::from_int((rate_deg / tenth).round_to_int()) * tenth * P::RAD_PER_DEG * d;
     v.ball.vel = p.vel + u * vr_q + n * vt_q;
     return v;
+  }
+
+  /// `view` with the other players' positions replaced by what player i sees (Rules::see_players): the
+  /// quantised distance and direction of perceive's ball; velocities and bodies stay exact.
+  static void perceive_players(const World<S>& w, std::size_t i, World<S>& view) noexcept {
+    for (std::size_t j = 0; j < NUM_PLAYERS; ++j) {
+      if (j == i) continue;
+      const Vec2<S> rel = w.players[j].pos - w.players[i].pos;
+      const S d = norm(rel);
+      if (d < S::from_ratio(1, 100)) continue;
+      Vec2<S> u{};
+      view.players[j].pos = w.players[i].pos + seen_offset(rel, d, u);
+    }
+  }
+
+  /// rcssserver's quantised view of an object at `rel` (|rel| = d > 0) from the observer: distance
+  /// exp(round(ln d / 0.1) x 0.1) rounded to 0.1 m along the direction rounded to 1 deg (whose unit vector is
+  /// left in `u`).
+  static Vec2<S> seen_offset(Vec2<S> rel, S d, Vec2<S>& u) noexcept {
+    const S tenth = S::from_ratio(1, 10);
+    const S dq = S::from_int((exp(S::from_int((log(d) / tenth).round_to_int()) * tenth) / tenth).round_to_int()) * tenth;
+    const S deg = S::from_int((heading(rel) * P::DEG_PER_RAD).round_to_int());
+    u = polar(S::one(), deg * P::RAD_PER_DEG);
+    return u * dq;
   }
 
   /// Interception estimate of player i (predictNrCyclesToPoint over the ball roll-out): the first t <= 30 at
@@ -555,7 +576,10 @@ class Players {
         near = false;
       }
       if (near && kickable(view, i)) {
-        if (!have_features) {
+        if (rules.see_players) {
+          perceive_players(w, i, view);
+          f = features_of(view);
+        } else if (!have_features) {
           f = features_of(w);
           have_features = true;
         }

@@ -78,6 +78,11 @@ struct Rules {
   /// With the cadence: a passer says the ball it predicts after its kick, heard by its teammates next cycle
   /// (KA KeepawayPlayer::makeSayMessage, hear_decay 1).
   bool say_passes = true;
+  /// The keeper with the ball also sees the other players through the visual quantisation (distance and
+  /// direction as for the ball; their velocities and bodies exactly) and decides and passes on that view:
+  /// its state variables come from what it sees, as in the framework's world model. Off by default (README,
+  /// "Perception").
+  bool see_players = false;
 
   static constexpr Rules make(Era e) noexcept {
     if (e == Era::y2003) {
