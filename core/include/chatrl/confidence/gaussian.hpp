@@ -11,6 +11,7 @@
 #pragma once
 
 #include "chatrl/confidence/model.hpp"
+#include "chatrl/detail/arm_dsp.hpp"
 #include "chatrl/fixed.hpp"
 #include "chatrl/fixed_math.hpp"
 #include "chatrl/model_format.hpp"
@@ -104,6 +105,37 @@ constexpr std::int32_t gaussian_d_limit(std::size_t nf) noexcept {
   return lim;
 }
 
+/// acc + sum_{j < n} w[j] d[j], exact in int64. A row of up to 16 terms jumps into an unrolled chain at its
+/// length (Duff's device): per term two loads at constant offsets and one SMLAL, no loop counter, one jump a row
+/// (GCC -Os compiles the loop to 6 instructions a term). Longer rows loop. The sum is exact: order is free.
+constexpr std::int64_t gaussian_row_dot(const std::int32_t* w, const std::int32_t* d, std::size_t n,
+                                        std::int64_t acc) noexcept {
+  if (n > 16) {
+    for (std::size_t j = 0; j < n; ++j) acc += std::int64_t{w[j]} * d[j];
+    return acc;
+  }
+  switch (n) {
+    case 16: acc += std::int64_t{w[15]} * d[15]; [[fallthrough]];
+    case 15: acc += std::int64_t{w[14]} * d[14]; [[fallthrough]];
+    case 14: acc += std::int64_t{w[13]} * d[13]; [[fallthrough]];
+    case 13: acc += std::int64_t{w[12]} * d[12]; [[fallthrough]];
+    case 12: acc += std::int64_t{w[11]} * d[11]; [[fallthrough]];
+    case 11: acc += std::int64_t{w[10]} * d[10]; [[fallthrough]];
+    case 10: acc += std::int64_t{w[9]} * d[9]; [[fallthrough]];
+    case 9: acc += std::int64_t{w[8]} * d[8]; [[fallthrough]];
+    case 8: acc += std::int64_t{w[7]} * d[7]; [[fallthrough]];
+    case 7: acc += std::int64_t{w[6]} * d[6]; [[fallthrough]];
+    case 6: acc += std::int64_t{w[5]} * d[5]; [[fallthrough]];
+    case 5: acc += std::int64_t{w[4]} * d[4]; [[fallthrough]];
+    case 4: acc += std::int64_t{w[3]} * d[3]; [[fallthrough]];
+    case 3: acc += std::int64_t{w[2]} * d[2]; [[fallthrough]];
+    case 2: acc += std::int64_t{w[1]} * d[1]; [[fallthrough]];
+    case 1: acc += std::int64_t{w[0]} * d[0]; [[fallthrough]];
+    default: break;
+  }
+  return acc;
+}
+
 /// One cluster's g_c(x) = log_w - r2 / 2 (rounded toward -inf), raw Q16.16: d_j = x_j - mu_j once per feature
 /// (clamped to gaussian_d_limit), then per row k an exact int64 sum of int32 x int32 products, ONE rounding to z_k in Q20 (clamped to int32) and r2 += round(z_k^2) in Q16. Sizes are std::size_t (host tools) or std::integral_constant (a
 /// header's model, so the shift and the loop bounds are constants): one body, the same numbers. Since r2 only
@@ -115,7 +147,14 @@ constexpr std::int64_t gaussian_score_core(NF nf, Shift shift, const std::int32_
                                            std::int64_t stop_below) noexcept {
   const std::int64_t lim = gaussian_d_limit(nf);
   const std::int64_t half = shift > 0 ? std::int64_t{1} << (shift - 1) : 0;
-  auto d = [&](std::size_t j) { return static_cast<std::int32_t>(clamp64(std::int64_t{xr[j]} - mean[j], lim)); };
+  auto d = [&](std::size_t j) {
+    if constexpr (std::is_same_v<X, std::int32_t>) {  // x - mu saturated to int32 (QSUB on a DSP target), then clamped
+      const std::int32_t v = chatrl::detail::sub_sat(xr[j], mean[j]), l = static_cast<std::int32_t>(lim);
+      return v > l ? l : (v < -l ? -l : v);
+    } else {
+      return static_cast<std::int32_t>(clamp64(std::int64_t{xr[j]} - mean[j], lim));
+    }
+  };
   // log_w - floor(r2 / 2) < stop_below  <=>  r2 > r2_stop = 2 (log_w - stop_below) + 1; the loop counts the
   // budget r2_stop - r2 down and stops when it goes negative.
   const std::int64_t r2_stop =
@@ -123,17 +162,18 @@ constexpr std::int64_t gaussian_score_core(NF nf, Shift shift, const std::int32_
   std::int64_t budget = r2_stop;
   if (budget < 0) return GAUSSIAN_PRUNED;
   for (std::size_t k = 0; k < nf; ++k) {
-    std::int64_t acc = 0;  // |W d| <= 2^58: exact for 32 terms (gaussian_d_limit)
+    std::int64_t acc = half;  // the rounding term first, then W d: |W d| <= 2^58, exact for 32 terms
     if constexpr (Cache) {
       d_scratch[k] = d(k);  // d_k is first needed by row k: a pruned cluster skips the rest
-      const std::int32_t* dj = d_scratch;
-      for (const std::int32_t* end = w + k + 1; w != end; ++w, ++dj) acc += std::int64_t{*w} * *dj;
-      w -= k + 1;
+      acc = gaussian_row_dot(w, d_scratch, k + 1, acc);
     } else {
       for (std::size_t j = 0; j <= k; ++j) acc += std::int64_t{w[j]} * d(j);
     }
     w += k + 1;
-    const auto z = static_cast<std::int32_t>(clamp64((acc + half) >> shift, INT32_MAX));
+    // z = clamp64(acc >> shift, INT32_MAX), with the in-range test as one compare of the high word
+    const std::int64_t t = acc >> shift;
+    auto z = static_cast<std::int32_t>(t);
+    if (t != z || z == INT32_MIN) z = t < 0 ? -INT32_MAX : INT32_MAX;
     budget -= (std::int64_t{z} * z + (std::int64_t{1} << (2 * GAUSSIAN_Z_FRAC - 17))) >> (2 * GAUSSIAN_Z_FRAC - 16);
     if (budget < 0) return GAUSSIAN_PRUNED;
   }

@@ -16,6 +16,7 @@
 #pragma once
 
 #include "chatrl/confidence/model.hpp"
+#include "chatrl/detail/arm_dsp.hpp"
 #include "chatrl/fixed.hpp"
 #include "chatrl/fixed_math.hpp"
 #include "chatrl/model_format.hpp"
@@ -101,7 +102,7 @@ constexpr RequantStep requant_step(Requant r) noexcept {
 /// floor is taken on the high word with a 32-bit shift. |result| < 3 * 2^29 when s >= 32.
 constexpr std::int64_t requantize(std::int32_t x, const RequantStep& r) noexcept {
   const std::int64_t p = std::int64_t{x} * r.multiplier;  // |p| < 2^62
-  const std::int64_t t = p + (p < 0 ? r.half - 1 : r.half);
+  const std::int64_t t = p + r.half + (p >> 63);           // p >> 63 = -[p < 0], without a branch
   if (r.shift >= 32) return static_cast<std::int32_t>(t >> 32) >> (r.shift - 32);
   return t >> r.shift;
 }
@@ -154,13 +155,72 @@ constexpr void fold_bias(const std::int8_t* w, const std::int32_t* b, std::size_
   }
 }
 
+/// The layer of fully_connected (below) on the Armv7E-M DSP: SMLAD does two int8 MACs, so each group of four
+/// inputs is one word load and two SXTB16s (lanes 0, 2 and 1, 3), shared by four output rows, each of which adds
+/// one word load, two SXTB16s and two SMLADs (CMSIS-NN's arm_nn_vec_mat_mult_t_s8 scheme); the last n_in % 4
+/// inputs and n_out % 4 rows one at a time. Dsp is DspNative (the instructions) or DspPortable (their C++ model,
+/// for host tests). Same numbers as the generic loop: every partial sum of a validated layer fits int32 (fold_bias),
+/// so the order of the additions cannot change the int32 result.
+template <class Dsp, class NIn, class NOut, class Sink>
+void fully_connected_packed(const std::int8_t* in, NIn n_in, const std::int8_t* w, const std::int32_t* bias,
+                            NOut n_out, const Sink& sink) noexcept {
+  const std::size_t n4 = n_in - n_in % 4;
+  auto mac4 = [](const std::int8_t* row, std::uint32_t x02, std::uint32_t x13, std::int32_t acc) {
+    const std::uint32_t v = Dsp::read_s8x4(row);
+    return Dsp::smlad(x13, Dsp::sxtb16_ror8(v), Dsp::smlad(x02, Dsp::sxtb16(v), acc));
+  };
+  std::size_t o = 0;
+  for (; o + 4 <= n_out; o += 4) {
+    const std::int8_t* w0 = w + o * n_in;
+    std::int32_t a0 = bias[o], a1 = bias[o + 1], a2 = bias[o + 2], a3 = bias[o + 3];
+    std::size_t i = 0;
+    for (; i < n4; i += 4) {
+      const std::uint32_t x = Dsp::read_s8x4(in + i);
+      const std::uint32_t x02 = Dsp::sxtb16(x), x13 = Dsp::sxtb16_ror8(x);
+      a0 = mac4(w0 + i, x02, x13, a0);
+      a1 = mac4(w0 + n_in + i, x02, x13, a1);
+      a2 = mac4(w0 + 2 * n_in + i, x02, x13, a2);
+      a3 = mac4(w0 + 3 * n_in + i, x02, x13, a3);
+    }
+    for (; i < n_in; ++i) {
+      const std::int32_t v = in[i];
+      a0 += v * w0[i];
+      a1 += v * w0[n_in + i];
+      a2 += v * w0[2 * n_in + i];
+      a3 += v * w0[3 * n_in + i];
+    }
+    sink(o, a0);
+    sink(o + 1, a1);
+    sink(o + 2, a2);
+    sink(o + 3, a3);
+  }
+  for (; o < n_out; ++o) {
+    const std::int8_t* w0 = w + o * n_in;
+    std::int32_t a0 = bias[o];
+    std::size_t i = 0;
+    for (; i < n4; i += 4) {
+      const std::uint32_t x = Dsp::read_s8x4(in + i);
+      a0 = mac4(w0 + i, Dsp::sxtb16(x), Dsp::sxtb16_ror8(x), a0);
+    }
+    for (; i < n_in; ++i) a0 += std::int32_t{in[i]} * w0[i];
+    sink(o, a0);
+  }
+}
+
 /// Size-erased int8 fully connected layer on folded biases: sink(o, acc[o]) with acc[o] = bias[o] + sum_i in[i]
-/// w[o][i] in int32 (= b[o] + sum (in[i] - zp_in) w[o][i], exactly). Four output rows per pass, so each input
-/// load serves four multiply-adds; the last n_out % 4 rows one at a time. Sizes are std::size_t (host tools) or
+/// w[o][i] in int32 (= b[o] + sum (in[i] - zp_in) w[o][i], exactly). On a DSP target (HAS_ARM_DSP) the packed
+/// kernel above; elsewhere, and in constant evaluation, four output rows per pass, so each input load serves four
+/// multiply-adds, and the last n_out % 4 rows one at a time. Sizes are std::size_t (host tools) or
 /// std::integral_constant (a header's model: the row offsets become constants): one body, the same numbers.
 template <class NIn, class NOut, class Sink>
 constexpr void fully_connected(const std::int8_t* in, NIn n_in, const std::int8_t* w, const std::int32_t* bias,
                                NOut n_out, const Sink& sink) noexcept {
+  if constexpr (chatrl::detail::HAS_ARM_DSP) {
+    if (!__builtin_is_constant_evaluated()) {
+      fully_connected_packed<chatrl::detail::DspNative>(in, n_in, w, bias, n_out, sink);
+      return;
+    }
+  }
   const std::size_t full = n_out - n_out % 4;
   for (std::size_t o = 0; o < full; o += 4) {
     const std::int8_t* w0 = w + o * n_in;
@@ -186,6 +246,25 @@ constexpr void fully_connected(const std::int8_t* in, NIn n_in, const std::int8_
     std::int32_t a0 = bias[o];
     for (std::size_t i = 0; i < n_in; ++i) a0 += std::int32_t{in[i]} * w0[i];
     sink(o, a0);
+  }
+}
+
+/// out[o] = stage(acc[o]) for o < n, Int8Output's numbers: when the total shift is >= 32 (every hidden layer), the
+/// test is taken once for the layer and requantize's high-word form inlined into the loop (one SMULL, the rounding
+/// add, two shifts, zero point and clamp per output) instead of a call per output.
+constexpr void int8_outputs(const std::int32_t* acc, std::size_t n, const Int8Output& stage, std::int8_t* out) noexcept {
+  if (stage.r.shift < 32) {
+    for (std::size_t o = 0; o < n; ++o) out[o] = stage(acc[o]);
+    return;
+  }
+  // locals: the int8 stores below may alias anything, so fields read in the loop would be reloaded per output
+  const int s = stage.r.shift - 32;
+  const std::int32_t m = stage.r.multiplier, zp = stage.zp_out, lo = stage.act_min;
+  const std::int64_t half = stage.r.half;
+  for (std::size_t o = 0; o < n; ++o) {
+    const std::int64_t p = std::int64_t{acc[o]} * m;  // as requantize, s >= 32: + 2^(s-1) - [p < 0], then floor
+    const std::int32_t y = (static_cast<std::int32_t>((p + half + (p >> 63)) >> 32) >> s) + zp;
+    out[o] = static_cast<std::int8_t>(y < lo ? lo : (y > 127 ? 127 : y));
   }
 }
 
@@ -240,12 +319,13 @@ class Mlp {
   static constexpr std::size_t NUM_FEATURES = NumFeatures;
   static constexpr std::size_t NUM_ACTIONS = NumActions;
 
-  /// Folds each layer's input zero point into its bias (detail::fold_bias): at compile time for a header's
-  /// constexpr model, so the device reads the folded biases from flash.
+  /// Folds each layer's input zero point into its bias (detail::fold_bias) and prepares the input scales: at
+  /// compile time for a header's constexpr model, so the device reads them from flash.
   constexpr explicit Mlp(const Params& p) noexcept : p_(p) {
     detail::fold_bias(p.w1.data(), p.b1.data(), NumFeatures, H1, 0, b1_.data());
     detail::fold_bias(p.w2.data(), p.b2.data(), H1, H2, p.zp1, b2_.data());
     detail::fold_bias(p.w3.data(), p.b3.data(), H2, NumActions, p.zp2, b3_.data());
+    for (std::size_t j = 0; j < NumFeatures; ++j) in_step_[j] = detail::requant_step(p.input_scale[j]);
   }
 
   template <class S>
@@ -264,10 +344,11 @@ class Mlp {
   /// The output accumulators (logits at scale s_h2 s_w3).
   template <class S>
   constexpr std::array<std::int32_t, NumActions> logits_s32(const std::array<S, NumFeatures>& x) const noexcept {
-    std::array<std::int8_t, NumFeatures> in{};
+    std::array<std::int8_t, NumFeatures> in{};  // requantize(x - offset, scale): the difference saturated to int32 first
     for (std::size_t j = 0; j < NumFeatures; ++j)
       in[j] = detail::clamp_i8(
-          detail::requantize(std::int64_t{chatrl::detail::model_input_raw(x[j])} - p_.input_offset_raw[j], p_.input_scale[j]),
+          detail::requantize(chatrl::detail::sub_sat(chatrl::detail::model_input_raw(x[j]), p_.input_offset_raw[j]),
+                             in_step_[j]),
           -128);
     std::array<std::int8_t, H1> h1{};
     std::array<std::int8_t, H2> h2{};
@@ -278,12 +359,14 @@ class Mlp {
     using NA = std::integral_constant<std::size_t, NumActions>;
     const detail::Int8Output s1 = detail::int8_output(p_.r1, p_.zp1, p_.zp1);
     const detail::Int8Output s2 = detail::int8_output(p_.r2, p_.zp2, p_.zp2);
-    detail::fully_connected(in.data(), NF{}, p_.w1.data(), b1_.data(), N1{},
-                            [&h1, &s1](std::size_t o, std::int32_t acc) { h1[o] = s1(acc); });
-    detail::fully_connected(h1.data(), N1{}, p_.w2.data(), b2_.data(), N2{},
-                            [&h2, &s2](std::size_t o, std::int32_t acc) { h2[o] = s2(acc); });
+    std::array<std::int32_t, (H1 > H2 ? H1 : H2)> acc{};  // a layer's accumulators, then its requantisation loop
+    auto to_acc = [&acc](std::size_t o, std::int32_t a) { acc[o] = a; };
+    detail::fully_connected(in.data(), NF{}, p_.w1.data(), b1_.data(), N1{}, to_acc);
+    detail::int8_outputs(acc.data(), H1, s1, h1.data());
+    detail::fully_connected(h1.data(), N1{}, p_.w2.data(), b2_.data(), N2{}, to_acc);
+    detail::int8_outputs(acc.data(), H2, s2, h2.data());
     detail::fully_connected(h2.data(), N2{}, p_.w3.data(), b3_.data(), NA{},
-                            [&out](std::size_t o, std::int32_t acc) { out[o] = acc; });
+                            [&out](std::size_t o, std::int32_t a) { out[o] = a; });
     return out;
   }
 
@@ -330,6 +413,7 @@ class Mlp {
   std::array<std::int32_t, H1> b1_{};  ///< the biases with the input zero point folded in (fold_bias)
   std::array<std::int32_t, H2> b2_{};
   std::array<std::int32_t, NumActions> b3_{};
+  std::array<detail::RequantStep, NumFeatures> in_step_{};  ///< input_scale prepared once (requant_step)
 };
 
 }  // namespace chatrl::confidence

@@ -4,8 +4,10 @@
 // correctly. Nodes are 8 bytes in pre-order (left child = i + 1, right child stored), so the walk is a bounded
 // loop: it follows only children after the current node, so it stops within NUM_NODES steps even on corrupt
 // data, and validate_tree() proves at compile time that every child lies after its parent. Comparisons are on
-// raw Q16.16 integers (the grid the trainer fit on), so the fixed and the Real instantiation agree exactly;
-// cost: one convert (of the feature the node tests) and one compare per level, no heap.
+// raw Q16.16 integers (the grid the trainer fit on), so the fixed and the Real instantiation agree exactly.
+// A Tree validates its nodes once, at construction (at compile time for a header's constexpr model); a valid
+// tree is walked without index checks (about 8 Cortex-M instructions a level), any other with the checked walk.
+// Cost: one convert (of the feature the node tests) and one compare per level, no heap.
 #pragma once
 
 #include "chatrl/confidence/model.hpp"
@@ -15,6 +17,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <type_traits>
 
 namespace chatrl::confidence {
 
@@ -69,6 +72,16 @@ constexpr std::size_t tree_walk(const TreeNode* nodes, std::size_t num_nodes, st
   return i;
 }
 
+/// The walk of a tree validate_tree accepted: every decision node's feature is < num_features and both
+/// children lie after it inside the array, so the node pointer strictly grows and stays in bounds, and the
+/// walk needs no checks: per level one feature load, one compare and the step (valid trees only).
+template <class Read>
+constexpr std::size_t tree_walk_validated(const TreeNode* nodes, std::size_t num_features, const Read& read) noexcept {
+  const TreeNode* n = nodes;
+  while (n->feature < num_features) n = read(n->feature) > n->value ? nodes + n->next : n + 1;
+  return static_cast<std::size_t>(n - nodes);
+}
+
 /// Size-erased walk (host tools evaluate run-time-sized trees with the device's code): the leaf that raw
 /// Q16.16 inputs xr reach in nodes[0..num_nodes).
 constexpr std::size_t tree_leaf_raw(const TreeNode* nodes, std::size_t num_nodes, std::size_t num_features,
@@ -91,34 +104,58 @@ class Tree {
   static constexpr std::size_t NUM_ACTIONS = NumActions;
   static constexpr std::size_t NUM_NODES = NumNodes;
 
-  constexpr explicit Tree(const Nodes& nodes) noexcept : nodes_(nodes) {}
+  /// Validates the nodes once (validate_tree); they must not change afterwards (a header's are constexpr).
+  constexpr explicit Tree(const Nodes& nodes) noexcept
+      : nodes_(nodes), valid_(validate_tree<NumFeatures, NumActions>(nodes) == ModelStatus::ok) {}
 
   /// The leaf's action and confidence. Total: a corrupt array still ends within NUM_NODES steps and yields an
   /// action < NUM_ACTIONS and a confidence in [0, 1].
   template <class S>
   constexpr Prediction<Conf> predict(const std::array<S, NumFeatures>& x) const noexcept {
-    return leaf_prediction(nodes_[leaf_index(x)]);
+    if (valid_) {  // a valid leaf holds an action < NUM_ACTIONS and a confidence in [0, 1]: no clamps either
+      const TreeNode& n = nodes_[detail::tree_walk_validated(nodes_.data(), NumFeatures, reader(x))];
+      return {std::size_t{n.next}, confidence_of(n.value)};
+    }
+    return leaf_prediction(nodes_[detail::tree_walk(nodes_.data(), NumNodes, NumFeatures, reader(x))]);
   }
 
   /// Index of the leaf x reaches (for tests and for the host's leaf statistics).
   template <class S>
   constexpr std::size_t leaf_index(const std::array<S, NumFeatures>& x) const noexcept {
-    return detail::tree_walk(nodes_.data(), NumNodes, NumFeatures,
-                             [&x](std::size_t j) { return chatrl::detail::model_input_raw(x[j]); });
+    if (valid_) return detail::tree_walk_validated(nodes_.data(), NumFeatures, reader(x));
+    return detail::tree_walk(nodes_.data(), NumNodes, NumFeatures, reader(x));
   }
+
+  /// Whether the nodes passed validate_tree (then predict takes the unchecked walk).
+  constexpr bool valid() const noexcept { return valid_; }
 
   constexpr const Nodes& nodes() const noexcept { return nodes_; }
 
  private:
+  template <class S>
+  static constexpr auto reader(const std::array<S, NumFeatures>& x) noexcept {
+    return [&x](std::size_t j) { return chatrl::detail::model_input_raw(x[j]); };
+  }
+
+  /// Raw Q1.30 as Conf; the models' own type takes the raw value as it is (no convert call at -Os).
+  static constexpr Conf confidence_of(std::int32_t raw) noexcept {
+    if constexpr (std::is_same_v<Conf, ModelConfidence>) {
+      return Conf::from_raw(raw);
+    } else {
+      return convert<Conf>(Fixed<std::int32_t, MODEL_CONFIDENCE_FRAC_BITS>::from_raw(raw));
+    }
+  }
+
   static constexpr Prediction<Conf> leaf_prediction(const TreeNode& n) noexcept {
     const std::size_t action = n.feature == TREE_LEAF && n.next < NumActions ? std::size_t{n.next} : 0;
     std::int32_t c = n.feature == TREE_LEAF ? n.value : 0;
     if (c < 0) c = 0;
     if (c > MODEL_CONFIDENCE_ONE_RAW) c = MODEL_CONFIDENCE_ONE_RAW;
-    return {action, convert<Conf>(Fixed<std::int32_t, MODEL_CONFIDENCE_FRAC_BITS>::from_raw(c))};
+    return {action, confidence_of(c)};
   }
 
   const Nodes& nodes_;
+  bool valid_;
 };
 
 }  // namespace chatrl::confidence

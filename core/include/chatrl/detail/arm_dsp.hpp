@@ -1,0 +1,85 @@
+// SPDX-License-Identifier: MIT
+// detail/arm_dsp.hpp: the Armv7E-M DSP operations the int8 kernels pack their MACs into (ACLE __sxtb16, __smlad,
+// __qsub; Cortex-M4/M7), and DspPortable, a bit-exact C++ model of the same operations that any target runs (host
+// tests check the packed kernels with it against the generic ones; Cortex-M3 has no DSP and runs the generic
+// kernels). The one place in core that reads a target macro: ACLE's __ARM_FEATURE_DSP / __ARM_FEATURE_SIMD32 are
+// the only compile-time sign of these instructions, so this header chooses DspNative by them and nothing else
+// does (a kernel picks its path with `if constexpr (HAS_ARM_DSP)`). Semantics (Arm ARM, Armv7-M): a word holds
+// four int8 lanes, byte 0 lowest; sxtb16 sign-extends bytes 0 and 2 into two int16 halves, sxtb16_ror8 bytes 1
+// and 3; smlad adds lo*lo + hi*hi to an int32 modulo 2^32; qsub is the int32 difference saturated.
+#pragma once
+
+#include <cstdint>
+#include <cstring>
+
+#if defined(__ARM_FEATURE_DSP) && defined(__ARM_FEATURE_SIMD32)
+#include <arm_acle.h>
+#define CHATRL_DETAIL_ARM_DSP 1
+#else
+#define CHATRL_DETAIL_ARM_DSP 0
+#endif
+
+namespace chatrl::detail {
+
+/// Portable model of the DSP operations: every result equals the instruction's, bit for bit.
+struct DspPortable {
+  static std::uint32_t read_s8x4(const std::int8_t* p) noexcept {
+    const auto b = [p](int i) { return std::uint32_t{static_cast<std::uint8_t>(p[i])}; };
+    return b(0) | b(1) << 8 | b(2) << 16 | b(3) << 24;  // little-endian, as LDR on Cortex-M
+  }
+  static std::uint32_t sxtb16(std::uint32_t v) noexcept {
+    const auto lane = [](std::uint32_t byte) { return (byte ^ 0x80U) - 0x80U; };  // sign-extended, mod 2^32
+    return (lane(v & 0xFFU) & 0xFFFFU) | (lane((v >> 16) & 0xFFU) & 0xFFFFU) << 16;
+  }
+  static std::uint32_t sxtb16_ror8(std::uint32_t v) noexcept { return sxtb16(v >> 8 | v << 24); }
+  static std::int32_t smlad(std::uint32_t a, std::uint32_t b, std::int32_t acc) noexcept {
+    const auto half = [](std::uint32_t v, int s) { return static_cast<std::int16_t>((v >> s) & 0xFFFFU); };
+    const std::int32_t lo = std::int32_t{half(a, 0)} * half(b, 0), hi = std::int32_t{half(a, 16)} * half(b, 16);
+    const std::uint32_t sum = static_cast<std::uint32_t>(acc) + static_cast<std::uint32_t>(lo) +
+                              static_cast<std::uint32_t>(hi);  // wraps as the instruction does
+    return static_cast<std::int32_t>(sum >= 0x80000000U ? static_cast<std::int64_t>(sum) - 0x100000000LL
+                                                        : static_cast<std::int64_t>(sum));
+  }
+  static std::int32_t qsub(std::int32_t a, std::int32_t b) noexcept {
+    const std::int64_t d = std::int64_t{a} - b;
+    return static_cast<std::int32_t>(d > INT32_MAX ? INT32_MAX : (d < INT32_MIN ? INT32_MIN : d));
+  }
+};
+
+#if CHATRL_DETAIL_ARM_DSP
+/// The instructions themselves (ACLE). read_s8x4 is one unaligned LDR (Armv7-M allows it for LDR).
+struct DspNative {
+  static std::uint32_t read_s8x4(const std::int8_t* p) noexcept {
+    std::uint32_t v;
+    std::memcpy(&v, p, sizeof v);
+    return v;
+  }
+  static std::uint32_t sxtb16(std::uint32_t v) noexcept { return static_cast<std::uint32_t>(__sxtb16(static_cast<int8x4_t>(v))); }
+  static std::uint32_t sxtb16_ror8(std::uint32_t v) noexcept {  // GCC 12 does not fold a rotate into __sxtb16
+    std::uint32_t r;
+    __asm__("sxtb16 %0, %1, ror #8" : "=r"(r) : "r"(v));
+    return r;
+  }
+  static std::int32_t smlad(std::uint32_t a, std::uint32_t b, std::int32_t acc) noexcept {
+    return __smlad(static_cast<int16x2_t>(a), static_cast<int16x2_t>(b), acc);
+  }
+  static std::int32_t qsub(std::int32_t a, std::int32_t b) noexcept { return __qsub(a, b); }
+};
+inline constexpr bool HAS_ARM_DSP = true;
+#else
+using DspNative = DspPortable;  // never called: kernels test HAS_ARM_DSP first
+inline constexpr bool HAS_ARM_DSP = false;
+#endif
+
+/// a - b saturated to int32 (QSUB on a DSP target).
+constexpr std::int32_t sub_sat(std::int32_t a, std::int32_t b) noexcept {
+  if constexpr (HAS_ARM_DSP) {
+    if (!__builtin_is_constant_evaluated()) return DspNative::qsub(a, b);
+  }
+  const std::int64_t d = std::int64_t{a} - b;
+  return static_cast<std::int32_t>(d > INT32_MAX ? INT32_MAX : (d < INT32_MIN ? INT32_MIN : d));
+}
+
+}  // namespace chatrl::detail
+
+#undef CHATRL_DETAIL_ARM_DSP

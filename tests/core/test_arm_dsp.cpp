@@ -1,0 +1,104 @@
+// SPDX-License-Identifier: MIT
+// detail/arm_dsp.hpp and the packed int8 kernel of confidence/mlp.hpp on the host: DspPortable (the C++ model of
+// SXTB16 / SMLAD / QSUB) against the instructions' definitions, and fully_connected_packed<DspPortable> (the same
+// lanes and accumulation order the Cortex-M4 build runs with DspNative) against the generic layer, on random
+// layers with biases anywhere in validate_mlp's range. The M4 run under QEMU (mcu:m4:model-bench) checks the
+// intrinsics themselves.
+#include <array>
+#include <catch2/catch.hpp>
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "chatrl/confidence/mlp.hpp"
+#include "chatrl/detail/arm_dsp.hpp"
+#include "support/splitmix.hpp"
+
+namespace cf = chatrl::confidence;
+using chatrl::detail::DspPortable;
+
+namespace {
+
+std::uint64_t next(std::uint64_t& s) { return chatrl::test::splitmix64(s); }
+
+std::int32_t lane16(std::uint32_t v, int half) { return static_cast<std::int16_t>((v >> (16 * half)) & 0xFFFFU); }
+
+}  // namespace
+
+TEST_CASE("arm_dsp: sxtb16 takes bytes 0 and 2, sxtb16_ror8 bytes 1 and 3, sign-extended", "[arm_dsp]") {
+  std::uint64_t s = 11;
+  for (int i = 0; i < 10000; ++i) {
+    const auto v = static_cast<std::uint32_t>(next(s));
+    CAPTURE(v);
+    const auto byte = [v](int b) { return std::int32_t{static_cast<std::int8_t>((v >> (8 * b)) & 0xFFU)}; };
+    REQUIRE(lane16(DspPortable::sxtb16(v), 0) == byte(0));
+    REQUIRE(lane16(DspPortable::sxtb16(v), 1) == byte(2));
+    REQUIRE(lane16(DspPortable::sxtb16_ror8(v), 0) == byte(1));
+    REQUIRE(lane16(DspPortable::sxtb16_ror8(v), 1) == byte(3));
+  }
+  const std::array<std::int8_t, 4> bytes = {-128, 127, -1, 5};
+  CHECK(DspPortable::read_s8x4(bytes.data()) == 0x05FF7F80U);  // little-endian, byte 0 lowest
+}
+
+TEST_CASE("arm_dsp: smlad adds both halfword products modulo 2^32, qsub saturates", "[arm_dsp]") {
+  std::uint64_t s = 12;
+  for (int i = 0; i < 10000; ++i) {
+    const auto a = static_cast<std::uint32_t>(next(s)), b = static_cast<std::uint32_t>(next(s));
+    const auto acc = static_cast<std::int32_t>(static_cast<std::uint32_t>(next(s)));
+    CAPTURE(a, b, acc);
+    const std::int64_t exact = std::int64_t{acc} + lane16(a, 0) * lane16(b, 0) + lane16(a, 1) * lane16(b, 1);
+    const std::int64_t wrapped = ((exact % 0x100000000LL) + 0x100000000LL + 0x80000000LL) % 0x100000000LL - 0x80000000LL;
+    REQUIRE(DspPortable::smlad(a, b, acc) == wrapped);
+    const auto x = static_cast<std::int32_t>(static_cast<std::uint32_t>(next(s)));
+    const std::int64_t d = std::int64_t{x} - acc;
+    REQUIRE(DspPortable::qsub(x, acc) == (d > INT32_MAX ? INT32_MAX : (d < INT32_MIN ? INT32_MIN : d)));
+    REQUIRE(chatrl::detail::sub_sat(x, acc) == DspPortable::qsub(x, acc));
+  }
+  CHECK(DspPortable::qsub(INT32_MIN, 1) == INT32_MIN);
+  CHECK(DspPortable::qsub(INT32_MAX, -1) == INT32_MAX);
+}
+
+TEST_CASE("arm_dsp: the packed layer equals the generic layer on every shape and any validated bias", "[arm_dsp][mlp]") {
+  const std::size_t n_in = GENERATE(as<std::size_t>{}, 1, 2, 3, 4, 5, 7, 8, 27, 50);
+  const std::size_t n_out = GENERATE(as<std::size_t>{}, 1, 2, 3, 4, 5, 12, 50);
+  std::uint64_t s = 1000 + n_in * 64 + n_out;
+  std::vector<std::int8_t> in(n_in), w(n_in * n_out);
+  std::vector<std::int32_t> b(n_out), bf(n_out), generic(n_out), packed(n_out);
+  const std::int64_t lim = cf::detail::mlp_bias_limit(n_in);
+  for (int round = 0; round < 300; ++round) {
+    CAPTURE(n_in, n_out, round);
+    const bool extreme = round % 3 == 0;  // every input and weight at -128: the largest products
+    for (auto& v : in) v = extreme ? std::int8_t{-128} : static_cast<std::int8_t>(next(s));
+    for (auto& v : w) v = extreme ? std::int8_t{-128} : static_cast<std::int8_t>(next(s));
+    for (auto& v : b)
+      v = static_cast<std::int32_t>(static_cast<std::int64_t>(next(s) % static_cast<std::uint64_t>(2 * lim + 1)) - lim);
+    const auto zp_in = static_cast<std::int32_t>(next(s) % 256) - 128;
+    cf::detail::fold_bias(w.data(), b.data(), n_in, n_out, zp_in, bf.data());
+    cf::detail::fully_connected(in.data(), n_in, w.data(), bf.data(), n_out,
+                                [&generic](std::size_t o, std::int32_t a) { generic[o] = a; });
+    cf::detail::fully_connected_packed<DspPortable>(in.data(), n_in, w.data(), bf.data(), n_out,
+                                                    [&packed](std::size_t o, std::int32_t a) { packed[o] = a; });
+    REQUIRE(packed == generic);
+  }
+}
+
+TEST_CASE("arm_dsp: int8_outputs equals Int8Output per element for every total shift", "[arm_dsp][mlp]") {
+  std::uint64_t s = 99;
+  std::array<std::int32_t, 64> acc{};
+  std::array<std::int8_t, 64> fast{};
+  for (int round = 0; round < 4000; ++round) {
+    const cf::Requant r{static_cast<std::int32_t>((next(s) >> 34) | (1U << 30)),
+                        static_cast<std::int32_t>(next(s) % 62) - 30};  // total shift 1..62
+    const auto zp = static_cast<std::int32_t>(next(s) % 256) - 128;
+    const cf::detail::Int8Output stage = cf::detail::int8_output(r, zp, zp);
+    for (auto& a : acc) a = static_cast<std::int32_t>(static_cast<std::uint32_t>(next(s)) >> (next(s) % 32));
+    for (std::size_t i = 0; i < acc.size(); i += 2) acc[i] = -acc[i];
+    acc[0] = INT32_MIN;
+    acc[1] = INT32_MAX;
+    cf::detail::int8_outputs(acc.data(), acc.size(), stage, fast.data());
+    for (std::size_t o = 0; o < acc.size(); ++o) {
+      CAPTURE(r.multiplier, r.shift, zp, acc[o]);
+      REQUIRE(fast[o] == stage(acc[o]));
+    }
+  }
+}

@@ -1,0 +1,104 @@
+// SPDX-License-Identifier: MIT
+// confidence/gaussian.hpp's score kernel (unrolled rows, saturating x - mu, the one-compare z clamp) against the
+// plain formulation it replaced: d_j = clamp64(x_j - mu_j, gaussian_d_limit), per row an int64 sum, one rounding,
+// z clamped to +-INT32_MAX, r2 += round(z^2 / 2^24). Random parameters over the whole int32 range and inputs at
+// the extremes, for row lengths through the unrolled chain (up to 16) and past it (the loop), on both entries: the
+// header's fixed-size predict path (int32 inputs) and the size-erased one the host tools call (int64 inputs).
+#include <array>
+#include <catch2/catch.hpp>
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "chatrl/confidence/gaussian.hpp"
+#include "support/splitmix.hpp"
+
+namespace cf = chatrl::confidence;
+
+namespace {
+
+std::uint64_t next(std::uint64_t& s) { return chatrl::test::splitmix64(s); }
+
+std::int32_t any_int32(std::uint64_t& s) {
+  const std::uint64_t r = next(s);
+  switch (r % 8) {
+    case 0: return INT32_MIN;
+    case 1: return INT32_MAX;
+    case 2: return static_cast<std::int32_t>(static_cast<std::uint32_t>(r >> 32)) >> 12;  // a few units
+    default: return static_cast<std::int32_t>(static_cast<std::uint32_t>(r >> 32));
+  }
+}
+
+/// The reference: the unpruned score as gaussian_score_core computed it before the unrolled rows.
+std::int64_t reference_score(std::size_t nf, int w_frac, const std::int32_t* mean, const std::int32_t* w,
+                             std::int64_t log_weight, const std::int64_t* xr) {
+  const int shift = cf::detail::gaussian_shift(w_frac);
+  const std::int64_t lim = cf::detail::gaussian_d_limit(nf);
+  const std::int64_t half = shift > 0 ? std::int64_t{1} << (shift - 1) : 0;
+  std::int64_t r2 = 0;
+  for (std::size_t k = 0; k < nf; ++k) {
+    std::int64_t acc = 0;
+    for (std::size_t j = 0; j <= k; ++j) acc += std::int64_t{w[j]} * cf::detail::clamp64(xr[j] - mean[j], lim);
+    w += k + 1;
+    const std::int64_t z = cf::detail::clamp64((acc + half) >> shift, INT32_MAX);
+    r2 += (z * z + (std::int64_t{1} << 23)) >> 24;
+  }
+  return log_weight - (r2 >> 1) - (r2 & 1);
+}
+
+template <std::size_t NF>
+void check_kernel(std::uint64_t seed) {
+  constexpr std::size_t NC = 3, NA = 2, TRI = NF * (NF + 1) / 2;
+  constexpr int W_FRAC = 25;
+  std::uint64_t s = seed;
+  cf::GaussianParams<NF, NC> p{};
+  for (int round = 0; round < 400; ++round) {
+    for (std::size_t c = 0; c < NC; ++c) {
+      p.action[c] = static_cast<std::uint16_t>(c % NA);
+      p.selectable[c] = 1;
+      p.log_weight_raw[c] = static_cast<std::int32_t>(next(s) % (1U << 24)) - (1 << 23);
+    }
+    for (auto& m : p.mean_raw) m = any_int32(s);
+    for (auto& v : p.whiten_raw) v = any_int32(s) >> (next(s) % 8);
+    const cf::Gaussian<chatrl::ModelConfidence, NF, NA, NC, W_FRAC> model(p, cf::GaussianConfidence::posterior_cluster);
+    std::array<chatrl::Q16_16, NF> x{};
+    std::array<std::int64_t, NF> xr{};
+    for (std::size_t j = 0; j < NF; ++j) {
+      x[j] = chatrl::Q16_16::from_raw(any_int32(s));
+      xr[j] = x[j].raw();
+    }
+    const auto fixed_size = model.log_scores_raw(x);
+    for (std::size_t c = 0; c < NC; ++c) {
+      const std::int64_t ref = reference_score(NF, W_FRAC, p.mean_raw.data() + c * NF, p.whiten_raw.data() + c * TRI,
+                                               p.log_weight_raw[c], xr.data());
+      CAPTURE(NF, round, c);
+      REQUIRE(fixed_size[c] == ref);
+      REQUIRE(cf::detail::gaussian_score_raw(model.view(), c, xr.data()) == ref);
+    }
+  }
+}
+
+}  // namespace
+
+TEST_CASE("gaussian: the unrolled score kernel equals the plain formulation, 1 to 20 features", "[gaussian]") {
+  check_kernel<1>(1);
+  check_kernel<2>(2);
+  check_kernel<5>(5);
+  check_kernel<13>(13);
+  check_kernel<16>(16);
+  check_kernel<17>(17);
+  check_kernel<20>(20);
+}
+
+TEST_CASE("gaussian: gaussian_row_dot sums any length exactly", "[gaussian]") {
+  std::uint64_t s = 7;
+  std::vector<std::int32_t> w(32), d(32);  // 32 terms of |w d| < 2^58: inside int64
+  for (std::size_t n = 0; n <= 32; ++n) {
+    for (auto& v : w) v = static_cast<std::int32_t>(static_cast<std::uint32_t>(next(s)));
+    for (auto& v : d) v = static_cast<std::int32_t>(static_cast<std::uint32_t>(next(s))) >> 4;  // |d| <= 2^27
+    std::int64_t ref = 12345;
+    for (std::size_t j = 0; j < n; ++j) ref += std::int64_t{w[j]} * d[j];
+    CAPTURE(n);
+    REQUIRE(cf::detail::gaussian_row_dot(w.data(), d.data(), n, 12345) == ref);
+  }
+}
