@@ -2,7 +2,8 @@
 // q_function.hpp: linear action values over tile features, Q(s, a) = sum of w[a][i] over the active tiles i.
 // One weight table per action, NUM_ACTIONS x MEMORY entries of Weight, sized at compile time and zeroed
 // at construction (zero initial Q, as in the keepaway framework and Sutton & Barto's Mountain Car).
-// RAM: NUM_ACTIONS * MEMORY * sizeof(Weight). Cost of value(): NUM_ACTIVE loads and saturating adds.
+// RAM: NUM_ACTIONS * MEMORY * sizeof(Weight). Cost of value(): NUM_ACTIVE loads and saturating adds; values()
+// walks the tiles once for all actions, so the actions' add chains overlap.
 #pragma once
 
 #include <array>
@@ -30,10 +31,16 @@ class QFunction {
     return sum;
   }
 
-  /// All action values of s into out.
+  /// All action values of s into out, equal to value(tiles, a) for each a: one pass over the tiles, each
+  /// action's sum still in tile order (the adds saturate, so the order is part of the result).
   template <std::size_t N>
   constexpr void values(const std::array<std::uint32_t, N>& tiles, std::array<Weight, NumActions>& out) const noexcept {
-    for (std::size_t a = 0; a < NumActions; ++a) out[a] = value(tiles, a);
+    std::array<Weight, NumActions> sum{};
+    for (std::uint32_t t : tiles) {
+      const std::uint32_t i = clamp_index(t);
+      for (std::size_t a = 0; a < NumActions; ++a) sum[a] += weights_[a][i];
+    }
+    out = sum;
   }
 
   constexpr Weight weight(std::size_t action, std::uint32_t index) const noexcept {

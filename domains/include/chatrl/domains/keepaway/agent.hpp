@@ -3,8 +3,9 @@
 // chatrl's core: each keeper owns one SMDP SARSA(lambda) learner over the 13 state variables x 32 tilings
 // (416 active tiles, the framework's widths), epsilon-greedy with random ties; reward = cycles since the
 // keeper's last decision, gamma = 1. It is a Brain for Players::decide (start / step / end).
-// RAM: NUM_KEEPERS x (3 x Memory x sizeof(W) weights + 3 x Memory x 2 B trace index + TRACE_CAPACITY x 8 B);
-// for Memory = 2^14 and Q16.16 weights, 3 x 295 KB. Cost per decision: 416 hashes, 3 Q sums, 416 updates.
+// RAM: NUM_KEEPERS x (3 x Memory x sizeof(W) weights + 3 x Memory x 2 B trace index + TRACE_CAPACITY x 8 B
+// + 416 x 4 B last tiles + Memory / 8 B); for Memory = 2^14 and Q16.16 weights, 3 x 300 KB. Cost per decision:
+// 416 hashes, 3 Q sums (shared by action selection and the update), at most 416 weight updates (lambda = 0).
 #pragma once
 
 #include "chatrl/domains/keepaway/features.hpp"
@@ -70,7 +71,7 @@ class LearningKeepers {
   std::size_t start(int keeper, const Features<S>& f) noexcept {
     Learner& l = learner(keeper);
     const std::size_t a = choose(l, f);
-    if (learning_) l.start(tiles_, a);
+    if (learning_) l.start(tiles_, a, q_);
     ++decisions_;
     return a;
   }
@@ -78,7 +79,7 @@ class LearningKeepers {
   std::size_t step(int keeper, std::int32_t reward_cycles, const Features<S>& f) noexcept {
     Learner& l = learner(keeper);
     const std::size_t a = choose(l, f);
-    if (learning_) l.step(W::from_int(reward_cycles), Unit::one(), tiles_, a);
+    if (learning_) l.step(W::from_int(reward_cycles), Unit::one(), tiles_, a, q_);
     ++decisions_;
     return a;
   }

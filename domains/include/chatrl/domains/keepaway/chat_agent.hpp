@@ -69,13 +69,13 @@ class ChatKeepers {
   template <class S>
   std::size_t start(int keeper, const Features<S>& f) noexcept {
     const std::size_t a = choose(keeper, f);
-    if (learning_) learner(keeper).start(tiles_, a);
+    if (learning_) learner(keeper).start(tiles_, a, q_);
     return a;
   }
   template <class S>
   std::size_t step(int keeper, std::int32_t reward_cycles, const Features<S>& f) noexcept {
     const std::size_t a = choose(keeper, f);
-    if (learning_) learner(keeper).step(W::from_int(reward_cycles), Unit::one(), tiles_, a);
+    if (learning_) learner(keeper).step(W::from_int(reward_cycles), Unit::one(), tiles_, a, q_);
     return a;
   }
   void end(int keeper, std::int32_t reward_cycles) noexcept {
