@@ -37,6 +37,7 @@ struct Agent {
   using Learner = LinearLearner<W, NUM_ACTIONS, Memory, 1, 1, LearnerKind::q_learning>;
   using Unit = typename Learner::Unit;
   using Tiles = typename Learner::Tiles;
+  using Values = typename Learner::Values;
   static constexpr std::size_t MEMORY = Memory;
   static constexpr std::size_t RAM_BYTES = NUM_ACTIONS * Memory * sizeof(W);
 
@@ -51,8 +52,8 @@ struct Agent {
 
   /// Plays one episode on level from its start, learning online; the loop is bounded by the time limit.
   EpisodeResult run_episode(Env<S>& env, const Level& level, Pcg32& rng, Mode start_mode = Mode::fire) noexcept {
-    return learn_episode(env, level, start_mode, [&](const Tiles& tiles, bool& greedy) {
-      return choose(tiles, rng, greedy);
+    return learn_episode(env, level, start_mode, [&](const Tiles& tiles, Values& q, bool& greedy) {
+      return choose(tiles, q, rng, greedy);
     });
   }
 
@@ -62,8 +63,8 @@ struct Agent {
   template <class Model, class P>
   EpisodeResult run_episode_ppr(Env<S>& env, const Level& level, Pcg32& rng, Ppr<P, typename Model::Confidence>& ppr,
                                 const Model& model, Mode start_mode = Mode::fire) noexcept {
-    const EpisodeResult r = learn_episode(env, level, start_mode, [&](const Tiles& tiles, bool& greedy) {
-      return choose_ppr(tiles, env.features(), rng, ppr, model, greedy);
+    const EpisodeResult r = learn_episode(env, level, start_mode, [&](const Tiles& tiles, Values& q, bool& greedy) {
+      return choose_ppr(tiles, q, env.features(), rng, ppr, model, greedy);
     });
     ppr.end_episode();
     return r;
@@ -88,15 +89,17 @@ struct Agent {
   Learner learner;
 
  private:
-  /// One learning episode: choose(tiles, greedy) picks each action; one-step Q-learning on what was executed.
+  /// One learning episode: choose(tiles, q, greedy) picks each action and leaves Q(s, .) in q, which the
+  /// learner reuses; one-step Q-learning on what was executed.
   template <class Choose>
   EpisodeResult learn_episode(Env<S>& env, const Level& level, Mode start_mode, Choose choose_action) noexcept {
     env.reset(level, start_mode);
     Tiles tiles{};
     tiles[0] = hash_state(env.state(), static_cast<std::uint32_t>(Memory));
     bool greedy = true;
-    std::size_t action = choose_action(tiles, greedy);
-    learner.start(tiles, action);
+    Values q{};
+    std::size_t action = choose_action(tiles, q, greedy);
+    learner.start(tiles, action, q);
     const Unit gamma = learner.params().gamma;
     for (std::int32_t t = 0; t < TIME_LIMIT_TICKS + 1 && !env.done(); ++t) {
       const W r = W::from_int(env.step(action));
@@ -105,8 +108,8 @@ struct Agent {
         break;
       }
       tiles[0] = hash_state(env.state(), static_cast<std::uint32_t>(Memory));
-      action = choose_action(tiles, greedy);
-      learner.step(r, gamma, tiles, action, greedy);
+      action = choose_action(tiles, q, greedy);
+      learner.step(r, gamma, tiles, action, q, greedy);
     }
     return episode_result(env);
   }
@@ -117,8 +120,7 @@ struct Agent {
       if (q[best] < q[a]) best = a;
     return best;
   }
-  std::size_t choose(const Tiles& tiles, Pcg32& rng, bool& greedy) noexcept {
-    typename Learner::Values q{};
+  std::size_t choose(const Tiles& tiles, Values& q, Pcg32& rng, bool& greedy) noexcept {
     learner.values(tiles, q);
     if (ties_ == TieBreak::random) {
       bool explored = false;
@@ -130,9 +132,8 @@ struct Agent {
     return greedy ? lowest_argmax(q) : rng.below(static_cast<std::uint32_t>(NUM_ACTIONS));
   }
   template <class Model, class P>
-  std::size_t choose_ppr(const Tiles& tiles, const Features& f, Pcg32& rng, Ppr<P, typename Model::Confidence>& ppr,
-                         const Model& model, bool& greedy) noexcept {
-    typename Learner::Values q{};
+  std::size_t choose_ppr(const Tiles& tiles, Values& q, const Features& f, Pcg32& rng,
+                         Ppr<P, typename Model::Confidence>& ppr, const Model& model, bool& greedy) noexcept {
     learner.values(tiles, q);
     std::array<Q16_16, NUM_FEATURES> x{};
     for (std::size_t i = 0; i < NUM_FEATURES; ++i) x[i] = Q16_16::from_int(f[i]);

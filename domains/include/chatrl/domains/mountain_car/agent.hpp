@@ -53,7 +53,7 @@ struct Agent {
     typename Learner::Values q{};
     Coder::active_tiles(car.observation(), tiles);
     std::size_t action = choose(tiles, q, rng);
-    learner.start(tiles, action);
+    learner.start(tiles, action, q);
     const W reward = W::from_int(-1);
     while (car.steps() < max_steps) {
       if (car.step(action)) {
@@ -62,7 +62,7 @@ struct Agent {
       }
       Coder::active_tiles(car.observation(), tiles);
       action = choose(tiles, q, rng);
-      learner.step(reward, Unit::one(), tiles, action);
+      learner.step(reward, Unit::one(), tiles, action, q);
     }
     return car.steps();
   }
