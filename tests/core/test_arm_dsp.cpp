@@ -2,17 +2,22 @@
 // detail/arm_dsp.hpp and the packed int8 kernel of confidence/mlp.hpp on the host: DspPortable (the C++ model of
 // SXTB16 / SMLAD / QSUB) against the instructions' definitions, and fully_connected_packed<DspPortable> (the same
 // lanes and accumulation order the Cortex-M4 build runs with DspNative) against the generic layer, on random
-// layers with biases anywhere in validate_mlp's range. The M4 run under QEMU (mcu:m4:model-bench) checks the
-// intrinsics themselves.
+// layers with biases anywhere in validate_mlp's range, and Mlp::logits_packed<DspPortable> (the M4's whole int8
+// path: tail words, uninitialised buffers) against logits_s32 on random models and on the committed Mario model.
+// The M4 run under QEMU (mcu:m4:model-bench) checks the intrinsics themselves.
 #include <array>
 #include <catch2/catch.hpp>
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "chatrl/confidence/mlp.hpp"
 #include "chatrl/detail/arm_dsp.hpp"
+#include "chatrl/fixed.hpp"
 #include "support/splitmix.hpp"
+
+#include "../../port/demos/models/mario_mlp.hpp"  // the committed model the M4 benchmark runs
 
 namespace cf = chatrl::confidence;
 using chatrl::detail::DspPortable;
@@ -59,7 +64,7 @@ TEST_CASE("arm_dsp: smlad adds both halfword products modulo 2^32, qsub saturate
 }
 
 TEST_CASE("arm_dsp: the packed layer equals the generic layer on every shape and any validated bias", "[arm_dsp][mlp]") {
-  const std::size_t n_in = GENERATE(as<std::size_t>{}, 1, 2, 3, 4, 5, 7, 8, 27, 50);
+  const std::size_t n_in = GENERATE(as<std::size_t>{}, 1, 2, 3, 4, 5, 6, 7, 8, 9, 27, 50);
   const std::size_t n_out = GENERATE(as<std::size_t>{}, 1, 2, 3, 4, 5, 12, 50);
   std::uint64_t s = 1000 + n_in * 64 + n_out;
   std::vector<std::int8_t> in(n_in), w(n_in * n_out);
@@ -100,5 +105,73 @@ TEST_CASE("arm_dsp: int8_outputs equals Int8Output per element for every total s
       CAPTURE(r.multiplier, r.shift, zp, acc[o]);
       REQUIRE(fast[o] == stage(acc[o]));
     }
+  }
+}
+
+namespace {
+
+/// A random model validate_mlp accepts, with shifts that keep most activations off the clamps.
+template <std::size_t NF, std::size_t H1, std::size_t H2, std::size_t NA>
+void random_mlp(cf::MlpParams<NF, H1, H2, NA>& p, std::uint64_t& s) {
+  auto req = [&s](int lo, int hi) {
+    return cf::Requant{static_cast<std::int32_t>((1U << 30) | (next(s) >> 34)),
+                       lo + static_cast<std::int32_t>(next(s) % static_cast<std::uint64_t>(hi - lo + 1))};
+  };
+  auto bias = [&s](std::size_t n_in, bool wide) {
+    const std::int64_t lim = wide ? cf::detail::mlp_bias_limit(n_in) : 1 << 14;
+    return static_cast<std::int32_t>(static_cast<std::int64_t>(next(s) % static_cast<std::uint64_t>(2 * lim + 1)) - lim);
+  };
+  const bool wide = next(s) % 8 == 0;
+  for (auto& v : p.input_offset_raw) v = static_cast<std::int32_t>(next(s) % (1U << 22)) - (1 << 21);
+  for (auto& r : p.input_scale) r = req(-16, -8);
+  for (auto& v : p.w1) v = static_cast<std::int8_t>(next(s));
+  for (auto& v : p.b1) v = bias(NF, wide);
+  p.r1 = req(4, 14);
+  p.zp1 = next(s) % 2 == 0 ? -128 : static_cast<std::int32_t>(next(s) % 256) - 128;
+  for (auto& v : p.w2) v = static_cast<std::int8_t>(next(s));
+  for (auto& v : p.b2) v = bias(H1, wide);
+  p.r2 = req(4, 14);
+  p.zp2 = next(s) % 2 == 0 ? -128 : static_cast<std::int32_t>(next(s) % 256) - 128;
+  for (auto& v : p.w3) v = static_cast<std::int8_t>(next(s));
+  for (auto& v : p.b3) v = bias(H2, wide);
+  p.logit_scale = req(-30, 31);
+}
+
+template <std::size_t NF, std::size_t H1, std::size_t H2, std::size_t NA>
+void check_packed_model(std::uint64_t seed) {
+  std::uint64_t s = seed;
+  auto p = std::make_unique<cf::MlpParams<NF, H1, H2, NA>>();
+  for (int m = 0; m < 20; ++m) {
+    random_mlp(*p, s);
+    REQUIRE(cf::validate_mlp(*p) == chatrl::ModelStatus::ok);
+    const cf::Mlp<chatrl::ModelConfidence, NF, H1, H2, NA> model{*p};
+    for (int round = 0; round < 50; ++round) {
+      std::array<chatrl::Q16_16, NF> x{};
+      for (auto& v : x)  // mostly near the offsets, sometimes anywhere (saturated inputs)
+        v = chatrl::Q16_16::from_raw(round % 10 == 0 ? static_cast<std::int32_t>(static_cast<std::uint32_t>(next(s)))
+                                                     : static_cast<std::int32_t>(next(s) % (1U << 23)) - (1 << 22));
+      CAPTURE(NF, H1, H2, NA, m, round);
+      REQUIRE(model.template logits_packed<DspPortable>(x) == model.logits_s32(x));
+    }
+  }
+}
+
+}  // namespace
+
+TEST_CASE("arm_dsp: the packed MLP path equals the generic one on random models of every tail", "[arm_dsp][mlp]") {
+  check_packed_model<27, 50, 50, 12>(1);  // the Mario shape: tails 3, 2, 2 inputs; 2, 2, 0 rows past a block of 4
+  check_packed_model<4, 8, 4, 2>(2);      // no tails
+  check_packed_model<5, 9, 6, 3>(3);      // tails 1, 1, 2
+  check_packed_model<3, 2, 7, 5>(4);      // fewer than 4 inputs (generic loop), tail 3
+}
+
+TEST_CASE("arm_dsp: the packed MLP path equals the generic one on the committed Mario model", "[arm_dsp][mlp]") {
+  namespace mm = chatrl::models::mario_mlp;
+  for (std::size_t t = 0; t < mm::NUM_CHECKS; ++t) {
+    std::array<chatrl::Q16_16, mm::NUM_FEATURES> x{};
+    for (std::size_t j = 0; j < mm::NUM_FEATURES; ++j) x[j] = chatrl::Q16_16::from_raw(mm::check_input_raw[t][j]);
+    CAPTURE(t);
+    REQUIRE(mm::model.logits_packed<DspPortable>(x) == mm::model.logits_s32(x));
+    REQUIRE(mm::model.predict(x).action == mm::check_action[t]);
   }
 }

@@ -155,72 +155,11 @@ constexpr void fold_bias(const std::int8_t* w, const std::int32_t* b, std::size_
   }
 }
 
-/// The layer of fully_connected (below) on the Armv7E-M DSP: SMLAD does two int8 MACs, so each group of four
-/// inputs is one word load and two SXTB16s (lanes 0, 2 and 1, 3), shared by four output rows, each of which adds
-/// one word load, two SXTB16s and two SMLADs (CMSIS-NN's arm_nn_vec_mat_mult_t_s8 scheme); the last n_in % 4
-/// inputs and n_out % 4 rows one at a time. Dsp is DspNative (the instructions) or DspPortable (their C++ model,
-/// for host tests). Same numbers as the generic loop: every partial sum of a validated layer fits int32 (fold_bias),
-/// so the order of the additions cannot change the int32 result.
-template <class Dsp, class NIn, class NOut, class Sink>
-void fully_connected_packed(const std::int8_t* in, NIn n_in, const std::int8_t* w, const std::int32_t* bias,
-                            NOut n_out, const Sink& sink) noexcept {
-  const std::size_t n4 = n_in - n_in % 4;
-  auto mac4 = [](const std::int8_t* row, std::uint32_t x02, std::uint32_t x13, std::int32_t acc) {
-    const std::uint32_t v = Dsp::read_s8x4(row);
-    return Dsp::smlad(x13, Dsp::sxtb16_ror8(v), Dsp::smlad(x02, Dsp::sxtb16(v), acc));
-  };
-  std::size_t o = 0;
-  for (; o + 4 <= n_out; o += 4) {
-    const std::int8_t* w0 = w + o * n_in;
-    std::int32_t a0 = bias[o], a1 = bias[o + 1], a2 = bias[o + 2], a3 = bias[o + 3];
-    std::size_t i = 0;
-    for (; i < n4; i += 4) {
-      const std::uint32_t x = Dsp::read_s8x4(in + i);
-      const std::uint32_t x02 = Dsp::sxtb16(x), x13 = Dsp::sxtb16_ror8(x);
-      a0 = mac4(w0 + i, x02, x13, a0);
-      a1 = mac4(w0 + n_in + i, x02, x13, a1);
-      a2 = mac4(w0 + 2 * n_in + i, x02, x13, a2);
-      a3 = mac4(w0 + 3 * n_in + i, x02, x13, a3);
-    }
-    for (; i < n_in; ++i) {
-      const std::int32_t v = in[i];
-      a0 += v * w0[i];
-      a1 += v * w0[n_in + i];
-      a2 += v * w0[2 * n_in + i];
-      a3 += v * w0[3 * n_in + i];
-    }
-    sink(o, a0);
-    sink(o + 1, a1);
-    sink(o + 2, a2);
-    sink(o + 3, a3);
-  }
-  for (; o < n_out; ++o) {
-    const std::int8_t* w0 = w + o * n_in;
-    std::int32_t a0 = bias[o];
-    std::size_t i = 0;
-    for (; i < n4; i += 4) {
-      const std::uint32_t x = Dsp::read_s8x4(in + i);
-      a0 = mac4(w0 + i, Dsp::sxtb16(x), Dsp::sxtb16_ror8(x), a0);
-    }
-    for (; i < n_in; ++i) a0 += std::int32_t{in[i]} * w0[i];
-    sink(o, a0);
-  }
-}
-
-/// Size-erased int8 fully connected layer on folded biases: sink(o, acc[o]) with acc[o] = bias[o] + sum_i in[i]
-/// w[o][i] in int32 (= b[o] + sum (in[i] - zp_in) w[o][i], exactly). On a DSP target (HAS_ARM_DSP) the packed
-/// kernel above; elsewhere, and in constant evaluation, four output rows per pass, so each input load serves four
-/// multiply-adds, and the last n_out % 4 rows one at a time. Sizes are std::size_t (host tools) or
-/// std::integral_constant (a header's model: the row offsets become constants): one body, the same numbers.
+/// The generic loop of fully_connected (below): four output rows per pass, so each input load serves four
+/// multiply-adds, and the last n_out % 4 rows one at a time.
 template <class NIn, class NOut, class Sink>
-constexpr void fully_connected(const std::int8_t* in, NIn n_in, const std::int8_t* w, const std::int32_t* bias,
-                               NOut n_out, const Sink& sink) noexcept {
-  if constexpr (chatrl::detail::HAS_ARM_DSP) {
-    if (!__builtin_is_constant_evaluated()) {
-      fully_connected_packed<chatrl::detail::DspNative>(in, n_in, w, bias, n_out, sink);
-      return;
-    }
-  }
+constexpr void fully_connected_generic(const std::int8_t* in, NIn n_in, const std::int8_t* w, const std::int32_t* bias,
+                                       NOut n_out, const Sink& sink) noexcept {
   const std::size_t full = n_out - n_out % 4;
   for (std::size_t o = 0; o < full; o += 4) {
     const std::int8_t* w0 = w + o * n_in;
@@ -247,6 +186,91 @@ constexpr void fully_connected(const std::int8_t* in, NIn n_in, const std::int8_
     for (std::size_t i = 0; i < n_in; ++i) a0 += std::int32_t{in[i]} * w0[i];
     sink(o, a0);
   }
+}
+
+/// The layer of fully_connected (below) on the Armv7E-M DSP: SMLAD does two int8 MACs, so each group of four
+/// inputs is one word load and two SXTB16s (lanes 0, 2 and 1, 3), shared by four output rows, each of which adds
+/// one word load, two SXTB16s and two SMLADs (CMSIS-NN's arm_nn_vec_mat_mult_t_s8 scheme); the last n_out % 4
+/// rows one at a time. The last t = n_in % 4 inputs are one more group, the word at n_in - 4 (inside the row,
+/// no padding): its input word has the 4 - t low lanes zeroed (once per block of rows), so each row's word at the same
+/// offset adds exactly its last t products (the zero lanes cancel the row's other weights). Layers of fewer than
+/// four inputs take the generic loop. Dsp is DspNative (the instructions) or DspPortable (their C++ model, for
+/// host tests). Same numbers as the generic loop: every partial sum of a validated layer fits int32 (fold_bias),
+/// so the order of the additions cannot change the int32 result.
+template <class Dsp, class NIn, class NOut, class Sink>
+void fully_connected_packed(const std::int8_t* in, NIn n_in, const std::int8_t* w, const std::int32_t* bias,
+                            NOut n_out, const Sink& sink) noexcept {
+  if (n_in < 4) {
+    fully_connected_generic(in, n_in, w, bias, n_out, sink);
+    return;
+  }
+  const std::size_t n4 = n_in - n_in % 4, t = n_in % 4, at = n_in - 4;
+  auto mac4 = [](const std::int8_t* row, std::uint32_t x02, std::uint32_t x13, std::int32_t acc) {
+    const std::uint32_t v = Dsp::read_s8x4(row);
+    return Dsp::smlad(x13, Dsp::sxtb16_ror8(v), Dsp::smlad(x02, Dsp::sxtb16(v), acc));
+  };
+  // The tail's input word is read again per block of rows: kept across the group loop it spills the
+  // accumulators (measured). No captures: with constant sizes t and at are constants, and Clang flags them.
+  auto tail_x = [](const std::int8_t* x, std::size_t tn) { return Dsp::read_s8x4(x) & (~0U << ((32 - 8 * tn) & 31)); };
+  auto tail = [](std::size_t tn, const std::int8_t* row, std::uint32_t t02, std::uint32_t t13, std::int32_t acc) {
+    const std::uint32_t v = Dsp::read_s8x4(row);
+    if (tn == 1) return Dsp::smlad(t13, Dsp::sxtb16_ror8(v), acc);  // only lane 3: t02 = 0
+    return Dsp::smlad(t13, Dsp::sxtb16_ror8(v), Dsp::smlad(t02, Dsp::sxtb16(v), acc));
+  };
+  const std::size_t full = n_out - n_out % 4;
+  for (std::size_t o = 0; o < full; o += 4) {
+    const std::int8_t* w0 = w + o * n_in;
+    std::int32_t a0 = bias[o], a1 = bias[o + 1], a2 = bias[o + 2], a3 = bias[o + 3];
+    for (std::size_t i = 0; i < n4; i += 4) {
+      const std::uint32_t x = Dsp::read_s8x4(in + i);
+      const std::uint32_t x02 = Dsp::sxtb16(x), x13 = Dsp::sxtb16_ror8(x);
+      a0 = mac4(w0 + i, x02, x13, a0);
+      a1 = mac4(w0 + n_in + i, x02, x13, a1);
+      a2 = mac4(w0 + 2 * n_in + i, x02, x13, a2);
+      a3 = mac4(w0 + 3 * n_in + i, x02, x13, a3);
+    }
+    if (t != 0) {
+      const std::uint32_t xt = tail_x(in + at, t), t02 = Dsp::sxtb16(xt), t13 = Dsp::sxtb16_ror8(xt);
+      a0 = tail(t, w0 + at, t02, t13, a0);
+      a1 = tail(t, w0 + n_in + at, t02, t13, a1);
+      a2 = tail(t, w0 + 2 * n_in + at, t02, t13, a2);
+      a3 = tail(t, w0 + 3 * n_in + at, t02, t13, a3);
+    }
+    sink(o, a0);
+    sink(o + 1, a1);
+    sink(o + 2, a2);
+    sink(o + 3, a3);
+  }
+  for (std::size_t o = full; o < n_out; ++o) {
+    const std::int8_t* w0 = w + o * n_in;
+    std::int32_t a0 = bias[o];
+    for (std::size_t i = 0; i < n4; i += 4) {
+      const std::uint32_t x = Dsp::read_s8x4(in + i);
+      a0 = mac4(w0 + i, Dsp::sxtb16(x), Dsp::sxtb16_ror8(x), a0);
+    }
+    if (t != 0) {
+      const std::uint32_t xt = tail_x(in + at, t);
+      a0 = tail(t, w0 + at, Dsp::sxtb16(xt), Dsp::sxtb16_ror8(xt), a0);
+    }
+    sink(o, a0);
+  }
+}
+
+/// Size-erased int8 fully connected layer on folded biases: sink(o, acc[o]) with acc[o] = bias[o] + sum_i in[i]
+/// w[o][i] in int32 (= b[o] + sum (in[i] - zp_in) w[o][i], exactly). On a DSP target (HAS_ARM_DSP) the packed
+/// kernel above; elsewhere, and in constant evaluation, four output rows per pass, so each input load serves four
+/// multiply-adds, and the last n_out % 4 rows one at a time. Sizes are std::size_t (host tools) or
+/// std::integral_constant (a header's model: the row offsets become constants): one body, the same numbers.
+template <class NIn, class NOut, class Sink>
+constexpr void fully_connected(const std::int8_t* in, NIn n_in, const std::int8_t* w, const std::int32_t* bias,
+                               NOut n_out, const Sink& sink) noexcept {
+  if constexpr (chatrl::detail::HAS_ARM_DSP) {
+    if (!__builtin_is_constant_evaluated()) {
+      fully_connected_packed<chatrl::detail::DspNative>(in, n_in, w, bias, n_out, sink);
+      return;
+    }
+  }
+  fully_connected_generic(in, n_in, w, bias, n_out, sink);
 }
 
 /// out[o] = stage(acc[o]) for o < n, Int8Output's numbers: when the total shift is >= 32 (every hidden layer), the
@@ -344,6 +368,9 @@ class Mlp {
   /// The output accumulators (logits at scale s_h2 s_w3).
   template <class S>
   constexpr std::array<std::int32_t, NumActions> logits_s32(const std::array<S, NumFeatures>& x) const noexcept {
+    if constexpr (chatrl::detail::HAS_ARM_DSP) {
+      if (!__builtin_is_constant_evaluated()) return logits_packed<chatrl::detail::DspNative>(x);
+    }
     std::array<std::int8_t, NumFeatures> in{};  // requantize(x - offset, scale): the difference saturated to int32 first
     for (std::size_t j = 0; j < NumFeatures; ++j)
       in[j] = detail::clamp_i8(
@@ -367,6 +394,38 @@ class Mlp {
     detail::int8_outputs(acc.data(), H2, s2, h2.data());
     detail::fully_connected(h2.data(), N2{}, p_.w3.data(), b3_.data(), NA{},
                             [&out](std::size_t o, std::int32_t a) { out[o] = a; });
+    return out;
+  }
+
+  /// logits_s32 on the packed DSP kernel (detail::fully_connected_packed<Dsp>), the same numbers: not constexpr,
+  /// so the activation and accumulator buffers are left uninitialised (each is written before it is read),
+  /// which saves zeroing 4 max(H1, H2) + NF + H1 + H2 bytes a call. Dsp: DspNative on a DSP target, DspPortable
+  /// on the host (tests).
+  template <class Dsp, class S>
+  std::array<std::int32_t, NumActions> logits_packed(const std::array<S, NumFeatures>& x) const noexcept {
+    std::array<std::int8_t, NumFeatures> in;
+    for (std::size_t j = 0; j < NumFeatures; ++j)
+      in[j] = detail::clamp_i8(
+          detail::requantize(chatrl::detail::sub_sat(chatrl::detail::model_input_raw(x[j]), p_.input_offset_raw[j]),
+                             in_step_[j]),
+          -128);
+    std::array<std::int8_t, H1> h1;
+    std::array<std::int8_t, H2> h2;
+    std::array<std::int32_t, NumActions> out;
+    std::array<std::int32_t, (H1 > H2 ? H1 : H2)> acc;
+    using NF = std::integral_constant<std::size_t, NumFeatures>;
+    using N1 = std::integral_constant<std::size_t, H1>;
+    using N2 = std::integral_constant<std::size_t, H2>;
+    using NA = std::integral_constant<std::size_t, NumActions>;
+    const detail::Int8Output s1 = detail::int8_output(p_.r1, p_.zp1, p_.zp1);
+    const detail::Int8Output s2 = detail::int8_output(p_.r2, p_.zp2, p_.zp2);
+    auto to_acc = [&acc](std::size_t o, std::int32_t a) { acc[o] = a; };
+    detail::fully_connected_packed<Dsp>(in.data(), NF{}, p_.w1.data(), b1_.data(), N1{}, to_acc);
+    detail::int8_outputs(acc.data(), H1, s1, h1.data());
+    detail::fully_connected_packed<Dsp>(h1.data(), N1{}, p_.w2.data(), b2_.data(), N2{}, to_acc);
+    detail::int8_outputs(acc.data(), H2, s2, h2.data());
+    detail::fully_connected_packed<Dsp>(h2.data(), N2{}, p_.w3.data(), b3_.data(), NA{},
+                                        [&out](std::size_t o, std::int32_t a) { out[o] = a; });
     return out;
   }
 
