@@ -17,6 +17,7 @@
 #include <atomic>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
 #include <mutex>
 #include <thread>
@@ -158,13 +159,36 @@ void run_parallel(std::vector<Job>& jobs, std::int64_t threads, const std::strin
 }
 
 /// Splits "a,b,c" and checks each against the known methods.
+/// A method with an optional PPR threshold of its own: "gphat@0.7" is gphat followed where its confidence is at
+/// least 0.7 (gphat, nnhat and dthat; the paper's Figure 6 sets single gphat thresholds beside the ensemble).
+/// threshold < 0: the method's --threshold-* option.
+struct MethodSpec {
+  std::string base;
+  double threshold = -1;
+};
+
+inline MethodSpec split_method(const std::string& m) {
+  const auto at = m.find('@');
+  if (at == std::string::npos) return {m, -1};
+  MethodSpec s{m.substr(0, at), -1};
+  const std::string t = m.substr(at + 1);
+  char* end = nullptr;
+  const double v = std::strtod(t.c_str(), &end);
+  if (t.empty() || *end != '\0' || !(v >= 0 && v <= 1) || (s.base != "gphat" && s.base != "nnhat" && s.base != "dthat"))
+    throw UsageError("--methods: '" + m + "' is not METHOD@T with METHOD gphat, nnhat or dthat and 0 <= T <= 1");
+  s.threshold = v;
+  return s;
+}
+
 inline std::vector<std::string> parse_methods(const std::string& list) {
   std::vector<std::string> out;
   std::stringstream ss(list);
   std::string m;
   while (std::getline(ss, m, ',')) {
-    if (std::find(ALL_METHODS.begin(), ALL_METHODS.end(), m) == ALL_METHODS.end())
-      throw UsageError("--methods: unknown method '" + m + "' (known: no-prior,hat1,hat2,gphat,nnhat,dthat,ensemble)");
+    const std::string base = split_method(m).base;
+    if (std::find(ALL_METHODS.begin(), ALL_METHODS.end(), base) == ALL_METHODS.end())
+      throw UsageError("--methods: unknown method '" + m +
+                       "' (known: no-prior,hat1,hat2,gphat,nnhat,dthat,ensemble; gphat@T, nnhat@T, dthat@T)");
     if (std::find(out.begin(), out.end(), m) == out.end()) out.push_back(m);
   }
   if (out.empty()) throw UsageError("--methods is empty");

@@ -130,8 +130,8 @@ struct ModelStats {
 };
 
 /// The method's model and its PPR threshold; nullptr for no-prior.
-std::unique_ptr<HostModel> make_model(const std::string& m, const chat_train::FitData& f, const Options& o,
-                                      double& threshold, ModelStats& ms) {
+std::unique_ptr<HostModel> make_base_model(const std::string& m, const chat_train::FitData& f, const Options& o,
+                                           double& threshold, ModelStats& ms) {
   threshold = 0;
   if (m == "no-prior") return nullptr;
   if (m == "hat1" || m == "dthat") {
@@ -172,6 +172,14 @@ std::unique_ptr<HostModel> make_model(const std::string& m, const chat_train::Fi
   }
   threshold = o.t_nn;
   return std::make_unique<MlpHostModel>(f, chat_train::MlpFitOptions{});
+}
+
+/// make_base_model for a method name that may carry its own threshold (gphat@0.7).
+std::unique_ptr<HostModel> make_model(const std::string& method, const chat_train::FitData& f, const Options& o,
+                                      double& threshold, ModelStats& ms) {
+  auto model = make_base_model(ex::split_method(method).base, f, o, threshold, ms);
+  if (const double t = ex::split_method(method).threshold; t >= 0) threshold = t;  // gphat@T and the like
+  return model;
 }
 
 template <class S, class W, class Model>
@@ -457,7 +465,8 @@ int keepaway_experiment(const Args& args) {
         "         [--threshold-gp 0.9] [--threshold-nn 0.6] [--threshold-dt 0.85]\n"
         "         [--gp-confidence posterior-cluster|posterior-action] [--gp-background-clusters 3|-1]\n"
         "         [--json F] [--csv F] [--svg F] [--md F]\n"
-        "Methods: no-prior hat1 hat2 gphat nnhat dthat ensemble (CHAT section 6). Jumpstart: mean duration of\n"
+        "Methods: no-prior hat1 hat2 gphat nnhat dthat ensemble (CHAT section 6); gphat@T, nnhat@T, dthat@T\n"
+        "follow the model where its confidence >= T (Figure 6: gphat@0.5,...,gphat@0.9,ensemble). Jumpstart: mean duration of\n"
         "the first --jumpstart-episodes episodes minus no-prior's; total reward: area under duration vs hours.\n");
     return 0;
   }

@@ -10,6 +10,7 @@
 #include <cstring>
 #include <exception>
 #include <string>
+#include <tuple>
 #include <vector>
 
 namespace {
@@ -63,8 +64,9 @@ int paper(const Args& args) {
   if (args.flag("help")) {
     std::printf("usage: chat-bench paper --out DIR [--quick] [--threads T=2]\n"
                 "Keepaway (section 6): the four Table 1 demonstrations x {no-prior, hat1, hat2, gphat} (Tables 2, 3,\n"
-                "Figure 5) and simple-response with dthat, nnhat and the threshold ensemble (Figure 6); Mario (section\n"
-                "5, Figure 1): no-prior, hat1, dthat, gphat, nnhat, ensemble; Mario Figures 2-4 (chat-bench figure).\n"
+                "Figure 5), simple-response with dthat, nnhat and the threshold ensemble, and the ensemble against\n"
+                "gphat@0.5 ... gphat@0.9 (Figure 6); Mario (section 5, Figure 1): no-prior, hat1, dthat, gphat,\n"
+                "nnhat, ensemble; Mario Figures 2-4 (chat-bench figure).\n"
                 "Full: 10 trials x 20 h / 3000 episodes; --quick: 2 trials x 1 h / 200 episodes, figures at 100\n"
                 "episodes and 5 demonstration episodes (about 5 minutes on 2 cores).\n");
     return 0;
@@ -80,8 +82,16 @@ int paper(const Args& args) {
       {"complex-strategy", "no-prior,hat1,hat2,gphat"},
       {"novice", "no-prior,hat1,hat2,gphat"},
       {"learned-policy", "no-prior,hat1,hat2,gphat"}};
-  for (const auto& [source, methods] : sources) {
-    std::string name = out + "/keepaway_" + source;
+  // Figure 6: the threshold ensemble against each of its single GPHAT thresholds (simple-response).
+  const std::vector<std::tuple<std::string, std::string, std::string>> runs = [&] {
+    std::vector<std::tuple<std::string, std::string, std::string>> r;
+    for (const auto& [source, methods] : sources) r.emplace_back("keepaway_" + source, source, methods);
+    r.emplace_back("keepaway_figure6", "simple-response",
+                   "no-prior,gphat@0.5,gphat@0.6,gphat@0.7,gphat@0.8,gphat@0.9,ensemble");
+    return r;
+  }();
+  for (const auto& [file, source, methods] : runs) {
+    std::string name = out + "/" + file;
     std::fprintf(stderr, "paper: keepaway %s -> %s.md\n", source.c_str(), name.c_str());
     run_words(chatrl::bench::keepaway_experiment,
               {"chat-bench", "experiment", "--methods", methods, "--source", source, "--trials", trials, "--hours",

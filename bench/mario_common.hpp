@@ -4,6 +4,7 @@
 // episode with PPR, and greedy evaluation episodes with or without the prior.
 #pragma once
 
+#include "experiment.hpp"
 #include "models.hpp"
 
 #include "chatrl/confidence/ensemble.hpp"
@@ -73,8 +74,15 @@ struct Fitted {
 /// The method's model and PPR threshold: hat1 (J48, always followed), dthat (leaf accuracy >= t_dt), gphat and
 /// ensemble (all 12 actions' diagonal Gaussians, posterior >= t_gp; the ensemble votes over 0.5..0.9),
 /// nnhat (2x50 softmax >= t_nn).
-inline Fitted fit_method(const std::string& method, const chat_train::FitData& f, double t_gp, double t_nn,
+inline Fitted fit_method(const std::string& name, const chat_train::FitData& f, double t_gp, double t_nn,
                          double t_dt) {
+  const experiment::MethodSpec spec = experiment::split_method(name);  // gphat@T: its own threshold
+  if (spec.threshold >= 0) {
+    if (spec.base == "gphat") t_gp = spec.threshold;
+    if (spec.base == "nnhat") t_nn = spec.threshold;
+    if (spec.base == "dthat") t_dt = spec.threshold;
+  }
+  const std::string& method = spec.base;
   Fitted out;
   if (method == "hat1" || method == "dthat") {
     auto t = std::make_unique<TreeModel>(f, -1, mario::NUM_FEATURES);

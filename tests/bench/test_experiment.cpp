@@ -32,6 +32,14 @@ TEST_CASE("experiment: curves bin by training time and integrate to the total re
 TEST_CASE("experiment: methods and trial ranges are validated", "[experiment]") {
   CHECK(ex::parse_methods("gphat,no-prior,gphat") == std::vector<std::string>{"gphat", "no-prior"});
   CHECK_THROWS_WITH(ex::parse_methods("gphat,bogus"), Catch::Contains("unknown method 'bogus'"));
+  // A method may carry its own threshold (Figure 6: gphat@0.5 ... gphat@0.9 beside the ensemble).
+  CHECK(ex::parse_methods("gphat@0.5,gphat,gphat@0.5") == std::vector<std::string>{"gphat@0.5", "gphat"});
+  CHECK(ex::split_method("gphat@0.7").base == "gphat");
+  CHECK(ex::split_method("gphat@0.7").threshold == Approx(0.7));
+  CHECK(ex::split_method("dthat@1").threshold == Approx(1.0));
+  CHECK(ex::split_method("nnhat").threshold < 0);  // the --threshold-nn default
+  for (const char* bad : {"gphat@", "gphat@1.5", "gphat@-0.1", "gphat@0.5x", "hat2@0.5", "ensemble@0.7", "gphat@nan"})
+    CHECK_THROWS_WITH(ex::parse_methods(bad), Catch::Contains("is not METHOD@T"));
   CHECK(ex::parse_range("", 10) == std::make_pair(std::int64_t{0}, std::int64_t{10}));
   CHECK(ex::parse_range("2:5", 10) == std::make_pair(std::int64_t{2}, std::int64_t{5}));
   CHECK_THROWS(ex::parse_range("5:2", 10));
