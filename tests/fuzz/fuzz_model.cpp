@@ -6,7 +6,8 @@
 // often). Invariants: validate_* never has UB; the tree walk and the Gaussian kernels are total for any
 // parameters (action < NUM_ACTIONS, confidence in [0, 1]); the MLP is total for every validated parameter set;
 // the same model answers the same state the same way twice; the PPR step with the model picks an action in
-// range, the model's own where it was asked and confident.
+// range, the model's own where it was asked and confident. Differential: a valid tree's unchecked walk reaches
+// the checked walk's leaf; the MLP's packed Cortex-M4 kernel (DspPortable) gives the generic kernel's logits.
 #include "chatrl/confidence/gaussian.hpp"
 #include "chatrl/confidence/mlp.hpp"
 #include "chatrl/confidence/tree.hpp"
@@ -44,8 +45,9 @@ struct Bytes {
   }
 };
 
-template <class Model, std::size_t NF>
-void check_states(const Model& m, Bytes& in) {
+/// Eight fuzzed states through m (and `also(x)`, a differential check of the caller's), then the PPR step.
+template <class Model, std::size_t NF, class Also = void (*)(const std::array<Q16_16, NF>&)>
+void check_states(const Model& m, Bytes& in, Also also = [](const std::array<Q16_16, NF>&) {}) {
   for (int s = 0; s < 8; ++s) {
     std::array<Q16_16, NF> x{};
     for (auto& v : x) {
@@ -61,6 +63,7 @@ void check_states(const Model& m, Bytes& in) {
     if (a.action >= Model::NUM_ACTIONS || a.confidence < P{} || a.confidence > P::one()) __builtin_trap();
     const auto b = m.predict(x);
     if (b.action != a.action || b.confidence != a.confidence) __builtin_trap();
+    also(x);
     // The PPR step (Algorithm 1) with this model, fuzzed parameters and Q-values: always an action in range,
     // the model's own action exactly when it is asked and confident.
     std::array<Q16_16, Model::NUM_ACTIONS> q{};
@@ -105,7 +108,13 @@ void fuzz_tree(Bytes& in, bool repair) {
   const ModelStatus st = cf::validate_tree<NF, NA>(nodes);
   if (repair && st != ModelStatus::ok) __builtin_trap();
   const cf::Tree<P, NF, NA, NN> tree(nodes);
-  check_states<decltype(tree), NF>(tree, in);  // total even when validation failed
+  if (tree.valid() != (st == ModelStatus::ok)) __builtin_trap();
+  // Differential: the unchecked walk of a valid tree reaches the checked walk's leaf.
+  check_states<decltype(tree), NF>(tree, in, [&](const std::array<Q16_16, NF>& x) {  // total even when invalid
+    std::array<std::int32_t, NF> xr{};
+    for (std::size_t j = 0; j < NF; ++j) xr[j] = x[j].raw();
+    if (tree.leaf_index(x) != cf::detail::tree_leaf_raw(nodes.data(), NN, NF, xr.data())) __builtin_trap();
+  });
 }
 
 template <int WFrac>
@@ -175,7 +184,11 @@ void fuzz_mlp(Bytes& in, bool repair) {
   if (repair && st != ModelStatus::ok) __builtin_trap();
   if (st != ModelStatus::ok) return;  // the header static_asserts validate_mlp: no device runs such a model
   const cf::Mlp<P, NF, H1, H2, NA> model(p);
-  check_states<decltype(model), NF>(model, in);
+  // Differential: the Cortex-M4 SMLAD kernel (run here through its bit-exact C++ model; H1 = 5 has a one-input
+  // tail) gives the generic kernel's accumulators exactly.
+  check_states<decltype(model), NF>(model, in, [&](const std::array<Q16_16, NF>& x) {
+    if (model.template logits_packed<chatrl::detail::DspPortable>(x) != model.logits_s32(x)) __builtin_trap();
+  });
 }
 
 }  // namespace
