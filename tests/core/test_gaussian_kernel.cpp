@@ -102,3 +102,16 @@ TEST_CASE("gaussian: gaussian_row_dot sums any length exactly", "[gaussian]") {
     REQUIRE(cf::detail::gaussian_row_dot(w.data(), d.data(), n, 12345) == ref);
   }
 }
+
+TEST_CASE("gaussian: the pruning distance is exactly where the posterior's exp becomes 0", "[gaussian]") {
+  // gaussian_scores_core stops a cluster whose score is below the running maximum - GAUSSIAN_PRUNE_CUT; that is
+  // exact only if gaussian_decide_raw's exp (Q26, of d = g - g_max in Q16, for d >= -GAUSSIAN_CUT) is 0 for every
+  // such d, in both scales (softmax doubles d). Every raw d from -24 up to the cut, and the first one past it.
+  using E = chatrl::Fixed<std::int32_t, 26>;
+  auto e = [](std::int64_t d) { return chatrl::exp(E::from_wide_raw(d * 1024)).raw(); };
+  std::int64_t nonzero = 0;
+  for (std::int64_t d = -cf::detail::GAUSSIAN_CUT; d < -cf::detail::GAUSSIAN_PRUNE_CUT; ++d) nonzero += e(d) != 0;
+  CHECK(nonzero == 0);
+  CHECK(e(-cf::detail::GAUSSIAN_PRUNE_CUT) != 0);  // the cut is tight: one step closer to the maximum counts
+  CHECK(cf::detail::GAUSSIAN_PRUNE_CUT < cf::detail::GAUSSIAN_CUT);
+}

@@ -92,6 +92,10 @@ constexpr std::int64_t clamp64(std::int64_t v, std::int64_t lim) noexcept {
 
 inline constexpr int GAUSSIAN_Z_FRAC = 20;  ///< W (x - mu) in Q20; saturates at +-2^11 whitened units
 inline constexpr std::int64_t GAUSSIAN_CUT = std::int64_t{24} << 16;  ///< exp(-24) = 3.8e-11: below the Q1.30 LSB
+/// The pruning distance: gaussian_decide_raw's exp (Q26) of any d <= -1226505 / 2^16 = -18.71498 is exactly 0
+/// (tests/core/test_gaussian_kernel.cpp checks every raw value from -24 up), so a cluster more than this far
+/// below the running maximum adds exactly nothing to the posterior, in either scale (softmax doubles d).
+inline constexpr std::int64_t GAUSSIAN_PRUNE_CUT = 1226504;
 /// The score of a cluster the pruned kernel stopped early: below every use (exp underflow, never the best).
 inline constexpr std::int64_t GAUSSIAN_PRUNED = INT64_MIN / 4;
 /// Host kernels keep x - mu for at most this many features on the stack (more: recomputed per term, same values).
@@ -158,7 +162,7 @@ constexpr std::int64_t gaussian_score_core(NF nf, Shift shift, const std::int32_
   // log_w - floor(r2 / 2) < stop_below  <=>  r2 > r2_stop = 2 (log_w - stop_below) + 1; the loop counts the
   // budget r2_stop - r2 down and stops when it goes negative.
   const std::int64_t r2_stop =
-      stop_below < GAUSSIAN_PRUNED - GAUSSIAN_CUT ? INT64_MAX : 2 * (log_weight - stop_below) + 1;
+      stop_below < GAUSSIAN_PRUNED - GAUSSIAN_PRUNE_CUT ? INT64_MAX : 2 * (log_weight - stop_below) + 1;
   std::int64_t budget = r2_stop;
   if (budget < 0) return GAUSSIAN_PRUNED;
   for (std::size_t k = 0; k < nf; ++k) {
@@ -182,7 +186,7 @@ constexpr std::int64_t gaussian_score_core(NF nf, Shift shift, const std::int32_
 }
 
 /// All clusters' scores g[0..nc), stopping a cluster early once it can affect neither the decision nor the
-/// confidence: its bound is below the running maximum - 24 (exp underflows in gaussian_decide_raw) and, for a
+/// confidence: its bound is below the running maximum - 18.715 (GAUSSIAN_PRUNE_CUT: exp is 0 there) and, for a
 /// selectable cluster, below the running best selectable score. gaussian_decide_raw of these scores equals its
 /// result on the full scores exactly.
 template <bool Cache, class NF, class NC, class Shift, class X>
@@ -192,7 +196,7 @@ constexpr void gaussian_scores_core(const GaussianView& v, NF nf, NC nc, Shift s
   std::int64_t g_max = GAUSSIAN_PRUNED, g_best = GAUSSIAN_PRUNED;
   for (std::size_t c = 0; c < nc; ++c) {
     const bool selectable = v.selectable[c] != 0;
-    std::int64_t stop = g_max - GAUSSIAN_CUT;
+    std::int64_t stop = g_max - GAUSSIAN_PRUNE_CUT;
     if (selectable && g_best < stop) stop = g_best;
     g[c] = gaussian_score_core<Cache>(nf, shift, v.mean_raw + c * nf, v.whiten_raw + c * tri, v.log_weight_raw[c], xr,
                                       d_scratch, stop);
