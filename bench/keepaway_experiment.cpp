@@ -378,10 +378,12 @@ MergeOutputs summarize(const Options& o, const std::vector<Row>& rows, double wa
                      ", \"mean_duration_s\": " + json_number(nanmean(demo_means)) + "},\n \"methods\": {";
   std::string table;
   char line[512];
+  // The 5-hour column (the paper's Table 3) only when the run is longer than 5 h; it would repeat the total.
+  const bool col5 = o.hours > 5;
   std::snprintf(line, sizeof line,
-                "| method | jumpstart (s) | p vs no-prior | total reward 5 h (s h) | total reward %.0f h (s h) | p vs "
-                "no-prior | p vs HAT | last hour (s) | depth | accuracy | clusters |\n|---|---|---|---|---|---|---|---|---|---|---|\n",
-                o.hours);
+                "| method | jumpstart (s) | p vs no-prior | %stotal reward %.3g h (s h) | p vs "
+                "no-prior | p vs HAT | last hour (s) | depth | accuracy | clusters |\n|---|---|---|%s---|---|---|---|---|---|---|\n",
+                col5 ? "total reward 5 h (s h) | " : "", o.hours, col5 ? "---|" : "");
   table += line;
   Plot plot{"Keepaway 3v2: CHAT methods (" + (o.demo_path.empty() ? o.source : std::string("demo file")) + ", " +
                 std::to_string(o.range.second - o.range.first) + " trials, 95 % CI)",
@@ -422,7 +424,8 @@ MergeOutputs summarize(const Options& o, const std::vector<Row>& rows, double wa
             json_array(curve.mean) + ", \"ci95\": " + json_array(curve.ci95) + "}}";
     first_method = false;
     table += "| " + m + " | " + cell(js.mean, "%+.2f") + " +- " + cell(js.ci95, "%.2f") + " | " +
-             cell(js.p_no_prior, "%.2g") + " | " + cell(a5.mean, "%.1f") + " | " + cell(a.mean, "%.1f") + " +- " +
+             cell(js.p_no_prior, "%.2g") + " | " + (col5 ? cell(a5.mean, "%.1f") + " | " : std::string()) +
+             cell(a.mean, "%.1f") + " +- " +
              cell(a.ci95, "%.1f") + " | " + cell(a.p_no_prior, "%.2g") + " | " + cell(a.p_hat, "%.2g") + " | " +
              cell(fin.mean, "%.2f") + " | " + cell(nanmean(p.depth), "%.1f") + " | " +
              cell(nanmean(p.acc) * 100, "%.1f %%") + " | " + cell(nanmean(p.clusters), "%.1f") + " |\n";
