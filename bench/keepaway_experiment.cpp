@@ -177,8 +177,9 @@ std::unique_ptr<HostModel> make_base_model(const std::string& m, const chat_trai
 /// make_base_model for a method name that may carry its own threshold (gphat@0.7).
 std::unique_ptr<HostModel> make_model(const std::string& method, const chat_train::FitData& f, const Options& o,
                                       double& threshold, ModelStats& ms) {
-  auto model = make_base_model(ex::split_method(method).base, f, o, threshold, ms);
-  if (const double t = ex::split_method(method).threshold; t >= 0) threshold = t;  // gphat@T and the like
+  const ex::MethodSpec spec = ex::split_method(method);
+  auto model = make_base_model(spec.base, f, o, threshold, ms);
+  if (spec.threshold >= 0) threshold = spec.threshold;  // gphat@T and the like
   return model;
 }
 

@@ -122,7 +122,7 @@ class LinearLearner {
     if (one_step_) {
       remember(tiles, action);
     } else {
-      set_traces_on_empty(tiles, action);
+      set_traces(tiles, action);
     }
   }
 
@@ -178,12 +178,6 @@ class LinearLearner {
     }
   }
 
-  /// set_traces() on an empty list, where erasing the other actions' keys has nothing to erase.
-  constexpr void set_traces_on_empty(const Tiles& tiles, std::size_t action) noexcept {
-    if (action >= NumActions) return;  // set_traces() traces no action outside the table
-    const auto base = static_cast<std::uint32_t>(action * Memory);
-    for (std::uint32_t t : tiles) traces_.set(base + clamp_index(t), Unit::one());
-  }
   /// The one-step path's trace list: the tiles themselves, deduplicated when the update reads them.
   constexpr void remember(const Tiles& tiles, std::size_t action) noexcept {
     traced_ = action < NumActions;
@@ -195,7 +189,7 @@ class LinearLearner {
   constexpr void set_traces(const Tiles& tiles, std::size_t action) noexcept {
     for (std::uint32_t t : tiles) {
       for (std::size_t a = 0; a < NumActions; ++a) {
-        const auto key = static_cast<std::uint32_t>(a * Memory + (t < Memory ? t : Memory - 1));
+        const auto key = static_cast<std::uint32_t>(a * Memory + clamp_index(t));
         if (a == action) {
           traces_.set(key, Unit::one());
         } else {

@@ -371,12 +371,8 @@ class Mlp {
     if constexpr (chatrl::detail::HAS_ARM_DSP) {
       if (!__builtin_is_constant_evaluated()) return logits_packed<chatrl::detail::DspNative>(x);
     }
-    std::array<std::int8_t, NumFeatures> in{};  // requantize(x - offset, scale): the difference saturated to int32 first
-    for (std::size_t j = 0; j < NumFeatures; ++j)
-      in[j] = detail::clamp_i8(
-          detail::requantize(chatrl::detail::sub_sat(chatrl::detail::model_input_raw(x[j]), p_.input_offset_raw[j]),
-                             in_step_[j]),
-          -128);
+    std::array<std::int8_t, NumFeatures> in{};
+    quantize_input(x, in);
     std::array<std::int8_t, H1> h1{};
     std::array<std::int8_t, H2> h2{};
     std::array<std::int32_t, NumActions> out{};
@@ -404,11 +400,7 @@ class Mlp {
   template <class Dsp, class S>
   std::array<std::int32_t, NumActions> logits_packed(const std::array<S, NumFeatures>& x) const noexcept {
     std::array<std::int8_t, NumFeatures> in;
-    for (std::size_t j = 0; j < NumFeatures; ++j)
-      in[j] = detail::clamp_i8(
-          detail::requantize(chatrl::detail::sub_sat(chatrl::detail::model_input_raw(x[j]), p_.input_offset_raw[j]),
-                             in_step_[j]),
-          -128);
+    quantize_input(x, in);
     std::array<std::int8_t, H1> h1;
     std::array<std::int8_t, H2> h2;
     std::array<std::int32_t, NumActions> out;
@@ -432,6 +424,16 @@ class Mlp {
   constexpr const Params& params() const noexcept { return p_; }
 
  private:
+  /// in[j] = the int8 input: requantize(x_j - offset_j, scale_j), the difference saturated to int32 first.
+  template <class S>
+  constexpr void quantize_input(const std::array<S, NumFeatures>& x, std::array<std::int8_t, NumFeatures>& in) const noexcept {
+    for (std::size_t j = 0; j < NumFeatures; ++j)
+      in[j] = detail::clamp_i8(
+          detail::requantize(chatrl::detail::sub_sat(chatrl::detail::model_input_raw(x[j]), p_.input_offset_raw[j]),
+                             in_step_[j]),
+          -128);
+  }
+
   template <class S>
   Prediction<Conf> predict_real(const std::array<S, NumFeatures>& x) const noexcept {
     using R = Conf;
