@@ -1,10 +1,11 @@
 // SPDX-License-Identifier: MIT
 // detail/arm_dsp.hpp and the packed int8 kernel of confidence/mlp.hpp on the host: DspPortable (the C++ model of
-// SXTB16 / SMLAD / QSUB) against the instructions' definitions, and fully_connected_packed<DspPortable> (the same
-// lanes and accumulation order the Cortex-M4 build runs with DspNative) against the generic layer, on random
-// layers with biases anywhere in validate_mlp's range, and Mlp::logits_packed<DspPortable> (the M4's whole int8
-// path: tail words, uninitialised buffers) against logits_s32 on random models and on the committed Mario model.
-// The M4 run under QEMU (mcu:m4:model-bench) checks the intrinsics themselves.
+// SXTB16 / SMLAD / QSUB / SMMULR), sat_bits and smlal_pair against the instructions' definitions, and
+// fully_connected_packed<DspPortable> (the same lanes and accumulation order the Cortex-M4 build runs with
+// DspNative) against the generic layer, on random layers with biases anywhere in validate_mlp's range, and
+// Mlp::logits_packed<DspPortable> (the M4's whole int8 path: tail words, uninitialised buffers) against logits_s32
+// on random models and on the committed Mario model. The M4 and M3 runs under QEMU (mcu:<cpu>:model-bench) check
+// the instructions themselves.
 #include <array>
 #include <catch2/catch.hpp>
 #include <cstddef>
@@ -61,6 +62,36 @@ TEST_CASE("arm_dsp: smlad adds both halfword products modulo 2^32, qsub saturate
   }
   CHECK(DspPortable::qsub(INT32_MIN, 1) == INT32_MIN);
   CHECK(DspPortable::qsub(INT32_MAX, -1) == INT32_MAX);
+}
+
+TEST_CASE("arm_dsp: smmulr is the rounded high word, sat_bits saturates, smlal_pair sums exactly", "[arm_dsp]") {
+  std::uint64_t s = 13;
+  for (int i = 0; i < 10000; ++i) {
+    const auto a = static_cast<std::int32_t>(static_cast<std::uint32_t>(next(s)));
+    const auto b = static_cast<std::int32_t>(static_cast<std::uint32_t>(next(s)));
+    CAPTURE(a, b);
+    // SMMULR (Arm ARM): (a b + 0x80000000)[63:32]; the int64 sum cannot overflow for |a b| <= 2^62
+    const std::int64_t p = std::int64_t{a} * b;
+    const std::int64_t hi = p >= 0 ? (p + 0x80000000LL) / 0x100000000LL : -((-p + 0x7FFFFFFFLL) / 0x100000000LL);
+    REQUIRE(DspPortable::smmulr(a, b) == hi);
+    REQUIRE(chatrl::detail::mul_hi_round(a, b) == DspPortable::smmulr(a, b));
+    const auto sat28 = [](std::int64_t v) {
+      return v > (1 << 27) - 1 ? (1 << 27) - 1 : (v < -(1 << 27) ? -(1 << 27) : v);
+    };
+    REQUIRE(chatrl::detail::sat_bits<28>(a) == sat28(a));
+    const std::array<std::int32_t, 4> w = {0, 0, a, b};
+    const std::array<std::int32_t, 4> d = {0, 0, b >> 4, a >> 4};  // |w d| <= 2^58 per term
+    const std::int64_t sum = -12345 + std::int64_t{a} * d[2] + std::int64_t{b} * d[3];
+    REQUIRE(chatrl::detail::smlal_pair<2>(-12345, w.data(), d.data()) == sum);
+  }
+  CHECK(DspPortable::smmulr(INT32_MIN, INT32_MIN) == 1 << 30);
+  CHECK(DspPortable::smmulr(1 << 15, 1 << 16) == 1);  // exactly half rounds up
+  CHECK(DspPortable::smmulr(-(1 << 15), 1 << 16) == 0);
+  CHECK(chatrl::detail::sat_bits<28>(INT32_MIN) == -(1 << 27));
+  CHECK(chatrl::detail::sat_bits<28>(1 << 27) == (1 << 27) - 1);
+  CHECK(chatrl::detail::sat_bits<32>(INT32_MAX) == INT32_MAX);
+  static_assert(chatrl::detail::sat_bits<2>(5) == 1 && chatrl::detail::mul_hi_round(1 << 16, 1 << 16) == 1,
+                "the constexpr paths (no instruction) give the same numbers");
 }
 
 TEST_CASE("arm_dsp: the packed layer equals the generic layer on every shape and any validated bias", "[arm_dsp][mlp]") {

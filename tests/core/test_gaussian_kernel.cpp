@@ -1,9 +1,10 @@
 // SPDX-License-Identifier: MIT
-// confidence/gaussian.hpp's score kernel (unrolled rows, saturating x - mu, the one-compare z clamp) against the
-// plain formulation it replaced: d_j = clamp64(x_j - mu_j, gaussian_d_limit), per row an int64 sum, one rounding,
-// z clamped to +-INT32_MAX, r2 += round(z^2 / 2^24). Random parameters over the whole int32 range and inputs at
-// the extremes, for row lengths through the unrolled chain (up to 16) and past it (the loop), on both entries: the
-// header's fixed-size predict path (int32 inputs) and the size-erased one the host tools call (int64 inputs).
+// confidence/gaussian.hpp's score kernel (a header's rows unrolled into LDRD/SMLAL pairs, x - mu clamped by SSAT,
+// the high-word range test and the SMMULR square; the size-erased chain and loop) against the plain formulation it
+// replaced: d_j = clamp64(x_j - mu_j, gaussian_d_limit), per row an int64 sum, one rounding, z clamped to
+// +-INT32_MAX, r2 += round(z^2 / 2^24). Random parameters over the whole int32 range and inputs at the extremes,
+// for 1 to 20 features and every shift regime, on both entries: the header's fixed-size path (int32 inputs) and the
+// size-erased one the host tools call (int64 inputs); the pruned decisions of both equal the full scores' decision.
 #include <array>
 #include <catch2/catch.hpp>
 #include <cstddef>
@@ -46,10 +47,9 @@ std::int64_t reference_score(std::size_t nf, int w_frac, const std::int32_t* mea
   return log_weight - (r2 >> 1) - (r2 & 1);
 }
 
-template <std::size_t NF>
+template <std::size_t NF, int W_FRAC = 25>
 void check_kernel(std::uint64_t seed) {
   constexpr std::size_t NC = 3, NA = 2, TRI = NF * (NF + 1) / 2;
-  constexpr int W_FRAC = 25;
   std::uint64_t s = seed;
   cf::GaussianParams<NF, NC> p{};
   for (int round = 0; round < 400; ++round) {
@@ -71,10 +71,23 @@ void check_kernel(std::uint64_t seed) {
     for (std::size_t c = 0; c < NC; ++c) {
       const std::int64_t ref = reference_score(NF, W_FRAC, p.mean_raw.data() + c * NF, p.whiten_raw.data() + c * TRI,
                                                p.log_weight_raw[c], xr.data());
-      CAPTURE(NF, round, c);
+      CAPTURE(NF, W_FRAC, round, c);
       REQUIRE(fixed_size[c] == ref);
       REQUIRE(cf::detail::gaussian_score_raw(model.view(), c, xr.data()) == ref);
     }
+    // the pruned scores: the header's unrolled predict, the size-erased kernel and the full scores decide alike
+    std::array<std::int64_t, NC> pruned{};
+    cf::detail::gaussian_scores_raw(model.view(), xr.data(), pruned.data());
+    std::size_t a_full = 0, a_pruned = 0;
+    std::int32_t c_full = 0, c_pruned = 0;
+    cf::detail::gaussian_decide_raw(model.view(), fixed_size.data(), a_full, c_full);
+    cf::detail::gaussian_decide_raw(model.view(), pruned.data(), a_pruned, c_pruned);
+    const auto pred = model.predict(x);
+    CAPTURE(NF, W_FRAC, round);
+    REQUIRE(a_pruned == a_full);
+    REQUIRE(c_pruned == c_full);
+    REQUIRE(pred.action == a_full);
+    REQUIRE(pred.confidence.raw() == c_full);
   }
 }
 
@@ -88,6 +101,15 @@ TEST_CASE("gaussian: the unrolled score kernel equals the plain formulation, 1 t
   check_kernel<16>(16);
   check_kernel<17>(17);
   check_kernel<20>(20);
+}
+
+TEST_CASE("gaussian: the unrolled kernel equals the plain formulation for every shift regime", "[gaussian]") {
+  // shift = W_FRAC - 4: 0 (no rounding half), 4 (no high-word test), 5 (the first with it), 26 (the largest)
+  check_kernel<13, 4>(41);
+  check_kernel<13, 8>(42);
+  check_kernel<13, 9>(43);
+  check_kernel<7, 30>(44);
+  check_kernel<16, 17>(45);
 }
 
 TEST_CASE("gaussian: gaussian_row_dot sums any length exactly", "[gaussian]") {

@@ -4,8 +4,9 @@
 // Sigma_c^-1 (W lower triangular). Eq. (1)'s C_c = exp(2 g_c); the default confidence is the posterior over all
 // clusters of all actions, exp(g_c*) / sum_c exp(g_c), computed in log space (research notes chat-method.md
 // section 5.4); the action is that of the best selectable cluster c*. Fixed path: integer only; per cluster
-// d = x - mu once, per row of W an exact int64 sum of int32 products and one rounding; a cluster stops early
-// once it provably cannot change the decision or the confidence (exact); one 64 / 32-bit divide. Real
+// d = x - mu once, per row of W an exact int64 sum of int32 products and one rounding (a header's model: rows
+// unrolled, LDRD/SMLAL pairs, about 12 instructions of overhead a row on the M4); a cluster stops early once it
+// provably cannot change the decision or the confidence (exact); one 64 / 32-bit divide. Real
 // instantiation: the same formulas in floating point (the reference). Cost: at most NUM_CLUSTERS * NF (NF + 1) / 2
 // multiply-adds and NUM_CLUSTERS exps; no heap.
 #pragma once
@@ -20,6 +21,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <type_traits>
+#include <utility>
 
 namespace chatrl::confidence {
 
@@ -98,6 +100,9 @@ inline constexpr std::int64_t GAUSSIAN_CUT = std::int64_t{24} << 16;  ///< exp(-
 inline constexpr std::int64_t GAUSSIAN_PRUNE_CUT = 1226504;
 /// The score of a cluster the pruned kernel stopped early: below every use (exp underflow, never the best).
 inline constexpr std::int64_t GAUSSIAN_PRUNED = INT64_MIN / 4;
+/// A header's model of up to this many features has its rows unrolled (NF (NF + 1) / 2 multiply-adds of code:
+/// about 2 KiB of flash at 13); larger ones take the loop.
+inline constexpr std::size_t GAUSSIAN_UNROLL_MAX = 16;
 /// Host kernels keep x - mu for at most this many features on the stack (more: recomputed per term, same values).
 inline constexpr std::size_t GAUSSIAN_SCRATCH = 64;
 
@@ -140,46 +145,143 @@ constexpr std::int64_t gaussian_row_dot(const std::int32_t* w, const std::int32_
   return acc;
 }
 
+template <class T>
+inline constexpr bool is_size_constant_v = false;
+template <std::size_t N>
+inline constexpr bool is_size_constant_v<std::integral_constant<std::size_t, N>> = true;
+template <class T>
+inline constexpr bool is_shift_constant_v = false;
+template <int S>
+inline constexpr bool is_shift_constant_v<std::integral_constant<int, S>> = true;
+
+/// One row's r2 term, raw Q16: round(z^2 / 2^24) for z = acc >> shift (acc holds the rounding half) clamped to
+/// +-INT32_MAX, in int64 (each term <= 2^38).
+template <class Shift>
+[[gnu::always_inline]] constexpr std::int64_t gaussian_row_term(std::int64_t acc, Shift shift) noexcept {
+  // z = clamp64(acc >> shift, INT32_MAX), with the in-range test as one compare of the high word
+  const std::int64_t t = acc >> shift;
+  auto z = static_cast<std::int32_t>(t);
+  if (t != z || z == INT32_MIN) z = t < 0 ? -INT32_MAX : INT32_MAX;
+  return (std::int64_t{z} * z + (std::int64_t{1} << (2 * GAUSSIAN_Z_FRAC - 17))) >> (2 * GAUSSIAN_Z_FRAC - 16);
+}
+
+/// Row k's r2 term for a compile-time shift: round(z^2 / 2^24) as gaussian_row_term. For a shift >= 5 and
+/// |z| < 2^27 (49 rows in 50 of the Keepaway model) the high word of acc alone tells the range, and
+/// 256 z^2 + 2^31 = 256 (z^2 + 2^23) makes the term the rounded high word of (16 z)^2: one SMMULR on a DSP core,
+/// three instructions on the Cortex-M3. Else the int64 formula.
+template <class Shift>
+[[gnu::always_inline]] constexpr std::int64_t gaussian_row_term_fast(std::int64_t acc, Shift shift) noexcept {
+  if constexpr (Shift::value >= 5) {
+    constexpr int HI = Shift::value + 27 - 32;  // |acc >> shift| < 2^27 <=> acc's high word in [-2^HI, 2^HI)
+    const auto hi = static_cast<std::uint32_t>(static_cast<std::uint64_t>(acc) >> 32);
+    if (hi + (std::uint32_t{1} << HI) < (std::uint32_t{2} << HI)) {
+      const auto z16 =
+          static_cast<std::int32_t>(static_cast<std::uint32_t>(static_cast<std::uint64_t>(acc) >> Shift::value) << 4);
+      return chatrl::detail::mul_hi_round(z16, z16);
+    }
+  }
+  return gaussian_row_term(acc, shift);
+}
+
+constexpr int log2_exact(std::int64_t v) noexcept {
+  int b = 0;
+  while ((std::int64_t{1} << b) < v) ++b;
+  return b;
+}
+
+/// d = x - mu clamped to +-gaussian_d_limit(nf) (x - mu saturated to int32 first for int32 inputs: QSUB on a DSP
+/// target). With a constant nf the limit is a constant 2^b: SSAT to b + 1 bits gives [-2^b, 2^b - 1], and only an
+/// x - mu >= 2^b needs the one more.
+template <class NF, class X>
+[[gnu::always_inline]] constexpr std::int32_t gaussian_d(X x, std::int32_t mu, NF nf) noexcept {
+  const std::int64_t lim = gaussian_d_limit(nf);
+  if constexpr (std::is_same_v<X, std::int32_t>) {
+    const std::int32_t v = chatrl::detail::sub_sat(x, mu);
+    if constexpr (is_size_constant_v<NF>) {
+      constexpr int B = log2_exact(gaussian_d_limit(NF::value));
+      static_assert(std::int64_t{1} << B == gaussian_d_limit(NF::value), "the d limit is a power of two");
+      const std::int32_t s = chatrl::detail::sat_bits<B + 1>(v);
+      return v > s ? s + 1 : s;
+    } else {
+      const auto l = static_cast<std::int32_t>(lim);
+      return v > l ? l : (v < -l ? -l : v);
+    }
+  } else {
+    return static_cast<std::int32_t>(clamp64(std::int64_t{x} - mu, lim));
+  }
+}
+
+/// Row k of a compile-time-sized kernel: d_k, the row's sum in LDRD/SMLAL pairs at constant offsets (d_k itself
+/// from its register), its term off the budget.
+template <std::size_t NumFeatures, class Shift, class X>
+struct GaussianRows {
+  Shift shift;
+  const std::int32_t* mean;
+  const std::int32_t* w;
+  const X* xr;
+  std::int32_t* d;
+  std::int64_t half;
+  std::int64_t& budget;
+  template <std::size_t K>
+  [[gnu::always_inline]] constexpr bool operator()(std::integral_constant<std::size_t, K>) const noexcept {
+    const std::int32_t dk = gaussian_d(xr[K], mean[K], std::integral_constant<std::size_t, NumFeatures>{});
+    d[K] = dk;  // d_k is first needed by row k: a pruned cluster skips the rest
+    const std::int32_t* row = w + K * (K + 1) / 2;
+    std::int64_t acc = pairs(row, half, std::make_index_sequence<K / 2>{});  // |W d| <= 2^58 a term: exact
+    if constexpr (K % 2 == 1) acc += std::int64_t{row[K - 1]} * d[K - 1];
+    budget -= gaussian_row_term_fast(acc + std::int64_t{row[K]} * dk, shift);
+    return budget >= 0;
+  }
+  template <std::size_t... J>
+  [[gnu::always_inline]] constexpr std::int64_t pairs(const std::int32_t* row, std::int64_t acc,
+                                                      std::index_sequence<J...>) const noexcept {
+    static_cast<void>(row);  // rows 0 and 1 have no pair
+    ((acc = chatrl::detail::smlal_pair<2 * J>(acc, row, d)), ...);
+    return acc;
+  }
+};
+
+/// The rows of a compile-time size, unrolled: row(k) for k = 0, 1, ... while it returns true.
+template <class Row, std::size_t... K>
+[[gnu::always_inline]] constexpr bool gaussian_rows(const Row& row, std::index_sequence<K...>) noexcept {
+  return (row(std::integral_constant<std::size_t, K>{}) && ...);
+}
+
 /// One cluster's g_c(x) = log_w - r2 / 2 (rounded toward -inf), raw Q16.16: d_j = x_j - mu_j once per feature
-/// (clamped to gaussian_d_limit), then per row k an exact int64 sum of int32 x int32 products, ONE rounding to z_k in Q20 (clamped to int32) and r2 += round(z_k^2) in Q16. Sizes are std::size_t (host tools) or std::integral_constant (a
-/// header's model, so the shift and the loop bounds are constants): one body, the same numbers. Since r2 only
-/// grows, log_w - r2 / 2 bounds g_c from above: once it is below stop_below the kernel returns GAUSSIAN_PRUNED.
+/// (clamped to gaussian_d_limit), then per row k an exact int64 sum of int32 x int32 products, ONE rounding to z_k
+/// in Q20 (clamped to int32) and r2 += round(z_k^2) in Q16. Sizes are std::size_t (host tools) or
+/// std::integral_constant (a header's model: the shift is a constant and, up to GAUSSIAN_UNROLL_MAX features, the
+/// rows are unrolled, each in LDRD/SMLAL pairs at constant offsets): the same numbers. Since r2 only grows, log_w - r2 / 2 bounds g_c from above: once it is
+/// below stop_below the kernel returns GAUSSIAN_PRUNED.
 /// Cache: keep d in d_scratch[0..nf) (else recompute it per term). xr: raw Q16.16 inputs (int32 or int64).
 template <bool Cache, class NF, class Shift, class X>
 constexpr std::int64_t gaussian_score_core(NF nf, Shift shift, const std::int32_t* mean, const std::int32_t* w,
                                            std::int64_t log_weight, const X* xr, std::int32_t* d_scratch,
                                            std::int64_t stop_below) noexcept {
-  const std::int64_t lim = gaussian_d_limit(nf);
   const std::int64_t half = shift > 0 ? std::int64_t{1} << (shift - 1) : 0;
-  auto d = [&](std::size_t j) {
-    if constexpr (std::is_same_v<X, std::int32_t>) {  // x - mu saturated to int32 (QSUB on a DSP target), then clamped
-      const std::int32_t v = chatrl::detail::sub_sat(xr[j], mean[j]), l = static_cast<std::int32_t>(lim);
-      return v > l ? l : (v < -l ? -l : v);
-    } else {
-      return static_cast<std::int32_t>(clamp64(std::int64_t{xr[j]} - mean[j], lim));
-    }
-  };
+  auto d = [&](std::size_t j) { return gaussian_d(xr[j], mean[j], nf); };
   // log_w - floor(r2 / 2) < stop_below  <=>  r2 > r2_stop = 2 (log_w - stop_below) + 1; the loop counts the
   // budget r2_stop - r2 down and stops when it goes negative.
   const std::int64_t r2_stop =
       stop_below < GAUSSIAN_PRUNED - GAUSSIAN_PRUNE_CUT ? INT64_MAX : 2 * (log_weight - stop_below) + 1;
   std::int64_t budget = r2_stop;
   if (budget < 0) return GAUSSIAN_PRUNED;
-  for (std::size_t k = 0; k < nf; ++k) {
-    std::int64_t acc = half;  // the rounding term first, then W d: |W d| <= 2^58, exact for 32 terms
-    if constexpr (Cache) {
-      d_scratch[k] = d(k);  // d_k is first needed by row k: a pruned cluster skips the rest
-      acc = gaussian_row_dot(w, d_scratch, k + 1, acc);
-    } else {
-      for (std::size_t j = 0; j <= k; ++j) acc += std::int64_t{w[j]} * d(j);
+  if constexpr (Cache && is_size_constant_v<NF> && is_shift_constant_v<Shift> && GAUSSIAN_UNROLL_MAX >= NF{}) {  // NF{}: the size
+    const GaussianRows<NF::value, Shift, X> rows{shift, mean, w, xr, d_scratch, half, budget};
+    if (!gaussian_rows(rows, std::make_index_sequence<NF::value>{})) return GAUSSIAN_PRUNED;
+  } else {
+    for (std::size_t k = 0; k < nf; ++k) {
+      std::int64_t acc = half;  // the rounding term first, then W d: |W d| <= 2^58, exact for 32 terms
+      if constexpr (Cache) {
+        d_scratch[k] = d(k);
+        acc = gaussian_row_dot(w, d_scratch, k + 1, acc);
+      } else {
+        for (std::size_t j = 0; j <= k; ++j) acc += std::int64_t{w[j]} * d(j);
+      }
+      w += k + 1;
+      budget -= gaussian_row_term(acc, shift);
+      if (budget < 0) return GAUSSIAN_PRUNED;
     }
-    w += k + 1;
-    // z = clamp64(acc >> shift, INT32_MAX), with the in-range test as one compare of the high word
-    const std::int64_t t = acc >> shift;
-    auto z = static_cast<std::int32_t>(t);
-    if (t != z || z == INT32_MIN) z = t < 0 ? -INT32_MAX : INT32_MAX;
-    budget -= (std::int64_t{z} * z + (std::int64_t{1} << (2 * GAUSSIAN_Z_FRAC - 17))) >> (2 * GAUSSIAN_Z_FRAC - 16);
-    if (budget < 0) return GAUSSIAN_PRUNED;
   }
   const std::int64_t r2 = r2_stop - budget;  // each term <= 2^38
   return log_weight - (r2 >> 1) - (r2 & 1);

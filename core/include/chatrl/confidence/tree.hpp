@@ -6,7 +6,8 @@
 // data, and validate_tree() proves at compile time that every child lies after its parent. Comparisons are on
 // raw Q16.16 integers (the grid the trainer fit on), so the fixed and the Real instantiation agree exactly.
 // A Tree validates its nodes once, at construction (at compile time for a header's constexpr model); a valid
-// tree is walked without index checks (about 8 Cortex-M instructions a level), any other with the checked walk.
+// tree is walked without index checks (Cortex-M: 7 instructions to a left child, 9 to a right one), any other with
+// the checked walk.
 // Cost: one convert (of the feature the node tests) and one compare per level, no heap.
 #pragma once
 
@@ -74,11 +75,18 @@ constexpr std::size_t tree_walk(const TreeNode* nodes, std::size_t num_nodes, st
 
 /// The walk of a tree validate_tree accepted: every decision node's feature is < num_features and both
 /// children lie after it inside the array, so the node pointer strictly grows and stays in bounds, and the
-/// walk needs no checks: per level one feature load, one compare and the step (valid trees only).
+/// walk needs no checks: per level one feature load, one compare and the step (valid trees only). The threshold
+/// load steps the pointer to the left child (one post-indexed LDR), and only the right child, a branch away,
+/// reads `next`: GCC -Os if-converted the old `n = cond ? nodes + n->next : n + 1` into 10 instructions a level.
 template <class Read>
 constexpr std::size_t tree_walk_validated(const TreeNode* nodes, std::size_t num_features, const Read& read) noexcept {
   const TreeNode* n = nodes;
-  while (n->feature < num_features) n = read(n->feature) > n->value ? nodes + n->next : n + 1;
+  while (n->feature < num_features) {
+    const std::int32_t threshold = n->value;
+    const auto v = read(n->feature);
+    ++n;
+    if (v > threshold) n = nodes + n[-1].next;
+  }
   return static_cast<std::size_t>(n - nodes);
 }
 

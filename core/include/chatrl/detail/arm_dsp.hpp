@@ -9,6 +9,7 @@
 // and 3; smlad adds lo*lo + hi*hi to an int32 modulo 2^32; qsub is the int32 difference saturated.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <cstring>
 
@@ -17,6 +18,17 @@
 #define CHATRL_DETAIL_ARM_DSP 1
 #else
 #define CHATRL_DETAIL_ARM_DSP 0
+#endif
+#if defined(__ARM_FEATURE_SAT)
+#include <arm_acle.h>
+#define CHATRL_DETAIL_ARM_SAT 1
+#else
+#define CHATRL_DETAIL_ARM_SAT 0
+#endif
+#if defined(__thumb2__)
+#define CHATRL_DETAIL_ARM_THUMB2 1
+#else
+#define CHATRL_DETAIL_ARM_THUMB2 0
 #endif
 
 namespace chatrl::detail {
@@ -44,6 +56,9 @@ struct DspPortable {
     const std::int64_t d = std::int64_t{a} - b;
     return static_cast<std::int32_t>(d > INT32_MAX ? INT32_MAX : (d < INT32_MIN ? INT32_MIN : d));
   }
+  static std::int32_t smmulr(std::int32_t a, std::int32_t b) noexcept {
+    return static_cast<std::int32_t>((std::int64_t{a} * b + 0x80000000LL) >> 32);  // |a b| <= 2^62: no overflow
+  }
 };
 
 #if CHATRL_DETAIL_ARM_DSP
@@ -64,6 +79,11 @@ struct DspNative {
     return __smlad(static_cast<int16x2_t>(a), static_cast<int16x2_t>(b), acc);
   }
   static std::int32_t qsub(std::int32_t a, std::int32_t b) noexcept { return __qsub(a, b); }
+  static std::int32_t smmulr(std::int32_t a, std::int32_t b) noexcept {  // ACLE has no intrinsic for SMMULR
+    std::int32_t r;
+    __asm__("smmulr %0, %1, %2" : "=r"(r) : "r"(a), "r"(b));
+    return r;
+  }
 };
 inline constexpr bool HAS_ARM_DSP = true;
 #else
@@ -80,6 +100,70 @@ constexpr std::int32_t sub_sat(std::int32_t a, std::int32_t b) noexcept {
   return static_cast<std::int32_t>(d > INT32_MAX ? INT32_MAX : (d < INT32_MIN ? INT32_MIN : d));
 }
 
+#if CHATRL_DETAIL_ARM_SAT
+inline constexpr bool HAS_ARM_SAT = true;
+#else
+inline constexpr bool HAS_ARM_SAT = false;
+#endif
+
+/// v saturated to [-2^(Bits-1), 2^(Bits-1) - 1] (SSAT where ACLE's __ARM_FEATURE_SAT says so: Cortex-M3 and M4).
+template <int Bits>
+constexpr std::int32_t sat_bits(std::int32_t v) noexcept {
+  static_assert(Bits >= 1 && Bits <= 32, "SSAT saturates to 1..32 bits");
+#if CHATRL_DETAIL_ARM_SAT
+  if (!__builtin_is_constant_evaluated()) return static_cast<std::int32_t>(__builtin_arm_ssat(v, Bits));  // ACLE __ssat
+#endif
+  constexpr std::int64_t hi = (std::int64_t{1} << (Bits - 1)) - 1, lo = -(std::int64_t{1} << (Bits - 1));
+  return static_cast<std::int32_t>(v > hi ? hi : (v < lo ? lo : v));
+}
+
+#if CHATRL_DETAIL_ARM_THUMB2
+inline constexpr bool HAS_ARM_THUMB2 = true;
+/// acc + w[i] d[i] + w[i + 1] d[i + 1] (i = Off) as two LDRDs and two SMLALs (Armv7-M: Cortex-M3 and M4): GCC -Os
+/// pairs neither the loads, and instructions are what the kernels are measured by. The offset is an immediate
+/// (LDRD takes 0..1020, a multiple of 4); the unused "m" operands tell the compiler which words are read.
+template <std::size_t Off>
+[[gnu::always_inline]] inline std::int64_t smlal_pair_native(std::int64_t acc, const std::int32_t* w,
+                                                            const std::int32_t* d) noexcept {
+  static_assert(Off * 4 + 4 <= 1020, "LDRD's immediate offset is at most 1020 bytes");
+  using Pair = std::int32_t[2];
+  std::int32_t w0, w1, d0, d1;
+  __asm__("ldrd %[w0], %[w1], [%[w], %[off]]\n\tldrd %[d0], %[d1], [%[d], %[off]]\n\t"
+          "smlal %Q[acc], %R[acc], %[w0], %[d0]\n\tsmlal %Q[acc], %R[acc], %[w1], %[d1]"
+          : [acc] "+r"(acc), [w0] "=&r"(w0), [w1] "=&r"(w1), [d0] "=r"(d0), [d1] "=r"(d1)
+          : [w] "r"(w), [d] "r"(d), [off] "n"(Off * 4), "m"(*reinterpret_cast<const Pair*>(w + Off)),
+            "m"(*reinterpret_cast<const Pair*>(d + Off)));
+  return acc;
+}
+#else
+inline constexpr bool HAS_ARM_THUMB2 = false;
+template <std::size_t Off>
+inline std::int64_t smlal_pair_native(std::int64_t acc, const std::int32_t*, const std::int32_t*) noexcept {
+  return acc;  // never called: callers test HAS_ARM_THUMB2 first
+}
+#endif
+
+/// acc + w[Off] d[Off] + w[Off + 1] d[Off + 1], exact in int64 while the sum fits (LDRD, LDRD, SMLAL, SMLAL on
+/// Armv7-M).
+template <std::size_t Off>
+[[gnu::always_inline]] constexpr std::int64_t smlal_pair(std::int64_t acc, const std::int32_t* w,
+                                                         const std::int32_t* d) noexcept {
+  if constexpr (HAS_ARM_THUMB2) {
+    if (!__builtin_is_constant_evaluated()) return smlal_pair_native<Off>(acc, w, d);
+  }
+  return acc + std::int64_t{w[Off]} * d[Off] + std::int64_t{w[Off + 1]} * d[Off + 1];
+}
+
+/// (a b + 2^31) >> 32: the rounded high word of the product (SMMULR on a DSP target).
+constexpr std::int32_t mul_hi_round(std::int32_t a, std::int32_t b) noexcept {
+  if constexpr (HAS_ARM_DSP) {
+    if (!__builtin_is_constant_evaluated()) return DspNative::smmulr(a, b);
+  }
+  return static_cast<std::int32_t>((std::int64_t{a} * b + 0x80000000LL) >> 32);
+}
+
 }  // namespace chatrl::detail
 
 #undef CHATRL_DETAIL_ARM_DSP
+#undef CHATRL_DETAIL_ARM_SAT
+#undef CHATRL_DETAIL_ARM_THUMB2
