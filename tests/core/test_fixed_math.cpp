@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 // Tests for core/include/chatrl/fixed_math.hpp: exp exhaustively on [-16, 0] against the correctly rounded
-// value, log/sqrt/sin/cos/atan2 against long double libm with stated LSB bounds, and the domain edges.
+// value, log/sqrt/sin/cos/atan2 against long double libm with stated LSB bounds, and the domain edges; the
+// speed-ups (clz msb_index, floor-estimate isqrt_round, branch-free CORDIC) against the code they replaced,
+// kept here as the reference, bit for bit.
 #include "chatrl/fixed_math.hpp"
 
 #include <catch2/catch.hpp>
@@ -17,6 +19,109 @@ namespace {
 template <class F>
 long double lsb_error(F got, long double exact) {
   return std::fabs(static_cast<long double>(got.raw()) - exact * static_cast<long double>(F::ONE_RAW));
+}
+
+// The implementations the speed-ups replaced, verbatim but for their names.
+namespace before {
+constexpr int msb_index(std::uint64_t v) noexcept {
+  int n = -1;
+  while (v != 0) {
+    v >>= 1;
+    ++n;
+  }
+  return n;
+}
+
+constexpr std::uint64_t isqrt_round(std::uint64_t v) noexcept {
+  using chatrl::detail::RSQRT_Q15;
+  if (v < 2) return v;
+  if ((v >> 62) != 0) return chatrl::detail::isqrt_round_bitwise(v);
+  const int n = __builtin_clzll(v) & ~1;
+  const std::uint64_t m = v << n;
+  const std::uint64_t x30 = m >> 34;
+  std::uint64_t y = std::uint64_t{RSQRT_Q15[static_cast<std::size_t>((m >> 56) - 64)]} << 15;
+  for (int k = 0; k < 2; ++k) {
+    const std::uint64_t y2 = (y * y) >> 30;
+    const std::uint64_t xy2 = (x30 * y2) >> 30;
+    y = (y * ((std::uint64_t{3} << 30) - xy2)) >> 31;
+  }
+  const std::uint64_t s = (x30 * y) >> 28;
+  const int half = n / 2;
+  std::uint64_t r = half > 0 ? (s + (std::uint64_t{1} << (half - 1))) >> half : s;
+  while (r * r > v) --r;
+  while ((r + 1) * (r + 1) <= v) ++r;
+  if (v - r * r > r) ++r;
+  return r;
+}
+
+template <class R, int F, class O, class Rd>
+constexpr Fixed<R, F, O, Rd> atan2(Fixed<R, F, O, Rd> y, Fixed<R, F, O, Rd> x) noexcept {
+  namespace detail = chatrl::detail;
+  using Fx = Fixed<R, F, O, Rd>;
+  std::int64_t X = x.raw(), Y = y.raw();
+  if (X == 0 && Y == 0) return Fx{};
+  std::int64_t z = 0;
+  if (X < 0) {
+    z = Y >= 0 ? detail::PI_Q30 : -detail::PI_Q30;
+    X = -X;
+    Y = -Y;
+  }
+  const std::int64_t ax = X, ay = Y < 0 ? -Y : Y;
+  const int top = msb_index(static_cast<std::uint64_t>(ax > ay ? ax : ay));
+  if (top < 30) {
+    X *= std::int64_t{1} << (30 - top);
+    Y *= std::int64_t{1} << (30 - top);
+  } else {
+    X >>= (top - 30);
+    Y >>= (top - 30);
+  }
+  for (int i = 0; i < detail::CORDIC_STEPS; ++i) {
+    const std::int64_t dx = Y >> i, dy = X >> i;
+    if (Y > 0) {
+      X += dx;
+      Y -= dy;
+      z += detail::ATAN_POW2_Q30[i];
+    } else {
+      X -= dx;
+      Y += dy;
+      z -= detail::ATAN_POW2_Q30[i];
+    }
+  }
+  if (z > detail::PI_Q30) z = detail::PI_Q30;
+  if (z <= -detail::PI_Q30) z = detail::PI_Q30;
+  return detail::from_q30<Fx>(z);
+}
+}  // namespace before
+
+/// atan2 against the branching CORDIC in format F: every pair of raws in [-R, R]^2, then random pairs whose
+/// magnitudes spread over every octave of the 32-bit range.
+template <class F>
+void check_atan2_equals_before(std::int32_t range, int random_pairs, std::uint64_t seed) {
+  for (std::int32_t y = -range; y <= range; ++y) {
+    for (std::int32_t x = -range; x <= range; ++x) {
+      const F fy = F::from_raw(y), fx = F::from_raw(x);
+      if (chatrl::atan2(fy, fx) != before::atan2(fy, fx)) {
+        CAPTURE(y, x);
+        REQUIRE(chatrl::atan2(fy, fx) == before::atan2(fy, fx));
+      }
+    }
+  }
+  chatrl::Pcg32 rng(seed, 7);
+  for (int i = 0; i < random_pairs; ++i) {
+    const auto y = static_cast<std::int32_t>(rng.next_u32()) >> rng.below(32);
+    const auto x = static_cast<std::int32_t>(rng.next_u32()) >> rng.below(32);
+    const F fy = F::from_raw(y), fx = F::from_raw(x);
+    if (chatrl::atan2(fy, fx) != before::atan2(fy, fx)) {
+      CAPTURE(seed, y, x);
+      REQUIRE(chatrl::atan2(fy, fx) == before::atan2(fy, fx));
+    }
+  }
+  for (std::int32_t y : {INT32_MIN, INT32_MIN + 1, -1, 0, 1, INT32_MAX}) {
+    for (std::int32_t x : {INT32_MIN, INT32_MIN + 1, -1, 0, 1, INT32_MAX}) {
+      CAPTURE(y, x);
+      REQUIRE(chatrl::atan2(F::from_raw(y), F::from_raw(x)) == before::atan2(F::from_raw(y), F::from_raw(x)));
+    }
+  }
 }
 }  // namespace
 
@@ -138,4 +243,52 @@ TEST_CASE("fixed_math: results saturate under the wrap policy too", "[fixed_math
   CHECK(chatrl::exp(W::from_double(10.5)) == W::max());  // e^10.5 = 36316 does not fit: no wrap to negative
   using W30 = Fixed<std::int32_t, 30, chatrl::wrap>;
   CHECK(chatrl::atan2(W30{}, W30::from_ratio(-1, 2)) == W30::max());  // pi > 2: saturates
+}
+
+TEST_CASE("fixed_math: msb_index by count-leading-zeros equals the shift loop", "[fixed_math]") {
+  CHECK(chatrl::detail::msb_index(0) == -1);
+  for (int k = 0; k < 64; ++k) {
+    const std::uint64_t p = std::uint64_t{1} << k;
+    for (std::uint64_t v : {p, p - 1, p + 1, p | (p >> 1), ~std::uint64_t{0} >> (63 - k)}) {
+      CAPTURE(v);
+      REQUIRE(chatrl::detail::msb_index(v) == before::msb_index(v));
+    }
+  }
+  chatrl::Pcg32 rng(13, 1);
+  for (int i = 0; i < 100000; ++i) {
+    const std::uint64_t v = ((std::uint64_t{rng.next_u32()} << 32) | rng.next_u32()) >> rng.below(64);
+    CAPTURE(v);
+    REQUIRE(chatrl::detail::msb_index(v) == before::msb_index(v));
+  }
+}
+
+TEST_CASE("fixed_math: isqrt_round from the floor estimate equals the rounded-estimate version", "[fixed_math]") {
+  // Every v below 2^22, then squares, their neighbours and midpoints (the rounding ties) of every root width
+  // up to 2^31, and random v in every octave up to 2^64.
+  for (std::uint64_t v = 0; v < (std::uint64_t{1} << 22); ++v) {
+    if (chatrl::detail::isqrt_round(v) != before::isqrt_round(v)) {
+      CAPTURE(v);
+      REQUIRE(chatrl::detail::isqrt_round(v) == before::isqrt_round(v));
+    }
+  }
+  chatrl::Pcg32 rng(17, 3);
+  for (int i = 0; i < 400000; ++i) {
+    const std::uint64_t r = (std::uint64_t{rng.next_u32()} >> 1) >> rng.below(31);
+    const std::uint64_t v = ((std::uint64_t{rng.next_u32()} << 32) | rng.next_u32()) >> rng.below(64);
+    for (std::uint64_t w : {v, r * r - 1, r * r, r * r + 1, r * r + r - 1, r * r + r, r * r + r + 1}) {
+      if (chatrl::detail::isqrt_round(w) != before::isqrt_round(w)) {
+        CAPTURE(w);
+        REQUIRE(chatrl::detail::isqrt_round(w) == before::isqrt_round(w));
+      }
+    }
+  }
+  CHECK(chatrl::detail::isqrt_round(~std::uint64_t{0}) == before::isqrt_round(~std::uint64_t{0}));
+}
+
+TEST_CASE("fixed_math: branch-free atan2 equals the branching CORDIC in every format", "[fixed_math]") {
+  check_atan2_equals_before<Q16_16>(700, 2000000, 1);  // 1.96 M pairs exhaustively around the origin
+  check_atan2_equals_before<chatrl::Q8_24>(64, 300000, 2);
+  check_atan2_equals_before<Fixed<std::int32_t, 30, chatrl::wrap>>(64, 300000, 3);
+  check_atan2_equals_before<Fixed<std::int32_t, 16, chatrl::wrap, chatrl::truncate>>(64, 300000, 4);
+  check_atan2_equals_before<Fixed<std::int32_t, 4>>(64, 300000, 5);
 }

@@ -48,14 +48,10 @@ constexpr std::int64_t mul_q30(std::int64_t a, std::int64_t b) noexcept {
   return shift_round<round_nearest>(a * b, 30);
 }
 
-/// Index of the highest set bit of v > 0.
+/// Index of the highest set bit of v > 0 (-1 for v = 0). One count-leading-zeros instruction (CLZ on Cortex-M3/M4,
+/// LZCNT or BSR on x86) instead of a loop of up to 64 shifts; the same value for every v.
 constexpr int msb_index(std::uint64_t v) noexcept {
-  int n = -1;
-  while (v != 0) {
-    v >>= 1;
-    ++n;
-  }
-  return n;
+  return v == 0 ? -1 : 63 - __builtin_clzll(v);
 }
 
 /// round(sqrt(v)) by the bitwise method (two bits a step, 32 steps): the reference for isqrt_round.
@@ -92,7 +88,9 @@ inline constexpr std::array<std::uint16_t, 192> RSQRT_Q15 = [] {
 /// then correct the floor exactly with integer squares (r^2 <= v < (r + 1)^2) and round (v - r^2 > r rounds
 /// up, i.e. v > (r + 1/2)^2). The correction makes the result exact whatever the estimate's error; v >= 2^62
 /// (beyond any sqrt(raw << F) of a 32-bit Fixed, and any norm of Q16.16 coordinates below 2^15 m) takes the
-/// bitwise path so (r + 1)^2 cannot overflow.
+/// bitwise path so (r + 1)^2 cannot overflow. The estimate is truncated, not rounded, to the floor: it is then
+/// the floor itself for all but ~1 in 1,000 inputs, so the correction loops almost never run and their branches
+/// predict, and the round-up (taken for half of all inputs) is added as a 0/1 value rather than branched on.
 constexpr std::uint64_t isqrt_round(std::uint64_t v) noexcept {
   if (v < 2) return v;
   if ((v >> 62) != 0) return isqrt_round_bitwise(v);
@@ -107,11 +105,10 @@ constexpr std::uint64_t isqrt_round(std::uint64_t v) noexcept {
   }
   const std::uint64_t s = (x30 * y) >> 28;  // sqrt(x) 2^32 = sqrt(m)
   const int half = n / 2;
-  std::uint64_t r = half > 0 ? (s + (std::uint64_t{1} << (half - 1))) >> half : s;
+  std::uint64_t r = s >> half;
   while (r * r > v) --r;
   while ((r + 1) * (r + 1) <= v) ++r;
-  if (v - r * r > r) ++r;
-  return r;
+  return r + static_cast<std::uint64_t>(v - r * r > r);
 }
 
 /// Math results saturate under either overflow policy: a wrapped e^x or pi has no meaning.
@@ -259,17 +256,15 @@ constexpr Fixed<R, F, O, Rd> atan2(Fixed<R, F, O, Rd> y, Fixed<R, F, O, Rd> x) n
     X >>= (top - 30);
     Y >>= (top - 30);
   }
+  // Branch-free steps: the sign of Y flips about every other step, so a branch on it mispredicts half the time
+  // (about 3x slower). neg is 0 where Y > 0 (rotate clockwise: X += dx, Y -= dy, z += a) and -1 elsewhere, and
+  // (v ^ neg) - neg is v or -v: the same sums as the branches, exactly (|v| < 2^33, so -v cannot overflow).
   for (int i = 0; i < detail::CORDIC_STEPS; ++i) {
+    const std::int64_t neg = -static_cast<std::int64_t>(Y <= 0);
     const std::int64_t dx = Y >> i, dy = X >> i;
-    if (Y > 0) {
-      X += dx;
-      Y -= dy;
-      z += detail::ATAN_POW2_Q30[i];
-    } else {
-      X -= dx;
-      Y += dy;
-      z -= detail::ATAN_POW2_Q30[i];
-    }
+    X += (dx ^ neg) - neg;
+    Y -= (dy ^ neg) - neg;
+    z += (detail::ATAN_POW2_Q30[i] ^ neg) - neg;
   }
   if (z > detail::PI_Q30) z = detail::PI_Q30;
   if (z <= -detail::PI_Q30) z = detail::PI_Q30;  // (-pi, pi]

@@ -1,8 +1,11 @@
 // SPDX-License-Identifier: MIT
-// test_perf_equivalence.cpp: the speed-ups of keepaway/state.hpp and players.hpp give the same numbers as the
-// code they replace: the table-and-Newton isqrt_round equals the bitwise square root, norm_within equals
-// norm() <= r, the shared GetOpen grid picks the point a keeper's own search picks, decide() without the see
+// test_perf_equivalence.cpp: the speed-ups of keepaway/state.hpp, sim.hpp and players.hpp give the same numbers
+// as the code they replace: the table-and-Newton isqrt_round equals the bitwise square root, norm_within and
+// norm_below equal norm() <= r and norm() < r, limit's fast path and the raw-integer interception roll-out equal
+// the Fixed code (kept here as the reference), the seen-distance table equals its expression, the shared GetOpen
+// grid and the pruned GetOpen search pick the point a keeper's own search picks, decide() without the see
 // cadence does not depend on carried beliefs; and the 150 ms see cadence (README, "Perception") is deterministic.
+#include "chatrl/domains/keepaway/agent.hpp"
 #include "chatrl/domains/keepaway/kwy.hpp"
 #include "chatrl/domains/keepaway/players.hpp"
 #include "chatrl/domains/keepaway/policies.hpp"
@@ -23,6 +26,77 @@ std::uint64_t xorshift(std::uint64_t& s) {
   s ^= s >> 7;
   s ^= s << 17;
   return s;
+}
+
+/// A raw value in [-m, m].
+std::int32_t raw_in(std::uint64_t& s, std::int64_t m) {
+  return static_cast<std::int32_t>(static_cast<std::int64_t>(xorshift(s) % static_cast<std::uint64_t>(2 * m + 1)) - m);
+}
+
+/// limit() before its norm_within fast path.
+Vec2<Q16_16> limit_before(Vec2<Q16_16> v, Q16_16 max_len) {
+  const Q16_16 n = norm(v);
+  if (n > max_len && n > Q16_16{}) return v * (max_len / n);
+  return v;
+}
+
+/// Players::intercept_of before the raw-integer roll-out, verbatim but for the names.
+Intercept<Q16_16> intercept_of_before(const World<Q16_16>& w, std::size_t i) {
+  using S = Q16_16;
+  using P = Phys<S>;
+  using K = Skill<S>;
+  using Kin = Kinematics<S>;
+  const Body<S>& p = w.players[i];
+  const S reach = Players<S>::reach_m();
+  Vec2<S> ball_vel = w.ball.vel;
+  for (std::size_t j = 0; j < NUM_PLAYERS; ++j)
+    if (j != i && norm2(w.players[j].pos - w.ball.pos) <= P::KICKABLE_AREA_M * P::KICKABLE_AREA_M) ball_vel = {};
+  bool turn_model = false;
+  Vec2<S> dir{};
+  S c0{}, c1{}, c2{};
+  for (int t = 0; t <= K::INTERCEPT_HORIZON; ++t) {
+    const auto ti = static_cast<std::size_t>(t);
+    const Vec2<S> b = w.ball.pos + ball_vel * Kin::BALL_ROLL[ti];
+    const Vec2<S> me = p.pos + p.vel * Kin::PLAYER_ROLL[ti];
+    const Vec2<S> d = b - me;
+    if (!norm_within(d, reach + Kin::DASH_DIST[ti])) continue;
+    if (norm_within(d, reach)) return {t, b};
+    const S dd = norm(d);
+    if (!turn_model) {
+      turn_model = true;
+      dir = polar(S::one(), p.angle);
+      const S speed = norm(p.vel);
+      const S five = P::INERTIA_MOMENT;
+      const S cap1 = P::PI / (S::one() + five * speed);
+      const S cap2 = cap1 + P::PI / (S::one() + five * speed * P::PLAYER_DECAY);
+      c0 = cos(K::WHEN_TO_TURN_RAD);
+      c1 = cos(min(cap1, P::PI));
+      c2 = cos(min(cap2, P::PI));
+    }
+    const S cb = dot(dir, d) / dd;
+    const int turns = cb >= c0 ? 0 : (cb >= c1 ? 1 : (cb >= c2 ? 2 : 3));
+    const int n = t - turns;
+    if (n >= 1 && Kin::DASH_DIST[static_cast<std::size_t>(n)] >= dd - reach) return {t, b};
+  }
+  const auto h = static_cast<std::size_t>(K::INTERCEPT_HORIZON);
+  const Vec2<S> b = w.ball.pos + ball_vel * Kin::BALL_ROLL[h];
+  Intercept<S> r{};
+  r.point = b;
+  r.cycles = K::INTERCEPT_HORIZON + 1 + min(norm(b - p.pos), S::from_int(200)).to_int();
+  return r;
+}
+
+/// A world with every coordinate raw in [-pos_m, pos_m], velocities in [-vel_m, vel_m], angles in (-pi, pi].
+World<Q16_16> random_world(std::uint64_t& s, std::int64_t pos_m, std::int64_t vel_m) {
+  World<Q16_16> w{};
+  auto body = [&](Body<Q16_16>& b) {
+    b.pos = {Q16_16::from_raw(raw_in(s, pos_m)), Q16_16::from_raw(raw_in(s, pos_m))};
+    b.vel = {Q16_16::from_raw(raw_in(s, vel_m)), Q16_16::from_raw(raw_in(s, vel_m))};
+    b.angle = Q16_16::from_raw(raw_in(s, 205887));
+  };
+  body(w.ball);
+  for (auto& p : w.players) body(p);
+  return w;
 }
 }  // namespace
 
@@ -52,6 +126,135 @@ TEST_CASE("state: norm_within decides as norm() <= r", "[keepaway][state]") {
       CAPTURE(x, y, d);
       REQUIRE(norm_within(v, r) == (n <= r));
     }
+  }
+}
+
+TEST_CASE("state: norm_below decides as norm() < r", "[keepaway][state]") {
+  std::uint64_t s = 6789;
+  for (int i = 0; i < 100000; ++i) {
+    const Vec2<Q16_16> v{Q16_16::from_raw(raw_in(s, 2000000)), Q16_16::from_raw(raw_in(s, 2000000))};
+    const Q16_16 n = norm(v);
+    for (std::int32_t d : {-7, -1, 0, 1, 7}) {
+      const Q16_16 r = Q16_16::from_raw(n.raw() + d);
+      CAPTURE(v.x.raw(), v.y.raw(), d);
+      REQUIRE(norm_below(v, r) == (n < r));
+    }
+  }
+  CHECK_FALSE(norm_below(Vec2<Q16_16>{}, Q16_16{}));
+  CHECK_FALSE(norm_below(Vec2<Q16_16>{}, Q16_16::from_raw(-1)));
+  CHECK(norm_below(Vec2<Q16_16>{}, Q16_16::from_raw(1)));
+}
+
+TEST_CASE("state: limit with the norm_within fast path equals limit without it", "[keepaway][state]") {
+  std::uint64_t s = 4242;
+  for (int i = 0; i < 100000; ++i) {
+    const Vec2<Q16_16> v{Q16_16::from_raw(raw_in(s, 400000)), Q16_16::from_raw(raw_in(s, 400000))};
+    const Q16_16 n = norm(v);
+    for (std::int32_t d : {-300000, -2, -1, 0, 1, 2, 300000}) {
+      const Q16_16 m = Q16_16::from_raw(n.raw() + d);
+      CAPTURE(v.x.raw(), v.y.raw(), d);
+      REQUIRE(limit(v, m) == limit_before(v, m));
+    }
+  }
+}
+
+TEST_CASE("players: intercept_of on raw integers equals the Fixed roll-out", "[keepaway][players]") {
+  using S = Q16_16;
+  for (Era era : {Era::v19, Era::y2003}) {
+    Game<S> game(era, 21);
+    BenchmarkPolicy<S> policy(PolicyKind::hand, 21);
+    for (int c = 0; c < 4000; ++c) {
+      const World<S>& w = game.world();
+      for (std::size_t i = 0; i < NUM_PLAYERS; ++i) {
+        const World<S> view = Players<S>::perceive(w, i, game.sim().rules());
+        for (const World<S>* x : {&w, &view}) {
+          const Intercept<S> a = Players<S>::intercept_of(*x, i), b = intercept_of_before(*x, i);
+          CAPTURE(c, i);
+          REQUIRE(a.cycles == b.cycles);
+          REQUIRE(a.point == b.point);
+        }
+      }
+      game.cycle(policy);
+    }
+  }
+  // Random worlds: in the region, then up to the Rep's range, where rollout_fits falls back to the Fixed loop.
+  std::uint64_t s = 99;
+  for (std::int64_t pos_m : {std::int64_t{20} << 16, std::int64_t{2000} << 16, std::int64_t{INT32_MAX}}) {
+    for (int n = 0; n < 20000; ++n) {
+      const World<S> w = random_world(s, pos_m, std::int64_t{3} << 16);
+      for (std::size_t i = 0; i < NUM_PLAYERS; ++i) {
+        const Intercept<S> a = Players<S>::intercept_of(w, i), b = intercept_of_before(w, i);
+        CAPTURE(pos_m, n, i);
+        REQUIRE(a.cycles == b.cycles);
+        REQUIRE(a.point == b.point);
+      }
+    }
+  }
+}
+
+TEST_CASE("players: the seen-distance table equals its expression", "[keepaway][players]") {
+  for (int k = -200; k <= 200; ++k) {
+    CAPTURE(k);
+    REQUIRE(Players<Q16_16>::seen_distance(k) == Players<Q16_16>::seen_distance_of(k));
+  }
+}
+
+TEST_CASE("players: INV_BOUND brackets every congestion term", "[keepaway][players]") {
+  using Pl = Players<Q16_16>;
+  std::uint64_t s = 31337;
+  for (int i = 0; i < 200000; ++i) {
+    const std::int64_t m = std::int64_t{INT32_MAX} >> (xorshift(s) % 32);
+    const Vec2<Q16_16> d{Q16_16::from_raw(raw_in(s, m)), Q16_16::from_raw(raw_in(s, m))};
+    std::int64_t lo = 0, hi = 0;
+    Pl::inv_bounds(d, lo, hi);
+    const std::int64_t v = Pl::inv_dist_of(d).raw();
+    CAPTURE(d.x.raw(), d.y.raw(), lo, hi, v);
+    REQUIRE(lo <= v);
+    REQUIRE(v <= hi);
+  }
+  // Bucket edges along an axis: s = x^2 for x through every power of two and its neighbours.
+  for (int e = 0; e < 31; ++e) {
+    for (std::int64_t x : {(std::int64_t{1} << e) - 1, std::int64_t{1} << e, (std::int64_t{1} << e) + 1}) {
+      const Vec2<Q16_16> d{Q16_16::from_raw(static_cast<std::int32_t>(x)), Q16_16{}};
+      std::int64_t lo = 0, hi = 0;
+      Pl::inv_bounds(d, lo, hi);
+      CAPTURE(x);
+      REQUIRE(lo <= Pl::inv_dist_of(d).raw());
+      REQUIRE(Pl::inv_dist_of(d).raw() <= hi);
+    }
+  }
+}
+
+TEST_CASE("players: the pruned GetOpen search picks least_congested's point", "[keepaway][players]") {
+  using S = Q16_16;
+  using Pl = Players<S>;
+  auto check = [](const World<S>& w, Vec2<S> from) {
+    const auto grid = Pl::open_grid(w, from);
+    for (std::size_t skip = 0; skip < NUM_KEEPERS; ++skip) {
+      const auto t = Pl::open_targets(w, from, skip);
+      for (std::size_t i = 0; i < NUM_KEEPERS; ++i) {
+        if (i == skip) continue;
+        CAPTURE(skip, i);
+        REQUIRE(t[i] == Pl::least_congested(grid, i));
+      }
+    }
+  };
+  Game<S> game(Era::v19, 17);
+  using Keepers = LearningKeepers<S, std::size_t{1} << 10>;
+  Keepers keepers(Keepers::params_of(ParamSet::paper), 17);
+  for (int c = 0; c < 20000; ++c) {
+    const World<S>& w = game.world();
+    check(w, Pl::cycle_info(w).icpt[0].point);
+    game.cycle(keepers);
+  }
+  std::uint64_t s = 5;
+  for (int n = 0; n < 20000; ++n) {
+    World<S> w = random_world(s, std::int64_t{12} << 16, 0);
+    // players on grid points (the 0.01 m floor) and on each other (ties between points)
+    if (n % 3 == 0) w.players[xorshift(s) % NUM_PLAYERS].pos = Pl::grid_point(xorshift(s) % Pl::OpenGrid::POINTS);
+    if (n % 5 == 0) w.players[1].pos = w.players[0].pos;
+    const Vec2<S> from{S::from_raw(raw_in(s, std::int64_t{10} << 16)), S::from_raw(raw_in(s, std::int64_t{10} << 16))};
+    check(w, from);
   }
 }
 

@@ -17,6 +17,8 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
+#include <type_traits>
 
 namespace chatrl::domains::keepaway {
 
@@ -153,17 +155,36 @@ class Players {
   /// left in `u`).
   static Vec2<S> seen_offset(Vec2<S> rel, S d, Vec2<S>& u) noexcept {
     const S tenth = S::from_ratio(1, 10);
-    const S dq = S::from_int((exp(S::from_int((log(d) / tenth).round_to_int()) * tenth) / tenth).round_to_int()) * tenth;
+    const S dq = seen_distance((log(d) / tenth).round_to_int());
     const S deg = S::from_int((heading(rel) * P::DEG_PER_RAD).round_to_int());
     u = polar(S::one(), deg * P::RAD_PER_DEG);
     return u * dq;
+  }
+
+  /// The distance seen at log step k: exp(k x 0.1) rounded to 0.1 m. For Fixed, k in [-64, 63] (0.0017 m to
+  /// 545 m; from d >= 0.01 m, k >= -46) comes from a table built at compile time by this same expression.
+  static S seen_distance(int k) noexcept {
+    if constexpr (is_fixed_v<S>) {
+      static constexpr std::array<S, 128> TABLE = [] {
+        std::array<S, 128> t{};
+        for (int j = 0; j < 128; ++j) t[static_cast<std::size_t>(j)] = seen_distance_of(j - 64);
+        return t;
+      }();
+      if (k >= -64 && k < 64) return TABLE[static_cast<std::size_t>(k + 64)];
+    }
+    return seen_distance_of(k);
+  }
+  static constexpr S seen_distance_of(int k) noexcept {
+    const S tenth = S::from_ratio(1, 10);
+    return S::from_int((exp(S::from_int(k) * tenth) / tenth).round_to_int()) * tenth;
   }
 
   /// Interception estimate of player i (predictNrCyclesToPoint over the ball roll-out): the first t <= 30 at
   /// which turning (0-3 turns by the inertia rule) and then dashing from the drifted position covers the
   /// distance to b(t) less the reach radius.
   /// Cost: per t one squared norm and two compares; the norm, the bearing and the turn count only for the
-  /// few t at which t full dashes would already arrive (the turn count can only lower the dashes left).
+  /// few t at which t full dashes would already arrive (the turn count can only lower the dashes left). For
+  /// Fixed, when rollout_fits() the roll-out runs on raw integers (4 multiplies a step, no narrowing).
   static Intercept<S> intercept_of(const World<S>& w, std::size_t i) noexcept {
     const Body<S>& p = w.players[i];
     const S reach = reach_m();
@@ -175,6 +196,50 @@ class Players {
     bool turn_model = false;  // dir and the turn thresholds, computed on first need
     Vec2<S> dir{};
     S c0{}, c1{}, c2{};
+    // Turning, then dashing t - turns cycles, covers |d| = dd less the reach.
+    auto turn_then_dash = [&](int t, Vec2<S> d, S dd) noexcept {
+      if (!turn_model) {
+        turn_model = true;
+        dir = polar(S::one(), p.angle);
+        const S speed = norm(p.vel);
+        const S five = P::INERTIA_MOMENT;
+        const S cap1 = P::PI / (S::one() + five * speed);
+        const S cap2 = cap1 + P::PI / (S::one() + five * speed * P::PLAYER_DECAY);
+        c0 = cos(K::WHEN_TO_TURN_RAD);
+        c1 = cos(min(cap1, P::PI));
+        c2 = cos(min(cap2, P::PI));
+      }
+      const S cb = dot(dir, d) / dd;
+      const int turns = cb >= c0 ? 0 : (cb >= c1 ? 1 : (cb >= c2 ? 2 : 3));
+      const int n = t - turns;
+      return n >= 1 && Kin::DASH_DIST[static_cast<std::size_t>(n)] >= dd - reach;
+    };
+    if constexpr (is_fixed_v<S>) {
+      if (rollout_fits(w.ball.pos, ball_vel, p.pos, p.vel)) {
+        // The loop below in raw integers: the same products, shift_round and sums as the Fixed operators,
+        // whose narrowing rollout_fits() proves to be the identity; DASH_REACH2 holds norm_within's bound.
+        static_assert(dash_reach_fits(), "DASH_REACH2 needs reach + DASH_DIST[t] in [0, max]: norm_within(d, r < 0) is false");
+        static constexpr std::array<std::uint64_t, K::INTERCEPT_HORIZON + 1> DASH_REACH2 = dash_reach2();
+        using Rd = typename S::rounding;
+        constexpr int F = S::FRAC_BITS;
+        const std::int64_t bpx = w.ball.pos.x.raw(), bpy = w.ball.pos.y.raw(), bvx = ball_vel.x.raw(), bvy = ball_vel.y.raw();
+        const std::int64_t ppx = p.pos.x.raw(), ppy = p.pos.y.raw(), pvx = p.vel.x.raw(), pvy = p.vel.y.raw();
+        for (int t = 0; t <= K::INTERCEPT_HORIZON; ++t) {
+          const auto ti = static_cast<std::size_t>(t);
+          const std::int64_t br = Kin::BALL_ROLL[ti].raw(), pr = Kin::PLAYER_ROLL[ti].raw();
+          const std::int64_t bx = bpx + chatrl::detail::shift_round<Rd>(bvx * br, F);
+          const std::int64_t by = bpy + chatrl::detail::shift_round<Rd>(bvy * br, F);
+          const std::int64_t dx = bx - (ppx + chatrl::detail::shift_round<Rd>(pvx * pr, F));
+          const std::int64_t dy = by - (ppy + chatrl::detail::shift_round<Rd>(pvy * pr, F));
+          if (static_cast<std::uint64_t>(dx * dx) + static_cast<std::uint64_t>(dy * dy) > DASH_REACH2[ti]) continue;
+          using Rep = typename S::rep;
+          const Vec2<S> b{S::from_raw(static_cast<Rep>(bx)), S::from_raw(static_cast<Rep>(by))};
+          const Vec2<S> d{S::from_raw(static_cast<Rep>(dx)), S::from_raw(static_cast<Rep>(dy))};
+          if (norm_within(d, reach) || turn_then_dash(t, d, norm(d))) return {t, b};
+        }
+        return beyond_horizon(w, p, ball_vel);
+      }
+    }
     for (int t = 0; t <= K::INTERCEPT_HORIZON; ++t) {
       const auto ti = static_cast<std::size_t>(t);
       const Vec2<S> b = w.ball.pos + ball_vel * Kin::BALL_ROLL[ti];
@@ -190,28 +255,60 @@ class Players {
         if (dd <= reach) return {t, b};
         if (Kin::DASH_DIST[ti] < dd - reach) continue;
       }
-      if (!turn_model) {
-        turn_model = true;
-        dir = polar(S::one(), p.angle);
-        const S speed = norm(p.vel);
-        const S five = P::INERTIA_MOMENT;
-        const S cap1 = P::PI / (S::one() + five * speed);
-        const S cap2 = cap1 + P::PI / (S::one() + five * speed * P::PLAYER_DECAY);
-        c0 = cos(K::WHEN_TO_TURN_RAD);
-        c1 = cos(min(cap1, P::PI));
-        c2 = cos(min(cap2, P::PI));
-      }
-      const S cb = dot(dir, d) / dd;
-      const int turns = cb >= c0 ? 0 : (cb >= c1 ? 1 : (cb >= c2 ? 2 : 3));
-      const int n = t - turns;
-      if (n >= 1 && Kin::DASH_DIST[static_cast<std::size_t>(n)] >= dd - reach) return {t, b};
+      if (turn_then_dash(t, d, dd)) return {t, b};
     }
+    return beyond_horizon(w, p, ball_vel);
+  }
+
+  /// intercept_of's answer when no t <= 30 arrives: the ball at the horizon, 31 + its distance in cycles.
+  static Intercept<S> beyond_horizon(const World<S>& w, const Body<S>& p, Vec2<S> ball_vel) noexcept {
     const auto h = static_cast<std::size_t>(K::INTERCEPT_HORIZON);
     const Vec2<S> b = w.ball.pos + ball_vel * Kin::BALL_ROLL[h];
     Intercept<S> r{};
     r.point = b;
     r.cycles = K::INTERCEPT_HORIZON + 1 + min(norm(b - p.pos), S::from_int(200)).to_int();
     return r;
+  }
+
+  /// Fixed: every |x| and |y| of the roll-outs pos + vel x roll[t] (t <= 30) of the ball (bp, bv) and the
+  /// player (pp, pv), and of their difference, is at most the Rep's max, by |shift_round(v, F)| <=
+  /// (|v| >> F) + 1 (either rounding) and roll[t] <= max roll: then no product, sum or difference of
+  /// intercept_of's roll-out saturates or wraps. True in play: |pos| <= 30 m, |v| <= 3 m/cycle give 105 m of 32,768.
+  static constexpr bool rollout_fits(Vec2<S> bp, Vec2<S> bv, Vec2<S> pp, Vec2<S> pv) noexcept {
+    constexpr auto roll_max = [](const std::array<S, Kin::N>& roll) {
+      std::int64_t m = 0;
+      for (int t = 0; t <= K::INTERCEPT_HORIZON; ++t) {
+        const std::int64_t r = roll[static_cast<std::size_t>(t)].raw();
+        m = r > m ? r : m;
+      }
+      return m;
+    };
+    constexpr std::int64_t BR = roll_max(Kin::BALL_ROLL), PR = roll_max(Kin::PLAYER_ROLL);
+    constexpr std::int64_t REP_MAX = std::numeric_limits<typename S::rep>::max();
+    auto mag = [](S v) { return v.raw() < 0 ? -std::int64_t{v.raw()} : std::int64_t{v.raw()}; };
+    auto fits = [&](S b, S bvel, S q, S qvel) {
+      return mag(b) + mag(q) + ((mag(bvel) * BR) >> S::FRAC_BITS) + ((mag(qvel) * PR) >> S::FRAC_BITS) + 2 <= REP_MAX;
+    };
+    return fits(bp.x, bv.x, pp.x, pv.x) && fits(bp.y, bv.y, pp.y, pv.y);
+  }
+
+  /// norm_within's bound R^2 + R for R = (reach + DASH_DIST[t]).raw(), as raw squares (Fixed only). The sum is
+  /// formed on raws (GCC 12 rejects Fixed temporaries over Kinematics' tables in a constant expression);
+  /// dash_reach_fits() proves it is the Fixed sum, not narrowed, and R >= 0 as norm_within needs.
+  static constexpr std::array<std::uint64_t, K::INTERCEPT_HORIZON + 1> dash_reach2() noexcept {
+    std::array<std::uint64_t, K::INTERCEPT_HORIZON + 1> a{};
+    for (std::size_t t = 0; t < a.size(); ++t) {
+      const std::int64_t r = std::int64_t{reach_m().raw()} + Kin::DASH_DIST[t].raw();
+      a[t] = static_cast<std::uint64_t>(r * r + r);
+    }
+    return a;
+  }
+  static constexpr bool dash_reach_fits() noexcept {
+    for (std::size_t t = 0; t <= static_cast<std::size_t>(K::INTERCEPT_HORIZON); ++t) {
+      const std::int64_t r = std::int64_t{reach_m().raw()} + Kin::DASH_DIST[t].raw();
+      if (r < 0 || r > std::numeric_limits<typename S::rep>::max()) return false;
+    }
+    return true;
   }
 
   /// The distance at which a moving player counts as having reached the ball: inside the kickable area
@@ -238,7 +335,7 @@ class Players {
   }
 
   static bool kickable(const World<S>& w, std::size_t i) noexcept {
-    return norm(w.players[i].pos - w.ball.pos) <= P::KICKABLE_AREA_M;
+    return norm_within(w.players[i].pos - w.ball.pos, P::KICKABLE_AREA_M);
   }
 
   // ---- movement skills ----
@@ -398,32 +495,40 @@ class Players {
 
   static OpenGrid open_grid(const World<S>& w, Vec2<S> from) noexcept {
     OpenGrid g{};
-    const S step = K::GETOPEN_GRID_M;
-    std::size_t k = 0;
-    for (int gx = -2; gx <= 2; ++gx) {
-      for (int gy = -2; gy <= 2; ++gy, ++k) {
-        const Vec2<S> c{step * gx, step * gy};
-        g.point[k] = c;
-        const Vec2<S> v = c - from;
-        const S vv = norm2(v);
-        bool open = true;
-        for (std::size_t j = NUM_KEEPERS; j < NUM_PLAYERS && open; ++j) {
-          const Vec2<S> o = w.players[j].pos - from;
-          const S along = dot(o, v);  // |v| x foot-point distance
-          if (along <= S{} || along >= vv) continue;
-          if (norm2(o) >= vv) continue;
-          if (abs(cross(v, o)) < K::GETOPEN_CONE_RATIO * along) open = false;
-        }
-        g.open[k] = open;
-        if (!open) continue;
-        for (std::size_t j = 0; j < NUM_PLAYERS; ++j) {
-          S dj = norm(w.players[j].pos - c);
-          if (dj < S::from_ratio(1, 100)) dj = S::from_ratio(1, 100);
-          g.inv_dist[k][j] = S::one() / dj;
-        }
-      }
+    for (std::size_t k = 0; k < OpenGrid::POINTS; ++k) {
+      g.point[k] = grid_point(k);
+      g.open[k] = point_open(w, from, g.point[k]);
+      if (!g.open[k]) continue;
+      for (std::size_t j = 0; j < NUM_PLAYERS; ++j) g.inv_dist[k][j] = inv_dist_of(w.players[j].pos - g.point[k]);
     }
     return g;
+  }
+
+  /// Grid point k (row-major over gx, gy in -2..2).
+  static constexpr Vec2<S> grid_point(std::size_t k) noexcept {
+    const int gx = static_cast<int>(k / 5) - 2, gy = static_cast<int>(k % 5) - 2;
+    return {K::GETOPEN_GRID_M * gx, K::GETOPEN_GRID_M * gy};
+  }
+
+  /// No taker inside the pass cone from `from` to point c.
+  static bool point_open(const World<S>& w, Vec2<S> from, Vec2<S> c) noexcept {
+    const Vec2<S> v = c - from;
+    const S vv = norm2(v);
+    for (std::size_t j = NUM_KEEPERS; j < NUM_PLAYERS; ++j) {
+      const Vec2<S> o = w.players[j].pos - from;
+      const S along = dot(o, v);  // |v| x foot-point distance
+      if (along <= S{} || along >= vv) continue;
+      if (norm2(o) >= vv) continue;
+      if (abs(cross(v, o)) < K::GETOPEN_CONE_RATIO * along) return false;
+    }
+    return true;
+  }
+
+  /// The congestion term of a player at offset d from a grid point: 1 / max(|d|, 0.01 m).
+  static constexpr S inv_dist_of(Vec2<S> d) noexcept {
+    S dj = norm(d);
+    if (dj < S::from_ratio(1, 100)) dj = S::from_ratio(1, 100);
+    return S::one() / dj;
   }
 
   /// The least congested open point of the grid for keeper i (congestion = sum of 1/dist over the other
@@ -451,9 +556,120 @@ class Players {
     return least_congested(open_grid(w, from), i);
   }
 
+  /// least_congested(open_grid(w, from), i) for every keeper i but `skip` (Fixed: exact values only where
+  /// needed). A player's term inv_dist_of is a non-increasing function of its raw squared distance s, so the
+  /// table INV_BOUND at the start of s's bucket (16 per octave) and of the next bucket bounds it within 3 %
+  /// from one clz; a point whose lower bound for keeper i exceeds the least upper bound over the open points
+  /// (below max(), so that point's sum is unsaturated) has a strictly larger sum than the minimum and can be
+  /// neither the least congested point nor a tie. The exact sums, in least_congested's order, are formed for
+  /// the others only: about 20 norms and divisions a cycle instead of about 110.
+  static std::array<Vec2<S>, NUM_KEEPERS> open_targets(const World<S>& w, Vec2<S> from, std::size_t skip) noexcept {
+    std::array<Vec2<S>, NUM_KEEPERS> target{};
+    if constexpr (!prunes_open_grid()) {
+      const OpenGrid g = open_grid(w, from);
+      for (std::size_t i = 0; i < NUM_KEEPERS; ++i)
+        if (i != skip) target[i] = least_congested(g, i);
+    } else {
+      constexpr std::size_t N = OpenGrid::POINTS;
+      std::array<bool, N> open{}, exact{};
+      std::array<std::array<std::int64_t, NUM_PLAYERS>, N> lo{}, hi{};
+      std::array<std::array<S, NUM_PLAYERS>, N> inv{};
+      std::array<Vec2<S>, N> point{};
+      for (std::size_t k = 0; k < N; ++k) {
+        point[k] = grid_point(k);
+        open[k] = point_open(w, from, point[k]);
+        if (!open[k]) continue;
+        for (std::size_t j = 0; j < NUM_PLAYERS; ++j) inv_bounds(w.players[j].pos - point[k], lo[k][j], hi[k][j]);
+      }
+      for (std::size_t i = 0; i < NUM_KEEPERS; ++i) {
+        if (i == skip) continue;
+        auto sum_of = [&](const std::array<std::int64_t, NUM_PLAYERS>& t) {
+          std::int64_t sum = 0;
+          for (std::size_t j = 0; j < NUM_PLAYERS; ++j)
+            if (j != i) sum += t[j];
+          return sum;
+        };
+        std::int64_t least_hi = std::numeric_limits<std::int64_t>::max();
+        for (std::size_t k = 0; k < N; ++k)
+          if (open[k] && sum_of(hi[k]) < least_hi) least_hi = sum_of(hi[k]);
+        const bool prune = least_hi < std::int64_t{S::max().raw()};
+        Vec2<S> best{};
+        S best_c = S::max();
+        bool found = false;
+        for (std::size_t k = 0; k < N; ++k) {
+          if (!open[k] || (prune && sum_of(lo[k]) > least_hi)) continue;
+          if (!exact[k]) {
+            exact[k] = true;
+            for (std::size_t j = 0; j < NUM_PLAYERS; ++j) inv[k][j] = inv_dist_of(w.players[j].pos - point[k]);
+          }
+          S cong{};
+          for (std::size_t j = 0; j < NUM_PLAYERS; ++j)
+            if (j != i) cong += inv[k][j];
+          if (cong < best_c) {
+            best_c = cong;
+            best = point[k];
+            found = true;
+          }
+        }
+        target[i] = found ? best : Vec2<S>{};
+      }
+    }
+    return target;
+  }
+
+  /// open_targets bounds the terms for saturating Fixed with a 32-bit Rep: every narrowing is then monotone
+  /// (wrapping is not) and a term fits an int64 sum.
+  static constexpr bool prunes_open_grid() noexcept {
+    if constexpr (is_fixed_v<S>) {
+      return std::is_same_v<typename S::overflow, saturate> && std::numeric_limits<typename S::rep>::digits == 31;
+    } else {
+      return false;
+    }
+  }
+  /// Raw bounds lo <= inv_dist_of(d).raw() <= hi from INV_BOUND: s in [2^48, 2^64) has lo = 0.
+  static void inv_bounds(Vec2<S> d, std::int64_t& lo, std::int64_t& hi) noexcept {
+    const std::int64_t x = d.x.raw(), y = d.y.raw();
+    const std::uint64_t s = static_cast<std::uint64_t>(x * x) + static_cast<std::uint64_t>(y * y);  // as norm()
+    const std::size_t b = inv_bucket(s);
+    hi = INV_BOUND[b];
+    lo = b + 1 < INV_BOUND.size() ? INV_BOUND[b + 1] : 0;
+  }
+  /// Bucket of s: s itself below 32, then 16 per octave up to 2^48, then the last (INV_BUCKETS - 1).
+  static constexpr std::size_t INV_BUCKETS = 32 + 43 * 16 + 1;
+  static constexpr std::size_t inv_bucket(std::uint64_t s) noexcept {
+    if (s < 32) return static_cast<std::size_t>(s);
+    const int e = chatrl::detail::msb_index(s);
+    if (e >= 48) return INV_BUCKETS - 1;
+    return 32 + static_cast<std::size_t>(e - 5) * 16 + static_cast<std::size_t>((s >> (e - 4)) - 16);
+  }
+  /// The smallest s of bucket b.
+  static constexpr std::uint64_t inv_bucket_start(std::size_t b) noexcept {
+    if (b < 32) return b;
+    const std::size_t e = (b - 32) / 16 + 5, m = (b - 32) % 16 + 16;
+    return static_cast<std::uint64_t>(m) << (e - 4);
+  }
+  /// inv_dist_of at each bucket's start (raw): by monotonicity the most any s of the bucket gives, and the
+  /// next bucket's entry the least. Fixed only (raw values); 721 x 8 B.
+  static constexpr auto INV_BOUND = [] {
+    if constexpr (prunes_open_grid()) {
+      std::array<std::int64_t, INV_BUCKETS> t{};
+      for (std::size_t b = 0; b < INV_BUCKETS; ++b) {
+        const std::uint64_t s0 = inv_bucket_start(b);
+        S dj = S::from_wide_raw(static_cast<std::int64_t>(chatrl::detail::isqrt_round(s0)));  // norm() of s0
+        if (dj < S::from_ratio(1, 100)) dj = S::from_ratio(1, 100);
+        t[b] = (S::one() / dj).raw();
+      }
+      return t;
+    } else {
+      return 0;
+    }
+  }();
+
   /// GetOpen: go to the least congested open point, or face the ball when within 1.5 m of it.
   static Command<S> get_open(const World<S>& w, std::size_t i, const OpenGrid& g) noexcept {
-    const Vec2<S> target = least_congested(g, i);
+    return go_to_open(w, i, least_congested(g, i));
+  }
+  static Command<S> go_to_open(const World<S>& w, std::size_t i, Vec2<S> target) noexcept {
     const Body<S>& p = w.players[i];
     if (norm2(target - p.pos) < K::GETOPEN_DEADBAND_M * K::GETOPEN_DEADBAND_M) return turn_to(p, w.ball.pos);
     return move_to(p, target);
@@ -557,9 +773,9 @@ class Players {
                      Beliefs<S>& beliefs, Commands<S>& out) noexcept {
     const bool own_view = rules.quantised_vision || rules.see_cadence;
     const CycleInfo<S> ci = cycle_info(w, !own_view);
-    bool have_features = false, have_grid = false;
+    bool have_features = false, have_targets = false;
     Features<S> f{};
-    OpenGrid grid{};
+    std::array<Vec2<S>, NUM_KEEPERS> open_target{};
     for (std::size_t i = 0; i < NUM_KEEPERS; ++i) {
       KeeperMemory& m = mem[i];
       const bool fastest = static_cast<int>(i) == ci.fastest_keeper;
@@ -599,11 +815,12 @@ class Players {
       } else if (fastest) {
         out[i] = intercept(w.players[i], own_view ? intercept_of(view, i) : ci.icpt[i]);
       } else {
-        if (!have_grid) {
-          grid = open_grid(w, ci.icpt[static_cast<std::size_t>(ci.fastest_keeper)].point);
-          have_grid = true;
+        if (!have_targets) {
+          const auto fk = static_cast<std::size_t>(ci.fastest_keeper);
+          open_target = open_targets(w, ci.icpt[fk].point, fk);
+          have_targets = true;
         }
-        out[i] = get_open(w, i, grid);
+        out[i] = go_to_open(w, i, open_target[i]);
       }
       if (rules.see_cadence) {
         beliefs[i].own_kick = expected_kick(w.players[i], view.ball, out[i]);

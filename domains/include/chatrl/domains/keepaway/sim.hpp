@@ -56,8 +56,8 @@ template <class S>
 constexpr S kick_effectiveness(Vec2<S> pos, S angle, Vec2<S> ball) noexcept {
   using P = Phys<S>;
   const Vec2<S> d = ball - pos;
+  if (!norm_within(d, P::KICKABLE_AREA_M)) return S{};  // dd > kickable area, without the square root
   const S dd = norm(d);
-  if (dd > P::KICKABLE_AREA_M) return S{};
   const S dir_diff = abs(wrap_angle(heading(d) - angle));
   S gap = dd - P::BALL_PLAYER_MIN_M;
   if (gap < S{}) gap = S{};
@@ -184,8 +184,13 @@ class Sim {
   /// MPObject::_inc: accel and speed limits, speed-proportional noise, integrate, decay.
   void move(Body<S>& b, S accel_max, S speed_max, S rand, S decay) noexcept {
     b.vel += limit(b.acc, accel_max);
-    b.vel = limit(b.vel, speed_max);
-    const S r = rand * norm(b.vel);
+    // limit(b.vel, speed_max) keeping the speed it computes (norm of the limited velocity) for the noise.
+    S speed = norm(b.vel);
+    if (speed > speed_max && speed > S{}) {
+      b.vel = b.vel * (speed_max / speed);
+      speed = norm(b.vel);
+    }
+    const S r = rand * speed;
     if (rules_.noise && r > S{}) {
       if (rules_.polar_noise) {
         const S len = noise_.uniform(S{}, r);
@@ -214,8 +219,8 @@ class Sim {
         for (int j = i + 1; j < N; ++j) {
           const S min_d = i == 0 ? P::BALL_PLAYER_MIN_M : P::PLAYER_PLAYER_MIN_M;
           const Vec2<S> d = body(j).pos - body(i).pos;
+          if (!norm_below(d, min_d)) continue;  // dd >= min_d, decided without the square root
           const S dd = norm(d);
-          if (dd >= min_d) continue;
           // direction i -> j; coincident centres separate along x.
           const Vec2<S> u = dd > S{} ? d * (S::one() / dd) : Vec2<S>{S::one(), S{}};
           const S half = (min_d + P::COLLISION_EPS_M - dd) * S::from_ratio(1, 2);

@@ -63,6 +63,17 @@ constexpr bool norm_within(Vec2<S> v, S r) noexcept {
     return norm(v) <= r;
   }
 }
+/// norm(v) < r, decided as norm() would decide it: for Fixed norm(v) < r is norm(v) <= r - 1 LSB (norm_within),
+/// and false for r <= 0.
+template <class S>
+constexpr bool norm_below(Vec2<S> v, S r) noexcept {
+  if constexpr (is_fixed_v<S>) {
+    if (r.raw() <= 0) return false;
+    return norm_within(v, S::from_raw(r.raw() - 1));
+  } else {
+    return norm(v) < r;
+  }
+}
 /// |v|^2 (Fixed: rounded once; distances here stay below 181 m, so it never saturates).
 template <class S>
 constexpr S norm2(Vec2<S> v) noexcept { return dot(v, v); }
@@ -95,9 +106,13 @@ constexpr S wrap_angle(S a) noexcept {
   for (int i = 0; i < 4 && a <= -Phys<S>::PI; ++i) a += Phys<S>::TWO_PI;
   return a;
 }
-/// v with its length limited to max_len.
+/// v with its length limited to max_len. For Fixed a vector already within max_len (norm_within: no square root)
+/// is returned as the test n <= max_len below would return it.
 template <class S>
 constexpr Vec2<S> limit(Vec2<S> v, S max_len) noexcept {
+  if constexpr (is_fixed_v<S>) {
+    if (norm_within(v, max_len)) return v;
+  }
   const S n = norm(v);
   if (n > max_len && n > S{}) return v * (max_len / n);
   return v;
