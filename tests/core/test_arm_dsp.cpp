@@ -64,7 +64,8 @@ TEST_CASE("arm_dsp: smlad adds both halfword products modulo 2^32, qsub saturate
   CHECK(DspPortable::qsub(INT32_MAX, -1) == INT32_MAX);
 }
 
-TEST_CASE("arm_dsp: smmulr is the rounded high word, sat_bits saturates, smlal_pair sums exactly", "[arm_dsp]") {
+TEST_CASE("arm_dsp: smmulr is the rounded high word, sat_bits saturates, smlal_pair sums exactly modulo 2^64",
+          "[arm_dsp]") {
   std::uint64_t s = 13;
   for (int i = 0; i < 10000; ++i) {
     const auto a = static_cast<std::int32_t>(static_cast<std::uint32_t>(next(s)));
@@ -83,6 +84,15 @@ TEST_CASE("arm_dsp: smmulr is the rounded high word, sat_bits saturates, smlal_p
     const std::array<std::int32_t, 4> d = {0, 0, b >> 4, a >> 4};  // |w d| <= 2^58 per term
     const std::int64_t sum = -12345 + std::int64_t{a} * d[2] + std::int64_t{b} * d[3];
     REQUIRE(chatrl::detail::smlal_pair<2>(-12345, w.data(), d.data()) == sum);
+    // two offsets, and a sum modulo 2^64 (the fast GPHAT rows: partial sums may leave int64, the final one not)
+    const std::array<std::int32_t, 2> x = {a >> 1, b >> 1};  // |a x0 + b x1| <= 2^62
+    const std::int64_t exact = std::int64_t{a} * x[0] + std::int64_t{b} * x[1];
+    const std::int64_t big = INT64_MAX - 5;
+    const std::int64_t wrapped = static_cast<std::int64_t>(static_cast<std::uint64_t>(big) +
+                                                           static_cast<std::uint64_t>(exact));
+    REQUIRE(chatrl::detail::smlal_pair<2, 0>(big, w.data(), x.data()) == wrapped);
+    REQUIRE(chatrl::detail::add_wrap(chatrl::detail::smlal_pair<2, 0>(big, w.data(), x.data()), -big) == exact);
+    REQUIRE(chatrl::detail::opaque(a) == a);
   }
   CHECK(DspPortable::smmulr(INT32_MIN, INT32_MIN) == 1 << 30);
   CHECK(DspPortable::smmulr(1 << 15, 1 << 16) == 1);  // exactly half rounds up

@@ -91,6 +91,81 @@ void check_kernel(std::uint64_t seed) {
   }
 }
 
+/// The fast path (inputs inside the box: W x - W mu from precomputed offsets, a 32-bit budget window) against the
+/// plain formulation: means and inputs that keep every x - mu within the clamp, log weights up to the 2^30 bound
+/// (r2 budgets past 2^31: the bank), rows with |z| >= 2^27, and inputs on the box's edges and one step outside.
+template <std::size_t NF, int W_FRAC = 25>
+void check_fast(std::uint64_t seed) {
+  constexpr std::size_t NC = 5, NA = 3, TRI = NF * (NF + 1) / 2;
+  constexpr std::int32_t LIM = cf::detail::gaussian_d_limit(NF);
+  std::uint64_t s = seed;
+  cf::GaussianParams<NF, NC> p{};
+  std::size_t fast_inputs = 0;
+  for (int round = 0; round < 300; ++round) {
+    const int spread = 8 + static_cast<int>(next(s) % 22);  // means within +-2^(spread-1) raw (from 2^28: an empty box)
+    const auto centre = static_cast<std::int32_t>(static_cast<std::uint32_t>(next(s))) / 2;
+    for (std::size_t c = 0; c < NC; ++c) {
+      p.action[c] = static_cast<std::uint16_t>(next(s) % NA);
+      p.selectable[c] = static_cast<std::uint8_t>(c == 0 || next(s) % 3 != 0);
+      const int lw_bits = static_cast<int>(next(s) % 31);  // up to validate_gaussian's 2^30
+      p.log_weight_raw[c] = static_cast<std::int32_t>(next(s) % (std::uint64_t{1} << lw_bits)) -
+                            static_cast<std::int32_t>((std::uint64_t{1} << lw_bits) / 2);
+    }
+    for (auto& m : p.mean_raw)
+      m = centre + static_cast<std::int32_t>(next(s) % (std::uint64_t{1} << spread)) - (1 << (spread - 1));
+    for (auto& v : p.whiten_raw) v = any_int32(s) >> (next(s) % 24);
+    const auto mode = static_cast<cf::GaussianConfidence>(next(s) % 4);
+    const cf::Gaussian<chatrl::ModelConfidence, NF, NA, NC, W_FRAC> model(p, mode);
+    const auto& fast = model.fast();
+    for (int t = 0; t < 8; ++t) {
+      std::array<chatrl::Q16_16, NF> x{};
+      std::array<std::int32_t, NF> xi{};
+      std::array<std::int64_t, NF> xr{};
+      for (std::size_t j = 0; j < NF; ++j) {
+        const std::int64_t lo = fast.x_lo[j], hi = lo + fast.x_span[j];
+        std::int64_t v = 0;
+        switch (next(s) % 6) {
+          case 0: v = lo; break;
+          case 1: v = hi; break;
+          case 2: v = p.mean_raw[j] + static_cast<std::int32_t>(next(s) % 4096) - 2048; break;  // near a mean
+          default: v = lo + static_cast<std::int64_t>(next(s) % (static_cast<std::uint64_t>(hi - lo) + 1)); break;
+        }
+        if (t % 4 == 3 && j == static_cast<std::size_t>(round) % NF) v = next(s) % 2 == 0 ? lo - 1 : hi + 1;  // outside
+        if (v < INT32_MIN) v = INT32_MIN;
+        if (v > INT32_MAX) v = INT32_MAX;
+        xi[j] = static_cast<std::int32_t>(v);
+        x[j] = chatrl::Q16_16::from_raw(xi[j]);
+        xr[j] = v;
+      }
+      bool inside = fast.usable;
+      for (std::size_t j = 0; j < NF; ++j)
+        for (std::size_t c = 0; c < NC; ++c)
+          inside = inside && xr[j] - p.mean_raw[c * NF + j] >= -LIM && xr[j] - p.mean_raw[c * NF + j] <= LIM;
+      CAPTURE(NF, W_FRAC, round, t, inside);
+      REQUIRE(cf::detail::gaussian_fast_inputs(fast, xi.data()) == inside);
+      fast_inputs += inside;
+      std::array<std::int64_t, NC> full{};
+      for (std::size_t c = 0; c < NC; ++c) {
+        full[c] = reference_score(NF, W_FRAC, p.mean_raw.data() + c * NF, p.whiten_raw.data() + c * TRI,
+                                  p.log_weight_raw[c], xr.data());
+        if (inside) {
+          CAPTURE(c);
+          REQUIRE(cf::detail::gaussian_score_fast<NF>(std::integral_constant<int, cf::detail::gaussian_shift(W_FRAC)>{},
+                                                      fast.offset.data() + c * NF, p.whiten_raw.data() + c * TRI,
+                                                      p.log_weight_raw[c], xi.data(), INT64_MIN) == full[c]);
+        }
+      }
+      std::size_t a_full = 0;
+      std::int32_t c_full = 0;
+      cf::detail::gaussian_decide_raw(model.view(), full.data(), a_full, c_full);
+      const auto pred = model.predict(x);
+      REQUIRE(pred.action == a_full);
+      REQUIRE(pred.confidence.raw() == c_full);
+    }
+  }
+  CHECK(fast_inputs > 1000);  // the fast path ran (300 rounds x 8 inputs, a quarter of them pushed outside)
+}
+
 }  // namespace
 
 TEST_CASE("gaussian: the unrolled score kernel equals the plain formulation, 1 to 20 features", "[gaussian]") {
@@ -136,4 +211,25 @@ TEST_CASE("gaussian: the pruning distance is exactly where the posterior's exp b
   CHECK(nonzero == 0);
   CHECK(e(-cf::detail::GAUSSIAN_PRUNE_CUT) != 0);  // the cut is tight: one step closer to the maximum counts
   CHECK(cf::detail::GAUSSIAN_PRUNE_CUT < cf::detail::GAUSSIAN_CUT);
+}
+
+TEST_CASE("gaussian: the fast path (offsets, 32-bit budget) equals the plain formulation", "[gaussian]") {
+  check_fast<1>(101);
+  check_fast<2>(102);
+  check_fast<5>(105);
+  check_fast<13>(113);
+  check_fast<16>(116);
+  check_fast<13, 4>(141);   // shift 0: no rounding half, every row through the int64 term
+  check_fast<13, 9>(143);   // shift 5: the first with the one-compare range test
+  check_fast<7, 30>(144);   // shift 26
+}
+
+TEST_CASE("gaussian: the posterior's exp equals fixed_math's exp at every raw d from -24 to 0", "[gaussian]") {
+  using E = chatrl::Fixed<std::int32_t, 26>;
+  std::int64_t differ = 0;
+  for (std::int64_t d = -cf::detail::GAUSSIAN_CUT; d <= 0; ++d)
+    differ += cf::detail::gaussian_exp_q26(d) != chatrl::exp(E::from_wide_raw(d * 1024)).raw();
+  CHECK(differ == 0);
+  static_assert(cf::detail::gaussian_exp_q26(0) == (1 << 26) && cf::detail::gaussian_exp_q26(-(1 << 16)) != 0,
+                "exp(0) = 1 in Q26; the constexpr path is the same code");
 }

@@ -3,12 +3,14 @@
 // demonstrations. g_c(x) = ln P(c) - 1/2 ln|2 pi Sigma_c| - 1/2 r_c^2, r_c = |W_c (x - mu_c)| with W_c^T W_c =
 // Sigma_c^-1 (W lower triangular). Eq. (1)'s C_c = exp(2 g_c); the default confidence is the posterior over all
 // clusters of all actions, exp(g_c*) / sum_c exp(g_c), computed in log space (research notes chat-method.md
-// section 5.4); the action is that of the best selectable cluster c*. Fixed path: integer only; per cluster
-// d = x - mu once, per row of W an exact int64 sum of int32 products and one rounding (a header's model: rows
-// unrolled, LDRD/SMLAL pairs, about 12 instructions of overhead a row on the M4); a cluster stops early once it
-// provably cannot change the decision or the confidence (exact); one 64 / 32-bit divide. Real
-// instantiation: the same formulas in floating point (the reference). Cost: at most NUM_CLUSTERS * NF (NF + 1) / 2
-// multiply-adds and NUM_CLUSTERS exps; no heap.
+// section 5.4); the action is that of the best selectable cluster c*. Fixed path: integer only; per row of W an
+// exact int64 sum of int32 products and one rounding. A header's model (up to 16 features) precomputes per row
+// half - W mu and the box of inputs no clamp touches: inside it a row sums W x from the inputs (unrolled, LDRD/SMLAL
+// pairs, SMMULR square, 32-bit budget: about 9 instructions of overhead a row on the M4); elsewhere d = x - mu,
+// clamped, once per cluster. A cluster stops early once it provably cannot change the decision or the confidence
+// (exact); the posterior reads only the clusters not stopped; one 64 / 32-bit divide. Real instantiation: the same
+// formulas in floating point (the reference). Cost: at most NUM_CLUSTERS * NF (NF + 1) / 2 multiply-adds and
+// NUM_CLUSTERS exps; no heap; the fast path's table is 8 NF (NUM_CLUSTERS + 1) bytes (2.9 KiB for 27 x 13).
 #pragma once
 
 #include "chatrl/confidence/model.hpp"
@@ -287,6 +289,199 @@ constexpr std::int64_t gaussian_score_core(NF nf, Shift shift, const std::int32_
   return log_weight - (r2 >> 1) - (r2 & 1);
 }
 
+/// What a header's model precomputes (in its constexpr constructor) for the fast path: while every x_j is within
+/// gaussian_d_limit of every cluster's mu_j, no clamp acts and W (x - mu) = W x - W mu exactly, so a row starts
+/// from offset = half - W mu (int64, modulo 2^64) and sums W x straight from the inputs: no d = x - mu per row.
+/// The sum is exact modulo 2^64 and its final value is the clamped kernel's (|acc| < 2^62), so it is that value.
+/// offset[c * NF + k] for row k of cluster c; x_j is inside the box when (uint32)(x_j - x_lo[j]) <= x_span[j].
+template <std::size_t NF, std::size_t NC>
+struct GaussianFast {
+  static constexpr bool ON = NF <= GAUSSIAN_UNROLL_MAX;  // a looped model keeps no table
+  std::array<std::int64_t, ON ? NC * NF : 0> offset{};
+  std::array<std::int32_t, ON ? NF : 0> x_lo{};
+  std::array<std::uint32_t, ON ? NF : 0> x_span{};
+  bool usable = false;  ///< false: some feature's means spread over more than 2 limits (no input is in the box)
+};
+
+template <int WFrac, std::size_t NF, std::size_t NC>
+constexpr GaussianFast<NF, NC> gaussian_fast(const GaussianParams<NF, NC>& p) noexcept {
+  GaussianFast<NF, NC> f{};
+  if constexpr (GaussianFast<NF, NC>::ON) {
+    constexpr int SHIFT = WFrac + 16 - GAUSSIAN_Z_FRAC;
+    constexpr std::int64_t HALF = SHIFT > 0 ? std::int64_t{1} << (SHIFT - 1) : 0;
+    constexpr std::int64_t LIM = gaussian_d_limit(NF);
+    constexpr std::size_t TRI = GaussianParams<NF, NC>::TRI;
+    f.usable = true;
+    for (std::size_t j = 0; j < NF; ++j) {
+      std::int64_t lo = INT32_MIN, hi = INT32_MAX;  // x_j - mu_cj in [-LIM, LIM] for every c
+      for (std::size_t c = 0; c < NC; ++c) {
+        const std::int64_t mu = p.mean_raw[c * NF + j];
+        if (mu - LIM > lo) lo = mu - LIM;
+        if (mu + LIM < hi) hi = mu + LIM;
+      }
+      if (lo > hi) f.usable = false;
+      f.x_lo[j] = static_cast<std::int32_t>(lo);
+      f.x_span[j] = lo > hi ? 0 : static_cast<std::uint32_t>(hi - lo);
+    }
+    for (std::size_t c = 0; c < NC; ++c)
+      for (std::size_t k = 0; k < NF; ++k) {
+        std::int64_t o = HALF;
+        for (std::size_t j = 0; j <= k; ++j)
+          o = chatrl::detail::add_wrap(o, -(std::int64_t{p.whiten_raw[c * TRI + k * (k + 1) / 2 + j]} *
+                                            p.mean_raw[c * NF + j]));  // |W mu| < 2^62
+        f.offset[c * NF + k] = o;
+      }
+  }
+  return f;
+}
+
+/// Every x_j inside the fast path's box (unrolled: two loads, a subtract and a compare a feature).
+template <std::size_t NF, std::size_t NC, std::size_t... J>
+constexpr bool gaussian_fast_inputs(const GaussianFast<NF, NC>& f, const std::int32_t* xr,
+                                    std::index_sequence<J...>) noexcept {
+  return f.usable && ((static_cast<std::uint32_t>(xr[J]) - static_cast<std::uint32_t>(f.x_lo[J]) <= f.x_span[J]) && ...);
+}
+template <std::size_t NF, std::size_t NC>
+constexpr bool gaussian_fast_inputs(const GaussianFast<NF, NC>& f, const std::int32_t* xr) noexcept {
+  return gaussian_fast_inputs(f, xr, std::make_index_sequence<GaussianFast<NF, NC>::ON ? NF : 0>{});
+}
+
+/// b went negative: move bank into the window (b stays negative, the cluster stopped, when the bank is empty too).
+[[gnu::noinline]] constexpr std::int32_t gaussian_budget_refill(std::int64_t total, std::int64_t& bank) noexcept {
+  const std::int32_t b = total > INT32_MAX ? INT32_MAX : (total < -1 ? -1 : static_cast<std::int32_t>(total));
+  bank = total < 0 ? 0 : total - b;
+  return b;
+}
+
+/// A row with |z| >= 2^27 (or a shift < 5): its int64 term off bank + b.
+template <class Shift>
+[[gnu::noinline]] constexpr std::int32_t gaussian_budget_slow(std::int64_t acc, std::int32_t b, std::int64_t& bank,
+                                                              Shift shift) noexcept {
+  return gaussian_budget_refill(bank + b - gaussian_row_term(acc, shift), bank);
+}
+
+/// The window after one row's term. For a shift >= 5 and |z| < 2^27 the term is SMMULR's (16 z)^2 (<= 2^30, as
+/// gaussian_row_term_fast), with the range test as one compare: acc's high word equals 16 z >> (36 - shift)
+/// exactly when acc >> shift fits 28 bits; b >= 0 before, so b - term cannot overflow. Else the int64 term.
+template <class Shift>
+[[gnu::always_inline]] constexpr std::int32_t gaussian_budget_after(std::int64_t acc, std::int32_t b,
+                                                                    std::int64_t& bank, Shift shift) noexcept {
+  if constexpr (Shift::value >= 5) {
+    // opaque: else GCC tests the unshifted word with an SBFX, one instruction more than CMP's shifted operand
+    const std::int32_t z16 = chatrl::detail::opaque(
+        static_cast<std::int32_t>(static_cast<std::uint32_t>(static_cast<std::uint64_t>(acc) >> Shift::value) << 4));
+    if (static_cast<std::int32_t>(static_cast<std::uint64_t>(acc) >> 32) == z16 >> (36 - Shift::value)) {
+      b -= chatrl::detail::mul_hi_round(z16, z16);
+      return b < 0 ? gaussian_budget_refill(bank + b, bank) : b;
+    }
+  }
+  return gaussian_budget_slow(acc, b, bank, shift);
+}
+
+/// Row k of the fast path: offset_k + W_k x in LDRD/SMLAL pairs at constant offsets from the cluster's W and x,
+/// its term off the budget.
+template <std::size_t NumFeatures, class Shift>
+struct GaussianRowsFast {
+  Shift shift;
+  const std::int64_t* offset;
+  const std::int32_t* w;
+  const std::int32_t* x;
+  std::int32_t& budget;  // the window b: in a register (the bank, whose address the cold calls take, is apart)
+  std::int64_t& bank;
+  template <std::size_t K>
+  [[gnu::always_inline]] constexpr bool operator()(std::integral_constant<std::size_t, K>) const noexcept {
+    constexpr std::size_t ROW = K * (K + 1) / 2;
+    std::int64_t acc = pairs<ROW>(offset[K], std::make_index_sequence<(K + 1) / 2>{});
+    if constexpr (K % 2 == 0) acc = chatrl::detail::add_wrap(acc, std::int64_t{w[ROW + K]} * x[K]);
+    budget = gaussian_budget_after(acc, budget, bank, shift);
+    return budget >= 0;
+  }
+  template <std::size_t ROW, std::size_t... J>
+  [[gnu::always_inline]] constexpr std::int64_t pairs(std::int64_t acc, std::index_sequence<J...>) const noexcept {
+    ((acc = chatrl::detail::smlal_pair<ROW + 2 * J, 2 * J>(acc, w, x)), ...);
+    return acc;
+  }
+};
+
+/// One cluster's rows on the fast path from the budget r2_stop >= 0: false once r2 > r2_stop (stopped), else true
+/// with rem = r2_stop - r2. r2_stop - r2 = bank + budget: the rows count the 32-bit window down, bank >= 0 holds
+/// the rest (0 unless r2_stop > INT32_MAX: a first cluster with no bound, or a large log weight).
+template <std::size_t NF, class Shift>
+[[gnu::always_inline]] constexpr bool gaussian_rows_fast(Shift shift, const std::int64_t* offset,
+                                                         const std::int32_t* w, const std::int32_t* xr,
+                                                         std::int64_t r2_stop, std::int64_t& rem) noexcept {
+  std::int32_t budget = r2_stop > INT32_MAX ? INT32_MAX : static_cast<std::int32_t>(r2_stop);
+  std::int64_t bank = r2_stop - budget;
+  const GaussianRowsFast<NF, Shift> rows{shift, offset, w, xr, budget, bank};
+  if (!gaussian_rows(rows, std::make_index_sequence<NF>{})) return false;
+  rem = bank + budget;
+  return true;
+}
+
+/// One cluster's g_c(x) on the fast path (inputs inside the box): gaussian_score_core's value, bit for bit.
+template <std::size_t NF, class Shift>
+constexpr std::int64_t gaussian_score_fast(Shift shift, const std::int64_t* offset, const std::int32_t* w,
+                                           std::int64_t log_weight, const std::int32_t* xr,
+                                           std::int64_t stop_below) noexcept {
+  const std::int64_t r2_stop =
+      stop_below < GAUSSIAN_PRUNED - GAUSSIAN_PRUNE_CUT ? INT64_MAX : 2 * (log_weight - stop_below) + 1;
+  std::int64_t rem = 0;
+  if (r2_stop < 0 || !gaussian_rows_fast<NF>(shift, offset, w, xr, r2_stop, rem)) return GAUSSIAN_PRUNED;
+  const std::int64_t r2 = r2_stop - rem;
+  return log_weight - (r2 >> 1) - (r2 & 1);
+}
+
+/// What gaussian_decide_raw's first pass finds: the largest score and the first selectable cluster with the
+/// largest selectable score (num_clusters: none).
+struct GaussianTop {
+  std::int64_t g_max;
+  std::size_t best;
+};
+
+/// The clusters a decision reads: all of them, or the list the fast path kept (every other one has exp 0).
+struct GaussianLive {
+  const std::uint16_t* index;  ///< nullptr: every cluster
+  std::size_t count;
+};
+
+/// gaussian_scores_core on the fast path: the same pruning, the same scores g[c] for the clusters not stopped, the
+/// list of those (live[0..n_live), in order: a stopped one adds exactly 0 to the posterior) and their GaussianTop
+/// (a stopped cluster is never the maximum nor the best). It tracks
+/// s = 2 stop for both kinds of cluster (r2_stop = 2 log_w + 1 - s) and returns an unpruned score as
+/// (s + rem - 1) >> 1 = log_w - ceil((r2_stop - rem) / 2).
+template <std::size_t NF, std::size_t NC, class Shift>
+constexpr GaussianTop gaussian_scores_fast(const GaussianView& v, const GaussianFast<NF, NC>& f, Shift shift,
+                                           const std::int32_t* xr, std::int64_t* g, std::uint16_t* live,
+                                           std::size_t& n_live) noexcept {
+  static_assert(NC <= 65536, "the live list holds 16-bit cluster indices");
+  constexpr std::size_t TRI = NF * (NF + 1) / 2;
+  n_live = 0;
+  std::int64_t g_max = GAUSSIAN_PRUNED, g_best = GAUSSIAN_PRUNED;
+  std::int64_t s_all = 2 * (GAUSSIAN_PRUNED - GAUSSIAN_PRUNE_CUT), s_sel = s_all;
+  std::size_t best = NC;
+  for (std::size_t c = 0; c < NC; ++c) {
+    const std::int64_t s = v.selectable[c] != 0 ? s_sel : s_all;
+    const std::int64_t r2_stop = 2 * std::int64_t{v.log_weight_raw[c]} + 1 - s;
+    std::int64_t rem = 0;
+    if (r2_stop < 0 ||
+        !gaussian_rows_fast<NF>(shift, f.offset.data() + c * NF, v.whiten_raw + c * TRI, xr, r2_stop, rem))
+      continue;  // stopped: g[c] stays unwritten, the decision reads only the live ones
+    const std::int64_t gc = (s + rem - 1) >> 1;
+    g[c] = gc;
+    live[n_live++] = static_cast<std::uint16_t>(c);
+    if (gc > g_max) {
+      g_max = gc;
+      s_all = 2 * (gc - GAUSSIAN_PRUNE_CUT);
+    }
+    if (v.selectable[c] != 0 && gc > g_best) {
+      g_best = gc;
+      best = c;
+    }
+    s_sel = 2 * g_best < s_all ? 2 * g_best : s_all;
+  }
+  return {g_max, best};
+}
+
 /// All clusters' scores g[0..nc), stopping a cluster early once it can affect neither the decision nor the
 /// confidence: its bound is below the running maximum - 18.715 (GAUSSIAN_PRUNE_CUT: exp is 0 there) and, for a
 /// selectable cluster, below the running best selectable score. gaussian_decide_raw of these scores equals its
@@ -329,19 +524,57 @@ constexpr void gaussian_scores_raw(const GaussianView& v, const std::int64_t* xr
     gaussian_scores_core<false>(v, v.num_features, v.num_clusters, gaussian_shift(v.w_frac), xr, d.data(), g);
 }
 
+/// exp(Fixed<int32_t, 26>::from_wide_raw(d * 1024)).raw(), the posterior's Q26 exp of d <= 0 (raw Q16), in
+/// fixed_math's exp's own steps (k = round(x log2 e), r = x - k ln 2 rounded to Q30, 8 Horner steps of
+/// round(p r / 2^30), then p 2^k rounded, every rounding half away from 0) with its int64 products narrowed to the
+/// 32 x 32-bit ones they are (x <= 0, |r| < 2^29, 0 < p < 2^31, r's sign fixed for the whole polynomial) and 0
+/// returned early where that exp's k < -28 or d < -GAUSSIAN_PRUNE_CUT gives it anyway. Equal to fixed_math's exp
+/// for every d in [-GAUSSIAN_CUT, 0] (tests/core/test_gaussian_kernel.cpp checks each).
+constexpr std::int32_t gaussian_exp_q26(std::int64_t d) noexcept {
+  constexpr std::uint64_t LOG2E_Q30 = 1549082005, LN2_Q32 = 2977044472;  // fixed_math.hpp's constants
+  constexpr std::uint32_t INV_FACTORIAL_Q30[9] = {1073741824, 1073741824, 536870912, 178956971, 44739243,
+                                                  8947849,    1491308,    213044,    26631};
+  if (d < -GAUSSIAN_PRUNE_CUT || d > 0) return d > 0 ? INT32_MAX : 0;  // callers pass d <= 0
+  const auto nx = static_cast<std::uint32_t>(-d * 1024);  // -x, x in Q26: <= 1.26e9
+  const auto nk = static_cast<std::uint32_t>((nx * LOG2E_Q30 + (std::uint64_t{1} << 55)) >> 56);  // -k
+  if (nk > 28) return 0;
+  // r32 = x 2^6 + nk ln2 in Q32, |r32| <= ln2/2 2^32 + 2^6: exact modulo 2^32
+  const auto r32 = static_cast<std::int32_t>(static_cast<std::uint32_t>(nk * LN2_Q32) - (nx << 6));
+  const bool neg = r32 < 0;
+  const std::uint32_t ar = ((neg ? 0U - static_cast<std::uint32_t>(r32) : static_cast<std::uint32_t>(r32)) + 2) >> 2;
+  std::uint32_t p = INV_FACTORIAL_Q30[8];
+  for (int n = 7; n >= 0; --n) {
+    const auto m = static_cast<std::uint32_t>((std::uint64_t{p} * ar + (std::uint64_t{1} << 29)) >> 30);
+    p = neg ? INV_FACTORIAL_Q30[n] - m : INV_FACTORIAL_Q30[n] + m;
+  }
+  const std::uint32_t shift = 4 + nk;  // p 2^(k - 4): Q30 to Q26
+  return static_cast<std::int32_t>((std::uint64_t{p} + (std::uint64_t{1} << (shift - 1))) >> shift);
+}
+
 /// The decision from the scores g[0..NC): best selectable cluster's action and the confidence (raw Q1.30).
+constexpr void gaussian_decide_top(const GaussianView& v, const std::int64_t* g, GaussianTop top, GaussianLive live,
+                                   std::size_t& action, std::int32_t& confidence_raw) noexcept;
 constexpr void gaussian_decide_raw(const GaussianView& v, const std::int64_t* g, std::size_t& action,
                                    std::int32_t& confidence_raw) noexcept {
-  using E = Fixed<std::int32_t, 26>;  // exp of d in [-24, 0]; Q26 keeps 1.5e-8 resolution
-  constexpr std::int64_t CUT = GAUSSIAN_CUT;
-  action = 0;
-  confidence_raw = 0;
   std::size_t best = v.num_clusters;
   std::int64_t g_max = g[0];
   for (std::size_t c = 0; c < v.num_clusters; ++c) {
     if (g[c] > g_max) g_max = g[c];
     if (v.selectable[c] != 0 && (best == v.num_clusters || g[c] > g[best])) best = c;
   }
+  gaussian_decide_top(v, g, {g_max, best}, {nullptr, v.num_clusters}, action, confidence_raw);
+}
+
+/// gaussian_decide_raw after its first pass (top: the scores' GaussianTop), over the live clusters (every other
+/// one's exp is 0: the sums are the same integers).
+constexpr void gaussian_decide_top(const GaussianView& v, const std::int64_t* g, GaussianTop top, GaussianLive live,
+                                   std::size_t& action, std::int32_t& confidence_raw) noexcept {
+  using E = Fixed<std::int32_t, 26>;  // exp of d in [-24, 0]; Q26 keeps 1.5e-8 resolution
+  constexpr std::int64_t CUT = GAUSSIAN_CUT;
+  const std::size_t best = top.best;
+  const std::int64_t g_max = top.g_max;
+  action = 0;
+  confidence_raw = 0;
   if (best == v.num_clusters) return;
   action = v.action[best] < v.num_actions ? std::size_t{v.action[best]} : 0;
   if (v.mode == GaussianConfidence::literal_raw) {  // exp(2 g*), clamped to [0, 1]
@@ -353,12 +586,14 @@ constexpr void gaussian_decide_raw(const GaussianView& v, const std::int64_t* g,
     }
     return;
   }
-  const std::int64_t scale = v.mode == GaussianConfidence::literal_softmax ? 2 : 1;
+  const bool twice = v.mode == GaussianConfidence::literal_softmax;  // the softmax of C_c = exp(2 g_c)
   std::int64_t sum = 0, num = 0;
-  for (std::size_t c = 0; c < v.num_clusters; ++c) {
-    const std::int64_t dlt = (g[c] - g_max) * scale;  // <= 0, Q16
-    if (dlt < -CUT) continue;
-    const std::int64_t e = exp(E::from_wide_raw(dlt * 1024)).raw();
+  for (std::size_t i = 0; i < live.count; ++i) {
+    const std::size_t c = live.index != nullptr ? std::size_t{live.index[i]} : i;
+    std::int64_t dlt = g[c] - g_max;  // <= 0, Q16
+    if (twice) dlt += dlt;
+    if (dlt < -GAUSSIAN_PRUNE_CUT) continue;  // exp(dlt) is exactly 0 there
+    const std::int64_t e = gaussian_exp_q26(dlt);
     sum += e;
     const bool mine = v.mode == GaussianConfidence::posterior_action ? v.action[c] == v.action[best] : c == best;
     if (mine) num += e;
@@ -386,24 +621,19 @@ class Gaussian {
   static constexpr std::size_t NUM_CLUSTERS = NumClusters;
   static constexpr int W_FRAC_BITS = WFrac;
 
-  constexpr Gaussian(const Params& p, GaussianConfidence mode) noexcept : p_(p), mode_(mode) {}
+  constexpr Gaussian(const Params& p, GaussianConfidence mode) noexcept
+      : p_(p), mode_(mode), fast_(detail::gaussian_fast<WFrac>(p)) {}
 
   /// Total: any input gives an action < NUM_ACTIONS and a confidence in [0, 1].
   template <class S>
   constexpr Prediction<Conf> predict(const std::array<S, NumFeatures>& x) const noexcept {
     if constexpr (is_fixed_v<Conf>) {
+      if (!__builtin_is_constant_evaluated()) return predict_fixed(x);
       std::array<std::int32_t, NumFeatures> xr{};
       for (std::size_t j = 0; j < NumFeatures; ++j) xr[j] = chatrl::detail::model_input_raw(x[j]);
-      std::array<std::int32_t, NumFeatures> d{};
       std::array<std::int64_t, NumClusters> g{};
-      detail::gaussian_scores_core<true>(view(), std::integral_constant<std::size_t, NumFeatures>{},
-                                         std::integral_constant<std::size_t, NumClusters>{},
-                                         std::integral_constant<int, detail::gaussian_shift(WFrac)>{}, xr.data(),
-                                         d.data(), g.data());
-      std::size_t action = 0;
-      std::int32_t c = 0;
-      detail::gaussian_decide_raw(view(), g.data(), action, c);
-      return {action, convert<Conf>(Fixed<std::int32_t, MODEL_CONFIDENCE_FRAC_BITS>::from_raw(c))};
+      std::array<std::uint16_t, NumClusters> live{};
+      return predict_fixed(xr, g, live);
     } else {
       return predict_real(x);
     }
@@ -430,9 +660,50 @@ class Gaussian {
             p_.mean_raw.data(),   p_.whiten_raw.data()};
   }
   constexpr GaussianConfidence mode() const noexcept { return mode_; }
+  /// The fast path's precomputed offsets and input box (tests).
+  constexpr const detail::GaussianFast<NumFeatures, NumClusters>& fast() const noexcept { return fast_; }
   constexpr const Params& params() const noexcept { return p_; }
 
  private:
+  /// The fixed path at run time: the same numbers, its buffers left uninitialised (each entry read is written
+  /// first; constant evaluation takes the initialised ones), which saves zeroing 10 NUM_CLUSTERS bytes a call.
+  template <class S>
+  Prediction<Conf> predict_fixed(const std::array<S, NumFeatures>& x) const noexcept {
+    std::array<std::int32_t, NumFeatures> xr;
+    for (std::size_t j = 0; j < NumFeatures; ++j) xr[j] = chatrl::detail::model_input_raw(x[j]);
+    std::array<std::int64_t, NumClusters> g;
+    std::array<std::uint16_t, NumClusters> live;
+    return predict_fixed(xr, g, live);
+  }
+
+  /// Scores (the fast path when the inputs are in its box, else gaussian_scores_core) and the decision.
+  constexpr Prediction<Conf> predict_fixed(const std::array<std::int32_t, NumFeatures>& xr,
+                                           std::array<std::int64_t, NumClusters>& g,
+                                           std::array<std::uint16_t, NumClusters>& live) const noexcept {
+    constexpr auto SHIFT = std::integral_constant<int, detail::gaussian_shift(WFrac)>{};
+    std::size_t action = 0;
+    std::int32_t c = 0;
+    const auto result = [&] {
+      return Prediction<Conf>{action, convert<Conf>(Fixed<std::int32_t, MODEL_CONFIDENCE_FRAC_BITS>::from_raw(c))};
+    };
+    if constexpr (detail::GaussianFast<NumFeatures, NumClusters>::ON) {
+      if (detail::gaussian_fast_inputs(fast_, xr.data())) {
+        std::size_t n_live = 0;
+        const detail::GaussianTop top =
+            detail::gaussian_scores_fast(view(), fast_, SHIFT, xr.data(), g.data(), live.data(), n_live);
+        detail::gaussian_decide_top(view(), g.data(), top, {live.data(), n_live}, action, c);
+        return result();
+      }
+    }
+    static_cast<void>(live);  // only the fast path keeps a list
+    std::array<std::int32_t, NumFeatures> d{};
+    detail::gaussian_scores_core<true>(view(), std::integral_constant<std::size_t, NumFeatures>{},
+                                       std::integral_constant<std::size_t, NumClusters>{}, SHIFT, xr.data(), d.data(),
+                                       g.data());
+    detail::gaussian_decide_raw(view(), g.data(), action, c);
+    return result();
+  }
+
   /// The reference: the same quantised parameters and formulas in Conf = Real<T>.
   template <class S>
   Prediction<Conf> predict_real(const std::array<S, NumFeatures>& x) const noexcept {
@@ -476,6 +747,7 @@ class Gaussian {
 
   const Params& p_;
   GaussianConfidence mode_;
+  detail::GaussianFast<NumFeatures, NumClusters> fast_;
 };
 
 }  // namespace chatrl::confidence

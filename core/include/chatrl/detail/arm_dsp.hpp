@@ -119,39 +119,56 @@ constexpr std::int32_t sat_bits(std::int32_t v) noexcept {
 
 #if CHATRL_DETAIL_ARM_THUMB2
 inline constexpr bool HAS_ARM_THUMB2 = true;
-/// acc + w[i] d[i] + w[i + 1] d[i + 1] (i = Off) as two LDRDs and two SMLALs (Armv7-M: Cortex-M3 and M4): GCC -Os
-/// pairs neither the loads, and instructions are what the kernels are measured by. The offset is an immediate
-/// (LDRD takes 0..1020, a multiple of 4); the unused "m" operands tell the compiler which words are read.
-template <std::size_t Off>
+/// acc + w[i] d[j] + w[i + 1] d[j + 1] (i = OffW, j = OffD) as two LDRDs and two SMLALs (Armv7-M: Cortex-M3 and
+/// M4): GCC -Os pairs neither the loads, and instructions are what the kernels are measured by. The offsets are
+/// immediates (LDRD takes 0..1020, a multiple of 4); the unused "m" operands tell the compiler which words are read.
+template <std::size_t OffW, std::size_t OffD>
 [[gnu::always_inline]] inline std::int64_t smlal_pair_native(std::int64_t acc, const std::int32_t* w,
                                                             const std::int32_t* d) noexcept {
-  static_assert(Off * 4 + 4 <= 1020, "LDRD's immediate offset is at most 1020 bytes");
+  static_assert(OffW * 4 + 4 <= 1020 && OffD * 4 + 4 <= 1020, "LDRD's immediate offset is at most 1020 bytes");
   using Pair = std::int32_t[2];
   std::int32_t w0, w1, d0, d1;
-  __asm__("ldrd %[w0], %[w1], [%[w], %[off]]\n\tldrd %[d0], %[d1], [%[d], %[off]]\n\t"
+  __asm__("ldrd %[w0], %[w1], [%[w], %[offw]]\n\tldrd %[d0], %[d1], [%[d], %[offd]]\n\t"
           "smlal %Q[acc], %R[acc], %[w0], %[d0]\n\tsmlal %Q[acc], %R[acc], %[w1], %[d1]"
           : [acc] "+r"(acc), [w0] "=&r"(w0), [w1] "=&r"(w1), [d0] "=r"(d0), [d1] "=r"(d1)
-          : [w] "r"(w), [d] "r"(d), [off] "n"(Off * 4), "m"(*reinterpret_cast<const Pair*>(w + Off)),
-            "m"(*reinterpret_cast<const Pair*>(d + Off)));
+          : [w] "r"(w), [d] "r"(d), [offw] "n"(OffW * 4), [offd] "n"(OffD * 4),
+            "m"(*reinterpret_cast<const Pair*>(w + OffW)), "m"(*reinterpret_cast<const Pair*>(d + OffD)));
   return acc;
 }
 #else
 inline constexpr bool HAS_ARM_THUMB2 = false;
-template <std::size_t Off>
+template <std::size_t OffW, std::size_t OffD>
 inline std::int64_t smlal_pair_native(std::int64_t acc, const std::int32_t*, const std::int32_t*) noexcept {
   return acc;  // never called: callers test HAS_ARM_THUMB2 first
 }
 #endif
 
-/// acc + w[Off] d[Off] + w[Off + 1] d[Off + 1], exact in int64 while the sum fits (LDRD, LDRD, SMLAL, SMLAL on
-/// Armv7-M).
-template <std::size_t Off>
+/// a + b modulo 2^64, as SMLAL adds: a sum whose final value fits int64 is exact whatever its partial sums do.
+constexpr std::int64_t add_wrap(std::int64_t a, std::int64_t b) noexcept {
+  return static_cast<std::int64_t>(static_cast<std::uint64_t>(a) + static_cast<std::uint64_t>(b));
+}
+
+/// acc + w[OffW] d[OffD] + w[OffW + 1] d[OffD + 1] modulo 2^64 (LDRD, LDRD, SMLAL, SMLAL on Armv7-M).
+template <std::size_t OffW, std::size_t OffD = OffW>
 [[gnu::always_inline]] constexpr std::int64_t smlal_pair(std::int64_t acc, const std::int32_t* w,
                                                          const std::int32_t* d) noexcept {
   if constexpr (HAS_ARM_THUMB2) {
-    if (!__builtin_is_constant_evaluated()) return smlal_pair_native<Off>(acc, w, d);
+    if (!__builtin_is_constant_evaluated()) return smlal_pair_native<OffW, OffD>(acc, w, d);
   }
-  return acc + std::int64_t{w[Off]} * d[Off] + std::int64_t{w[Off + 1]} * d[Off + 1];
+  return add_wrap(add_wrap(acc, std::int64_t{w[OffW]} * d[OffD]), std::int64_t{w[OffW + 1]} * d[OffD + 1]);
+}
+
+/// v itself, but the compiler no longer knows how it was computed (an empty asm; 0 instructions): it keeps a
+/// kernel's chosen instruction instead of folding v's shifts into a test of v.
+inline std::int32_t opaque_native(std::int32_t v) noexcept {
+  __asm__("" : "+r"(v));
+  return v;
+}
+constexpr std::int32_t opaque(std::int32_t v) noexcept {
+  if constexpr (HAS_ARM_THUMB2) {
+    if (!__builtin_is_constant_evaluated()) return opaque_native(v);
+  }
+  return v;
 }
 
 /// (a b + 2^31) >> 32: the rounded high word of the product (SMMULR on a DSP target).
