@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
 // Tests for core/include/chatrl/fixed_math.hpp: exp exhaustively on [-16, 0] against the correctly rounded
 // value, log/sqrt/sin/cos/atan2 against long double libm with stated LSB bounds, and the domain edges; the
-// speed-ups (clz msb_index, floor-estimate isqrt_round, branch-free CORDIC) against the code they replaced,
+// speed-ups (clz msb_index, floor-estimate isqrt_round, branch-free CORDIC, fixed.hpp's branch-free rounding
+// shift) against the code they replaced,
 // kept here as the reference, bit for bit.
 #include "chatrl/fixed_math.hpp"
 
@@ -90,6 +91,12 @@ constexpr Fixed<R, F, O, Rd> atan2(Fixed<R, F, O, Rd> y, Fixed<R, F, O, Rd> x) n
   if (z > detail::PI_Q30) z = detail::PI_Q30;
   if (z <= -detail::PI_Q30) z = detail::PI_Q30;
   return detail::from_q30<Fx>(z);
+}
+/// fixed.hpp's shift_round<round_nearest> before the branch-free form (ties away from zero by sign).
+constexpr std::int64_t shift_round_nearest(std::int64_t v, int shift) noexcept {
+  if (shift <= 0) return v;
+  const std::int64_t half = std::int64_t{1} << (shift - 1);
+  return v >= 0 ? (v + half) >> shift : -((-v + half) >> shift);
 }
 }  // namespace before
 
@@ -291,4 +298,31 @@ TEST_CASE("fixed_math: branch-free atan2 equals the branching CORDIC in every fo
   check_atan2_equals_before<Fixed<std::int32_t, 30, chatrl::wrap>>(64, 300000, 3);
   check_atan2_equals_before<Fixed<std::int32_t, 16, chatrl::wrap, chatrl::truncate>>(64, 300000, 4);
   check_atan2_equals_before<Fixed<std::int32_t, 4>>(64, 300000, 5);
+}
+
+TEST_CASE("fixed_math: the branch-free rounding shift equals the sign-branching one", "[fixed_math]") {
+  auto check = [](std::int64_t v) {
+    for (int shift = 0; shift <= 62; ++shift) {
+      const std::int64_t half = shift > 0 ? std::int64_t{1} << (shift - 1) : 0;
+      if (v > INT64_MAX - half) continue;                  // v + half overflows both
+      if (v < 0 && (v == INT64_MIN || -v > INT64_MAX - half)) continue;  // -v + half overflows the old one
+      CAPTURE(v, shift);
+      REQUIRE(chatrl::detail::shift_round<chatrl::round_nearest>(v, shift) == before::shift_round_nearest(v, shift));
+    }
+  };
+  for (std::int64_t v = -70000; v <= 70000; ++v) check(v);
+  for (int e = 0; e < 63; ++e) {  // powers of two, their neighbours and the halves between multiples
+    const std::int64_t p = std::int64_t{1} << e;
+    for (std::int64_t d = -2; d <= 2; ++d) {
+      check(p + d);
+      check(-p + d);
+      check(3 * (p >> 1) + d);
+      check(-3 * (p >> 1) + d);
+    }
+  }
+  chatrl::Pcg32 rng(9, 9);
+  for (int i = 0; i < 200000; ++i) {
+    const auto v = static_cast<std::int64_t>((std::uint64_t{rng.next_u32()} << 32) | rng.next_u32());
+    check(v >> (i % 64));
+  }
 }

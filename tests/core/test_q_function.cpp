@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
 // Tests for core/include/chatrl/q_function.hpp: values() (one pass over the tiles for all actions) equals
 // value() for each action bit for bit, including sums whose saturating adds clip part-way, and indices
-// outside the table clamp to its last weight.
+// outside the table clamp to its last weight; the plain-add sums taken while the table's bound allows them
+// equal the saturating adds (kept here as the reference).
 #include "chatrl/q_function.hpp"
 
 #include <catch2/catch.hpp>
@@ -59,4 +60,56 @@ TEST_CASE("q_function: a saturated partial sum is not undone by later negative w
   CHECK(v[0] == chatrl::Q16_16{});
   CHECK(v[1] == chatrl::Q16_16::max() - chatrl::Q16_16::from_int(30000));
   CHECK(v[1] == q.value(tiles, 1));
+}
+
+namespace {
+/// value() before the bounded plain-add path: the saturating adds in tile order (the reference).
+template <class Q, std::size_t N>
+typename Q::weight_type value_before(const Q& q, const std::array<std::uint32_t, N>& tiles, std::size_t a) {
+  typename Q::weight_type sum{};
+  for (std::uint32_t t : tiles) sum += q.weight(a, t);
+  return sum;
+}
+}  // namespace
+
+TEST_CASE("q_function: the plain-add sums equal the saturating adds, on both sides of the bound", "[q_function]") {
+  using W = chatrl::Q16_16;
+  using Q = chatrl::QFunction<W, 3, 64>;
+  chatrl::Pcg32 rng(11, 4);
+  for (int round = 0; round < 40; ++round) {
+    auto q = std::make_unique<Q>();
+    // Weights up to 2^k raw: with 20 tiles, k <= 26 keeps 20 x bound below 2^31 (plain adds), k >= 27 may not.
+    const std::uint32_t k = 10 + static_cast<std::uint32_t>(round) % 22;
+    for (int n = 0; n < 400; ++n) {
+      const auto r = static_cast<std::int32_t>(rng.next_u32() >> (32 - k)) - (std::int32_t{1} << (k - 1));
+      const std::size_t a = rng.below(3);
+      const std::uint32_t i = rng.below(64);
+      if (n % 2 == 0) {
+        q->set(a, i, W::from_raw(r));
+      } else {
+        q->add(a, i, W::from_raw(r / 4));
+      }
+      std::array<std::uint32_t, 20> tiles{};
+      for (auto& t : tiles) t = rng.below(70);  // 64..69 clamp to the last weight
+      std::array<W, 3> v{};
+      q->values(tiles, v);
+      for (std::size_t b = 0; b < 3; ++b) {
+        CAPTURE(round, n, b);
+        REQUIRE(v[b] == value_before(*q, tiles, b));
+        REQUIRE(q->value(tiles, b) == value_before(*q, tiles, b));
+      }
+    }
+    q->clear();
+    const std::array<std::uint32_t, 2> two = {0, 1};
+    REQUIRE(q->value(two, 0) == W{});
+  }
+  // A sum that saturates part-way after the table's bound grew past max / N takes the saturating path.
+  Q q;
+  q.set(0, 0, W::from_ratio(1, 4));
+  const std::array<std::uint32_t, 4> tiles = {0, 1, 1, 2};
+  REQUIRE(q.value(tiles, 0) == W::from_ratio(1, 4));
+  q.set(0, 1, W::from_int(20000));
+  q.add(0, 2, W::from_int(-5000));
+  REQUIRE(q.value(tiles, 0) == value_before(q, tiles, 0));
+  REQUIRE(q.value(tiles, 0) == W::max() - W::from_int(5000));
 }

@@ -46,8 +46,10 @@ constexpr std::int64_t shift_round(std::int64_t v, int shift) noexcept {
   if (shift <= 0) return v;
   if constexpr (std::is_same_v<Rounding, round_nearest>) {
     const std::int64_t half = std::int64_t{1} << (shift - 1);
-    // round before the shift: >> floors, and that bias drains weights over 1e8 updates.
-    return v >= 0 ? (v + half) >> shift : -((-v + half) >> shift);
+    // round before the shift: >> floors, and that bias drains weights over 1e8 updates. Ties away from zero,
+    // branch-free: for v < 0, -floor((-v + half) / 2^shift) = floor((v + half - 1) / 2^shift) (as -floor(x) =
+    // floor(-x + 1 - 2^-shift) on multiples of 2^-shift), and v >> 63 is that -1 (0 for v >= 0).
+    return (v + half + (v >> 63)) >> shift;
   } else {
     static_assert(std::is_same_v<Rounding, truncate>, "Rounding must be chatrl::round_nearest or chatrl::truncate");
     return v >> shift;

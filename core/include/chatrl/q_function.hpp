@@ -2,13 +2,19 @@
 // q_function.hpp: linear action values over tile features, Q(s, a) = sum of w[a][i] over the active tiles i.
 // One weight table per action, NUM_ACTIONS x MEMORY entries of Weight, sized at compile time and zeroed
 // at construction (zero initial Q, as in the keepaway framework and Sutton & Barto's Mountain Car).
-// RAM: NUM_ACTIONS * MEMORY * sizeof(Weight). Cost of value(): NUM_ACTIVE loads and saturating adds; values()
-// walks the tiles once for all actions, so the actions' add chains overlap.
+// RAM: NUM_ACTIONS * MEMORY * sizeof(Weight) + 8 B. Cost of value(): NUM_ACTIVE loads and saturating adds; values()
+// walks the tiles once for all actions, so the actions' add chains overlap. For saturating Fixed weights the table
+// keeps a bound on every |raw| it has held: while NUM_ACTIVE times that bound fits the Rep, no partial sum can
+// saturate and the sums are plain integer adds (no clamp on the add chain), with the same result.
 #pragma once
+
+#include "chatrl/fixed.hpp"
 
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
+#include <type_traits>
 
 namespace chatrl {
 
@@ -26,6 +32,13 @@ class QFunction {
   template <std::size_t N>
   constexpr Weight value(const std::array<std::uint32_t, N>& tiles, std::size_t action) const noexcept {
     const auto& w = weights_[clamp_action(action)];
+    if constexpr (BOUNDED) {
+      if (sums_fit(N)) {
+        std::int64_t sum = 0;
+        for (std::uint32_t t : tiles) sum += w[clamp_index(t)].raw();
+        return Weight::from_raw(static_cast<typename Weight::rep>(sum));
+      }
+    }
     Weight sum{};
     for (std::uint32_t t : tiles) sum += w[clamp_index(t)];
     return sum;
@@ -35,6 +48,17 @@ class QFunction {
   /// action's sum still in tile order (the adds saturate, so the order is part of the result).
   template <std::size_t N>
   constexpr void values(const std::array<std::uint32_t, N>& tiles, std::array<Weight, NumActions>& out) const noexcept {
+    if constexpr (BOUNDED) {
+      if (sums_fit(N)) {
+        std::array<std::int64_t, NumActions> sum{};
+        for (std::uint32_t t : tiles) {
+          const std::uint32_t i = clamp_index(t);
+          for (std::size_t a = 0; a < NumActions; ++a) sum[a] += weights_[a][i].raw();
+        }
+        for (std::size_t a = 0; a < NumActions; ++a) out[a] = Weight::from_raw(static_cast<typename Weight::rep>(sum[a]));
+        return;
+      }
+    }
     std::array<Weight, NumActions> sum{};
     for (std::uint32_t t : tiles) {
       const std::uint32_t i = clamp_index(t);
@@ -49,13 +73,17 @@ class QFunction {
   constexpr void add(std::size_t action, std::uint32_t index, Weight delta) noexcept {
     auto& w = weights_[clamp_action(action)][clamp_index(index)];
     w += delta;
+    widen(w);
   }
   constexpr void set(std::size_t action, std::uint32_t index, Weight v) noexcept {
-    weights_[clamp_action(action)][clamp_index(index)] = v;
+    auto& w = weights_[clamp_action(action)][clamp_index(index)];
+    w = v;
+    widen(w);
   }
   constexpr void clear() noexcept {
     for (auto& row : weights_)
       for (auto& w : row) w = Weight{};
+    bound_ = 0;
   }
 
   /// The weight table, action-major, for export and checksums.
@@ -67,7 +95,35 @@ class QFunction {
     return i < Memory ? i : static_cast<std::uint32_t>(Memory - 1);
   }
 
+  /// Saturating Fixed weights: the sums take the plain-add path when no partial sum can reach the clamp.
+  static constexpr bool saturating_fixed() noexcept {
+    if constexpr (is_fixed_v<Weight>) {
+      return std::is_same_v<typename Weight::overflow, saturate>;
+    } else {
+      return false;
+    }
+  }
+  static constexpr bool BOUNDED = saturating_fixed();
+  /// A sum of n weights, each |raw| <= bound_, has every partial sum within [-max, max] (Rep's min is -max - 1):
+  /// each saturating add then returns its exact sum, and the plain adds give the same value.
+  constexpr bool sums_fit(std::size_t n) const noexcept {
+    if constexpr (BOUNDED) {
+      constexpr std::int64_t REP_MAX = std::numeric_limits<typename Weight::rep>::max();
+      return n <= static_cast<std::size_t>(REP_MAX) && bound_ * static_cast<std::int64_t>(n) <= REP_MAX;
+    } else {
+      return false;
+    }
+  }
+  constexpr void widen(Weight w) noexcept {
+    if constexpr (BOUNDED) {
+      const std::int64_t r = w.raw();
+      const std::int64_t m = r < 0 ? -r : r;
+      if (m > bound_) bound_ = m;
+    }
+  }
+
   std::array<std::array<Weight, Memory>, NumActions> weights_{};
+  std::int64_t bound_ = 0;  ///< saturating Fixed: at least every |raw| the table holds (0 otherwise, unused)
 };
 
 }  // namespace chatrl

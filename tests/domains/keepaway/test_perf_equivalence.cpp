@@ -3,7 +3,8 @@
 // as the code they replace: the table-and-Newton isqrt_round equals the bitwise square root, norm_within and
 // norm_below equal norm() <= r and norm() < r, limit's fast path and the raw-integer interception roll-out equal
 // the Fixed code (kept here as the reference), the seen-distance table equals its expression, the shared GetOpen
-// grid and the pruned GetOpen search pick the point a keeper's own search picks, decide() without the see
+// grid and the pruned GetOpen search pick the point a keeper's own search picks, the whole-degree unit table and
+// the raw-integer pass-cone test equal their Fixed expressions, decide() without the see
 // cadence does not depend on carried beliefs; and the 150 ms see cadence (README, "Perception") is deterministic.
 #include "chatrl/domains/keepaway/agent.hpp"
 #include "chatrl/domains/keepaway/kwy.hpp"
@@ -328,5 +329,52 @@ TEST_CASE("players: without the cadence decide() does not depend on carried beli
       REQUIRE(a[i].dir == b[i].dir);
     }
     game.cycle(p1);
+  }
+}
+
+TEST_CASE("players: the whole-degree unit table and the turn threshold equal their expressions", "[keepaway][players]") {
+  using S = Q16_16;
+  for (int deg = -400; deg <= 400; ++deg) {
+    CAPTURE(deg);
+    REQUIRE(Players<S>::unit_at_degree(deg) == polar(S::one(), S::from_int(deg) * Phys<S>::RAD_PER_DEG));
+  }
+  REQUIRE(Players<S>::when_to_turn_cos() == cos(Skill<S>::WHEN_TO_TURN_RAD));
+  // Every rounded heading is a whole degree in [-180, 180] (the table's range).
+  for (std::int32_t raw : {-205887, -205886, 0, 205887, 205888}) {
+    const int deg = (S::from_raw(raw) * Phys<S>::DEG_PER_RAD).round_to_int();
+    CAPTURE(raw, deg);
+    REQUIRE(deg >= -180);
+    REQUIRE(deg <= 180);
+  }
+}
+
+TEST_CASE("players: point_open on raw integers equals the Fixed cone tests", "[keepaway][players]") {
+  using S = Q16_16;
+  using Pl = Players<S>;
+  std::uint64_t s = 424242;
+  std::int64_t raw_path = 0;
+  for (int n = 0; n < 300000; ++n) {
+    // Mostly in play, some beyond open_fits' 48 m (the Fixed path) and some at Q16.16's edges.
+    const std::int64_t m = n % 7 == 0 ? std::int64_t{INT32_MAX} : (std::int64_t{20 + n % 40} << 16);
+    World<S> w = random_world(s, m, 0);
+    const Vec2<S> from{S::from_raw(raw_in(s, m)), S::from_raw(raw_in(s, m))};
+    Vec2<S> c = Pl::grid_point(xorshift(s) % Pl::OpenGrid::POINTS);
+    if (n % 11 == 0) c = w.players[NUM_KEEPERS].pos;       // a taker on the point
+    if (n % 13 == 0) w.players[NUM_KEEPERS + 1].pos = from;  // a taker on the pass-from point
+    raw_path += Pl::open_fits(w, from, c) ? 1 : 0;
+    CAPTURE(n, from.x.raw(), from.y.raw(), c.x.raw(), c.y.raw());
+    REQUIRE(Pl::point_open(w, from, c) == Pl::point_open_fixed(w, from, c));
+  }
+  REQUIRE(raw_path > 100000);
+  // In play, from a keepaway run.
+  Game<S> game(Era::v19, 23);
+  using Keepers = LearningKeepers<S, std::size_t{1} << 10>;
+  Keepers keepers(Keepers::params_of(ParamSet::framework), 23);
+  for (int cyc = 0; cyc < 20000; ++cyc) {
+    const World<S>& w = game.world();
+    const Vec2<S> from = Pl::cycle_info(w).icpt[0].point;
+    for (std::size_t k = 0; k < Pl::OpenGrid::POINTS; ++k)
+      REQUIRE(Pl::point_open(w, from, Pl::grid_point(k)) == Pl::point_open_fixed(w, from, Pl::grid_point(k)));
+    game.cycle(keepers);
   }
 }

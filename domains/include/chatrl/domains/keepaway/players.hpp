@@ -156,9 +156,31 @@ class Players {
   static Vec2<S> seen_offset(Vec2<S> rel, S d, Vec2<S>& u) noexcept {
     const S tenth = S::from_ratio(1, 10);
     const S dq = seen_distance((log(d) / tenth).round_to_int());
-    const S deg = S::from_int((heading(rel) * P::DEG_PER_RAD).round_to_int());
-    u = polar(S::one(), deg * P::RAD_PER_DEG);
+    u = unit_at_degree((heading(rel) * P::DEG_PER_RAD).round_to_int());
     return u * dq;
+  }
+
+  /// polar(1, deg x RAD_PER_DEG) for a whole degree; for Fixed, deg in [-180, 180] (every rounded heading)
+  /// comes from a table of [0, 180] built at compile time by this same expression (1,448 B). A negative degree
+  /// is the mirror image: the product with RAD_PER_DEG, sin_cos_q30's reduction and polynomials and from_q30
+  /// all round half away from zero, so they are odd in the angle and the cosine even (tested for every degree).
+  static Vec2<S> unit_at_degree(int deg) noexcept {
+    if constexpr (is_fixed_v<S>) {
+      static constexpr std::array<Vec2<S>, 181> TABLE = [] {
+        std::array<Vec2<S>, 181> t{};
+        for (int k = 0; k < 181; ++k) t[static_cast<std::size_t>(k)] = unit_at_degree_of(k);
+        return t;
+      }();
+      if (deg >= 0 && deg <= 180) return TABLE[static_cast<std::size_t>(deg)];
+      if (deg < 0 && deg >= -180) {
+        const Vec2<S> u = TABLE[static_cast<std::size_t>(-deg)];
+        return {u.x, -u.y};
+      }
+    }
+    return unit_at_degree_of(deg);
+  }
+  static constexpr Vec2<S> unit_at_degree_of(int deg) noexcept {
+    return polar(S::one(), S::from_int(deg) * P::RAD_PER_DEG);
   }
 
   /// The distance seen at log step k: exp(k x 0.1) rounded to 0.1 m. For Fixed, k in [-64, 63] (0.0017 m to
@@ -205,7 +227,7 @@ class Players {
         const S five = P::INERTIA_MOMENT;
         const S cap1 = P::PI / (S::one() + five * speed);
         const S cap2 = cap1 + P::PI / (S::one() + five * speed * P::PLAYER_DECAY);
-        c0 = cos(K::WHEN_TO_TURN_RAD);
+        c0 = when_to_turn_cos();
         c1 = cos(min(cap1, P::PI));
         c2 = cos(min(cap2, P::PI));
       }
@@ -268,6 +290,16 @@ class Players {
     r.point = b;
     r.cycles = K::INTERCEPT_HORIZON + 1 + min(norm(b - p.pos), S::from_int(200)).to_int();
     return r;
+  }
+
+  /// cos(K::WHEN_TO_TURN_RAD), for Fixed a compile-time constant (the same expression).
+  static S when_to_turn_cos() noexcept {
+    if constexpr (is_fixed_v<S>) {
+      static constexpr S C = cos(K::WHEN_TO_TURN_RAD);
+      return C;
+    } else {
+      return cos(K::WHEN_TO_TURN_RAD);
+    }
   }
 
   /// Fixed: every |x| and |y| of the roll-outs pos + vel x roll[t] (t <= 30) of the ball (bp, bv) and the
@@ -379,9 +411,11 @@ class Players {
     const S ka = P::KICKABLE_AREA_M;
     const S thr = dd <= S::from_int(10) ? ka * S::from_ratio(9, 10) : (dd <= S::from_int(20) ? ka * 2 : ka * 3);
     const bool behind = dot(dir, d) < S{} && dd > S::from_ratio(5, 2);
-    const S bearing = wrap_angle(heading(d) - p.angle);
-    if ((perp > thr || behind) && abs(bearing) > K::WHEN_TO_TURN_RAD) {
-      return Command<S>::turn(clamp(bearing * (S::one() + P::INERTIA_MOMENT * norm(p.vel)), -P::PI, P::PI));
+    if (perp > thr || behind) {
+      // The bearing (an atan2) only matters for a point off the body line.
+      const S bearing = wrap_angle(heading(d) - p.angle);
+      if (abs(bearing) > K::WHEN_TO_TURN_RAD)
+        return Command<S>::turn(clamp(bearing * (S::one() + P::INERTIA_MOMENT * norm(p.vel)), -P::PI, P::PI));
     }
     const S along = dot(dir, ic.point - p.pos);
     const S fwd = dot(dir, p.vel);
@@ -510,8 +544,32 @@ class Players {
     return {K::GETOPEN_GRID_M * gx, K::GETOPEN_GRID_M * gy};
   }
 
-  /// No taker inside the pass cone from `from` to point c.
+  /// No taker inside the pass cone from `from` to point c. For Fixed, when open_fits() the same tests run on raw
+  /// integers: the same products and shift_round as the Fixed operators, whose narrowing is then the identity.
   static bool point_open(const World<S>& w, Vec2<S> from, Vec2<S> c) noexcept {
+    if constexpr (is_fixed_v<S>) {
+      if (open_fits(w, from, c)) {
+        using Rd = typename S::rounding;
+        constexpr int F = S::FRAC_BITS;
+        auto prod = [](std::int64_t a, std::int64_t b) { return chatrl::detail::shift_round<Rd>(a * b, F); };
+        const std::int64_t fx = from.x.raw(), fy = from.y.raw();
+        const std::int64_t vx = std::int64_t{c.x.raw()} - fx, vy = std::int64_t{c.y.raw()} - fy;
+        const std::int64_t vv = prod(vx, vx) + prod(vy, vy);
+        for (std::size_t j = NUM_KEEPERS; j < NUM_PLAYERS; ++j) {
+          const std::int64_t ox = w.players[j].pos.x.raw() - fx, oy = w.players[j].pos.y.raw() - fy;
+          const std::int64_t along = prod(ox, vx) + prod(oy, vy);
+          if (along <= 0 || along >= vv) continue;
+          if (prod(ox, ox) + prod(oy, oy) >= vv) continue;
+          const std::int64_t cr = prod(vx, oy) - prod(vy, ox);
+          if ((cr < 0 ? -cr : cr) < prod(K::GETOPEN_CONE_RATIO.raw(), along)) return false;
+        }
+        return true;
+      }
+    }
+    return point_open_fixed(w, from, c);
+  }
+  /// point_open on the Fixed operators (also the reference of its raw-integer path).
+  static bool point_open_fixed(const World<S>& w, Vec2<S> from, Vec2<S> c) noexcept {
     const Vec2<S> v = c - from;
     const S vv = norm2(v);
     for (std::size_t j = NUM_KEEPERS; j < NUM_PLAYERS; ++j) {
@@ -522,6 +580,20 @@ class Players {
       if (abs(cross(v, o)) < K::GETOPEN_CONE_RATIO * along) return false;
     }
     return true;
+  }
+
+  /// Fixed: `from`, c and the takers within 48 m of the centre on both axes (exact raw compares). Then every
+  /// difference is below 96 m, every product and two-term sum of point_open below 2 x 96^2 = 18,432 m^2 + 2 LSB
+  /// and the cone product below 0.3 x that, all inside the 32,768 of a format with 15 integer bits or more:
+  /// nothing narrows (formats with fewer integer bits take the Fixed path).
+  static constexpr bool open_fits(const World<S>& w, Vec2<S> from, Vec2<S> c) noexcept {
+    if constexpr (S::INT_BITS < 15) return false;
+    constexpr std::int64_t LIM = std::int64_t{48} << S::FRAC_BITS;
+    auto in = [](Vec2<S> p) {
+      return p.x.raw() <= LIM && p.x.raw() >= -LIM && p.y.raw() <= LIM && p.y.raw() >= -LIM;
+    };
+    static_assert(K::GETOPEN_CONE_RATIO.raw() >= 0 && K::GETOPEN_CONE_RATIO < S::one(), "open_fits assumes a ratio in [0, 1)");
+    return in(from) && in(c) && in(w.players[NUM_KEEPERS].pos) && in(w.players[NUM_KEEPERS + 1].pos);
   }
 
   /// The congestion term of a player at offset d from a grid point: 1 / max(|d|, 0.01 m).
@@ -571,33 +643,35 @@ class Players {
         if (i != skip) target[i] = least_congested(g, i);
     } else {
       constexpr std::size_t N = OpenGrid::POINTS;
+      // lo, hi and their sums over all players are read only at open points, inv only where exact: left
+      // unzeroed. A keeper's bound sums leave its own term out of the all-player sums (exact integer sums).
       std::array<bool, N> open{}, exact{};
-      std::array<std::array<std::int64_t, NUM_PLAYERS>, N> lo{}, hi{};
-      std::array<std::array<S, NUM_PLAYERS>, N> inv{};
-      std::array<Vec2<S>, N> point{};
+      std::array<std::array<std::int64_t, NUM_PLAYERS>, N> lo, hi;
+      std::array<std::int64_t, N> lo_all, hi_all;
+      std::array<std::array<S, NUM_PLAYERS>, N> inv;
+      std::array<Vec2<S>, N> point;
       for (std::size_t k = 0; k < N; ++k) {
         point[k] = grid_point(k);
         open[k] = point_open(w, from, point[k]);
         if (!open[k]) continue;
-        for (std::size_t j = 0; j < NUM_PLAYERS; ++j) inv_bounds(w.players[j].pos - point[k], lo[k][j], hi[k][j]);
+        lo_all[k] = hi_all[k] = 0;
+        for (std::size_t j = 0; j < NUM_PLAYERS; ++j) {
+          inv_bounds(w.players[j].pos - point[k], lo[k][j], hi[k][j]);
+          lo_all[k] += lo[k][j];
+          hi_all[k] += hi[k][j];
+        }
       }
       for (std::size_t i = 0; i < NUM_KEEPERS; ++i) {
         if (i == skip) continue;
-        auto sum_of = [&](const std::array<std::int64_t, NUM_PLAYERS>& t) {
-          std::int64_t sum = 0;
-          for (std::size_t j = 0; j < NUM_PLAYERS; ++j)
-            if (j != i) sum += t[j];
-          return sum;
-        };
         std::int64_t least_hi = std::numeric_limits<std::int64_t>::max();
         for (std::size_t k = 0; k < N; ++k)
-          if (open[k] && sum_of(hi[k]) < least_hi) least_hi = sum_of(hi[k]);
+          if (open[k] && hi_all[k] - hi[k][i] < least_hi) least_hi = hi_all[k] - hi[k][i];
         const bool prune = least_hi < std::int64_t{S::max().raw()};
         Vec2<S> best{};
         S best_c = S::max();
         bool found = false;
         for (std::size_t k = 0; k < N; ++k) {
-          if (!open[k] || (prune && sum_of(lo[k]) > least_hi)) continue;
+          if (!open[k] || (prune && lo_all[k] - lo[k][i] > least_hi)) continue;
           if (!exact[k]) {
             exact[k] = true;
             for (std::size_t j = 0; j < NUM_PLAYERS; ++j) inv[k][j] = inv_dist_of(w.players[j].pos - point[k]);
