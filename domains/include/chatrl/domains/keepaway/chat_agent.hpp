@@ -5,7 +5,8 @@
 // probability phi the model is asked, its action taken where confidence >= T, else the default action a0
 // (Hold); otherwise epsilon-greedy on Q. Each keeper is its own agent, as in the framework's three processes,
 // so each has its own phi, decayed per decision (PhiD = 0.999, section 4.3). With phi0 = 0 this is learning
-// with no prior. It is a Brain for Players::decide. RAM: LearningKeepers' plus 3 x sizeof(Ppr) and the model.
+// with no prior. It is a Brain for Players::decide. RAM: LearningKeepers' plus 3 x sizeof(Ppr); the model is
+// held by reference (a header model stays in flash), so it must outlive the keepers.
 #pragma once
 
 #include "chatrl/domains/keepaway/agent.hpp"
@@ -62,6 +63,8 @@ class ChatKeepers {
         ppr_{Reuse(reuse), Reuse(reuse), Reuse(reuse)},
         model_(model),
         rng_(seed, AGENT_STREAM) {}
+  /// The keepers keep a reference to the model: a temporary would dangle.
+  ChatKeepers(Params, PprParams<P, Confidence>, const Model&&, std::uint64_t) = delete;
 
   /// When false, actions are greedy on Q (no model, no exploration) and nothing is learned.
   void set_learning(bool on) noexcept { learning_ = on; }
@@ -113,7 +116,7 @@ class ChatKeepers {
 
   std::array<Learner, NUM_KEEPERS> learners_;
   std::array<Reuse, NUM_KEEPERS> ppr_;
-  Model model_;
+  const Model& model_;
   Pcg32 rng_;
   Tiles tiles_{};
   typename Learner::Values q_{};
