@@ -167,20 +167,25 @@ template <class Shift>
   return (std::int64_t{z} * z + (std::int64_t{1} << (2 * GAUSSIAN_Z_FRAC - 17))) >> (2 * GAUSSIAN_Z_FRAC - 16);
 }
 
-/// Row k's r2 term for a compile-time shift: round(z^2 / 2^24) as gaussian_row_term. For a shift >= 5 and
-/// |z| < 2^27 (49 rows in 50 of the Keepaway model) the high word of acc alone tells the range, and
-/// 256 z^2 + 2^31 = 256 (z^2 + 2^23) makes the term the rounded high word of (16 z)^2: one SMMULR on a DSP core,
-/// three instructions on the Cortex-M3. Else the int64 formula.
+/// For a compile-time shift >= 5: z16 = 16 z with z = acc >> shift, exact when |z| < 2^27 (49 rows in 50 of the
+/// Keepaway model), and whether that holds, as one compare: acc's high word equals z16 >> (36 - shift) exactly
+/// when z fits 28 bits. Then 256 z^2 + 2^31 = 256 (z^2 + 2^23) makes the row term round(z^2 / 2^24) the rounded
+/// high word of z16^2: one SMMULR on a DSP core, three instructions on the Cortex-M3.
+template <class Shift>
+[[gnu::always_inline]] constexpr bool gaussian_z16(std::int64_t acc, Shift, std::int32_t& z16) noexcept {
+  static_assert(Shift::value >= 5, "z16 needs a shift of at least 5");
+  // opaque: else GCC tests the unshifted word with an SBFX, one instruction more than CMP's shifted operand
+  z16 = chatrl::detail::opaque(
+      static_cast<std::int32_t>(static_cast<std::uint32_t>(static_cast<std::uint64_t>(acc) >> Shift::value) << 4));
+  return static_cast<std::int32_t>(static_cast<std::uint64_t>(acc) >> 32) == z16 >> (36 - Shift::value);
+}
+
+/// Row k's r2 term for a compile-time shift: gaussian_row_term, by SMMULR where gaussian_z16 allows.
 template <class Shift>
 [[gnu::always_inline]] constexpr std::int64_t gaussian_row_term_fast(std::int64_t acc, Shift shift) noexcept {
   if constexpr (Shift::value >= 5) {
-    constexpr int HI = Shift::value + 27 - 32;  // |acc >> shift| < 2^27 <=> acc's high word in [-2^HI, 2^HI)
-    const auto hi = static_cast<std::uint32_t>(static_cast<std::uint64_t>(acc) >> 32);
-    if (hi + (std::uint32_t{1} << HI) < (std::uint32_t{2} << HI)) {
-      const auto z16 =
-          static_cast<std::int32_t>(static_cast<std::uint32_t>(static_cast<std::uint64_t>(acc) >> Shift::value) << 4);
-      return chatrl::detail::mul_hi_round(z16, z16);
-    }
+    std::int32_t z16 = 0;
+    if (gaussian_z16(acc, shift, z16)) return chatrl::detail::mul_hi_round(z16, z16);
   }
   return gaussian_row_term(acc, shift);
 }
@@ -360,17 +365,14 @@ template <class Shift>
   return gaussian_budget_refill(bank + b - gaussian_row_term(acc, shift), bank);
 }
 
-/// The window after one row's term. For a shift >= 5 and |z| < 2^27 the term is SMMULR's (16 z)^2 (<= 2^30, as
-/// gaussian_row_term_fast), with the range test as one compare: acc's high word equals 16 z >> (36 - shift)
-/// exactly when acc >> shift fits 28 bits; b >= 0 before, so b - term cannot overflow. Else the int64 term.
+/// The window after one row's term: SMMULR's z16^2 (<= 2^30) where gaussian_z16 allows (b >= 0 before, so
+/// b - term cannot overflow), else the int64 term.
 template <class Shift>
 [[gnu::always_inline]] constexpr std::int32_t gaussian_budget_after(std::int64_t acc, std::int32_t b,
                                                                     std::int64_t& bank, Shift shift) noexcept {
   if constexpr (Shift::value >= 5) {
-    // opaque: else GCC tests the unshifted word with an SBFX, one instruction more than CMP's shifted operand
-    const std::int32_t z16 = chatrl::detail::opaque(
-        static_cast<std::int32_t>(static_cast<std::uint32_t>(static_cast<std::uint64_t>(acc) >> Shift::value) << 4));
-    if (static_cast<std::int32_t>(static_cast<std::uint64_t>(acc) >> 32) == z16 >> (36 - Shift::value)) {
+    std::int32_t z16 = 0;
+    if (gaussian_z16(acc, shift, z16)) {
       b -= chatrl::detail::mul_hi_round(z16, z16);
       return b < 0 ? gaussian_budget_refill(bank + b, bank) : b;
     }
