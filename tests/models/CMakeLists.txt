@@ -67,7 +67,7 @@ endfunction()
 chatrl_committed_header(keepaway_gphat gaussian tests/models/data/keepaway_simple_response.csv "--actions 1,2 --checks 32")
 # The other committed headers of port/demos/models (port/demos/model_bench.cpp): a J48 tree of the same Keepaway
 # demonstration, and the int8 MLP of a recorded Mario player demonstration (tests/models/data/mario_player.csv:
-# `chat-train record --domain mario --source player --episodes 2 --seed 1`, 1060 rows, 62 KiB).
+# `chat-train record --domain mario --source player --episodes 2 --seed 1`, 982 rows, 57 KiB).
 chatrl_committed_header(keepaway_tree tree tests/models/data/keepaway_simple_response.csv "--checks 128")
 chatrl_committed_header(mario_mlp mlp tests/models/data/mario_player.csv "--checks 64")
 # The committed Mario demonstration is what `record` makes today (same options, same bytes).

@@ -46,6 +46,22 @@ TEST_CASE("mario policies: the forward jumper is deterministic and clears a flat
   CHECK(r.score == 1024);
 }
 
+TEST_CASE("mario policies: the benchmark forward jumper on level seed 0 repeats MarioAI's run", "[mario]") {
+  // Research notes 4.2 [M]: on seed 0, d = 0, ForwardJumpingAgent wins at tick 509 with W = 8426, B = 2253,
+  // 75 coins and 15 kills (score = B + 1).
+  auto lv = std::make_unique<mario::Level>();
+  mario::generate_level(*lv, {0, 0, 256, true});
+  auto env = std::make_unique<mario::Env<Px>>();
+  chatrl::Pcg32 rng(1, 2);
+  const auto r = mario::run_policy_episode(*env, *lv, mario::Policy::forward_jumper_run, rng);
+  CHECK(r.status == mario::Status::win);
+  CHECK(r.ticks == 509);
+  CHECK(r.fitness == 8426);
+  CHECK(r.score == 2254);
+  CHECK(r.coins == 75);
+  CHECK(r.kills == 15);
+}
+
 TEST_CASE("mario render: a frame has 15 rows of 21 tiles, Mario, and never overruns", "[mario]") {
   auto lv = std::make_unique<mario::Level>();
   mario::generate_level(*lv, {7, 1, 256, true});

@@ -99,6 +99,30 @@ TEST_CASE("mario level: difficulty 1 gaps are 3 tiles wide, difficulty 3 adds ca
   CHECK(s3.cannons > 2);                           // MarioAI 5.0 cannons
 }
 
+TEST_CASE("mario level: JavaRandom is java.util.Random and level seed 0 is MarioAI's level 0", "[mario]") {
+  mario::JavaRandom r(0);
+  CHECK(r.next_int() == -1155484576);  // new java.util.Random(0).nextInt()
+  auto lv = std::make_unique<mario::Level>();
+  mario::generate_level(*lv, {0, 0, 256, true});
+  // Research notes 4.2 [M]: MarioAI's seed-0 level holds 285 coins (tiles, coin blocks and multi-coin contents).
+  std::uint32_t coins = lv->count(mario::COIN) + lv->count(mario::Q_COIN) + lv->count(mario::BRICK_COIN);
+  for (std::size_t i = 0; i < lv->num_multi; ++i) coins += lv->multi_coins[i] - 1U;  // Java counts N, N + 1 come out
+  CHECK(coins == 285);
+  CHECK(lv->count(mario::COIN) == 169);
+}
+
+TEST_CASE("mario level: difficulty 0 and 1 statistics equal the notes' MarioAI table (100 seeds)", "[mario]") {
+  // Notes section 5 [M]: d = 0: 5.1 pipes, 143 coin tiles, 0.44 piranhas; d = 1: 3.8 gaps, 5.9 pipes, 92 coins.
+  const Stats s0 = stats(0, 100);
+  CHECK(s0.pipes == Approx(5.10).margin(0.005));
+  CHECK(s0.coins == Approx(142.9).margin(0.05));
+  CHECK(s0.piranhas == Approx(0.44).margin(0.005));
+  const Stats s1 = stats(1, 100);
+  CHECK(s1.gaps == Approx(3.84).margin(0.005));
+  CHECK(s1.pipes == Approx(5.91).margin(0.005));
+  CHECK(s1.coins == Approx(92.3).margin(0.05));
+}
+
 TEST_CASE("mario level: a flat level is ground from row 12 with the exit above the last column", "[mario]") {
   auto lv = std::make_unique<mario::Level>();
   mario::flat_level(*lv, 12);

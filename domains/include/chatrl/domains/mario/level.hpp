@@ -3,13 +3,12 @@
 // port of MarioAI 0.1.9 LevelGenerator (research notes section 5): a safe start straight, then zones drawn
 // with weights straight 20, hill-straight 1, tubes 2+d, gaps 3d, cannons -10+5d (dead ends weigh 2+2d but
 // are disabled, as by default, so their draw builds nothing), decorations (block rows, coin rows), one
-// enemy scan per zone and an exit column. The four java.util.Random streams become four Pcg32 streams of
-// the level seed, so layouts differ from Java's but follow the same distributions; the same seed gives the
-// same bytes on every target. RAM: 256 x 15 tile bytes + 256 templates x 4 B + 64 multi-coin counters.
+// enemy scan per zone and an exit column. The generator's java.util.Random streams are reproduced bit for
+// bit (JavaRandom), so level seed s is MarioAI's level s (overground, levelSeed = s + type 0); the same seed
+// gives the same bytes on every target. RAM: 256 x 15 tile bytes + 256 templates x 4 B + 64 multi-coin counters.
 #pragma once
 
 #include "chatrl/domains/mario/spec.hpp"
-#include "chatrl/rng.hpp"
 
 #include <array>
 #include <cstdint>
@@ -167,10 +166,154 @@ struct Level {
   }
 };
 
-/// Stream ids of the four generator RNGs (LevelGenerator's globalRandom, creaturesRandom, dxRnd; the
-/// ceiling stream of underground levels is not needed for overground levels).
-inline constexpr std::uint64_t STREAM_LAYOUT = 0x6d6c61796f7574ULL, STREAM_CREATURES = 0x6d63726561747572ULL,
-                               STREAM_DX = 0x6d64787264ULL;
+/// java.util.Random, bit for bit (research notes 6.1): the 48-bit LCG with multiplier 0x5DEECE66D and
+/// addend 0xB, the scrambled seed, nextInt(n) with its power-of-two and rejection branches, nextBoolean, and
+/// the integer part of nextGaussian (the polar method with its cached second value). LevelGenerator seeds its
+/// four streams with the same seed, so MarioAI's level seed s gives MarioAI's level s here.
+class JavaRandom {
+ public:
+  constexpr explicit JavaRandom(std::uint64_t seed = 0) noexcept { set_seed(seed); }
+  constexpr void set_seed(std::uint64_t seed) noexcept {
+    state_ = (seed ^ MULTIPLIER) & MASK;
+    have_gaussian_ = false;
+  }
+  /// Random.next(bits): the top bits of the 48-bit state, as Java's signed int.
+  constexpr std::int32_t next(std::int32_t bits) noexcept {
+    state_ = (state_ * MULTIPLIER + ADDEND) & MASK;
+    const std::uint64_t v = state_ >> static_cast<unsigned>(48 - bits);
+    const std::uint32_t u = static_cast<std::uint32_t>(v);
+    return u >= 0x80000000U ? static_cast<std::int32_t>(static_cast<std::int64_t>(u) - 0x100000000LL)
+                            : static_cast<std::int32_t>(u);
+  }
+  /// Random.nextInt(bound), bound > 0.
+  constexpr std::int32_t next_int(std::int32_t bound) noexcept {
+    if ((bound & -bound) == bound)
+      return static_cast<std::int32_t>((static_cast<std::int64_t>(bound) * next(31)) >> 31);
+    std::int32_t bits = 0, val = 0;
+    do {
+      bits = next(31);
+      val = bits % bound;
+    } while (static_cast<std::int64_t>(bits) - val + (bound - 1) > 0x7fffffffLL);  // Java's int overflow test
+    return val;
+  }
+  constexpr std::int32_t next_int() noexcept { return next(32); }
+  constexpr bool next_boolean() noexcept { return next(1) != 0; }
+  /// (int) nextGaussian(), in integers only. The polar method draws v1, v2 = X / 2^52 - 1 (X of 53 bits)
+  /// until s = v1^2 + v2^2 is in (0, 1) and returns v1 * m, caching v2 * m, with m = sqrt(-2 ln s / s). Their
+  /// integer parts are k = max{k : k^2 <= 2 (v^2 / s) (-ln s)}, evaluated here in 64-bit fixed point (error
+  /// about 2^-55, so a level differs from Java's only if a draw falls that close to an integer).
+  constexpr std::int32_t next_gaussian_int() noexcept {
+    if (have_gaussian_) {
+      have_gaussian_ = false;
+      return cached_gaussian_;
+    }
+    U128 a2{}, b2{}, sum{};
+    bool a_negative = false, b_negative = false;
+    for (;;) {
+      const std::int64_t a = next_53() - (std::int64_t{1} << 52), b = next_53() - (std::int64_t{1} << 52);
+      a_negative = a < 0;
+      b_negative = b < 0;
+      a2 = square(a);
+      b2 = square(b);
+      sum = add(a2, b2);
+      if (sum.hi >= (std::uint64_t{1} << 40) || (sum.hi == 0 && sum.lo == 0)) continue;  // s >= 1 or s == 0
+      break;
+    }
+    const std::int32_t n = bit_length(sum);  // s = sum / 2^104, sum in [2^(n-1), 2^n)
+    const std::uint64_t f = top64(sum, n);   // f / 2^63 = sum / 2^(n-1), in [1, 2)
+    // -ln s = (105 - n) ln 2 - ln(f / 2^63), in Q56.
+    const std::uint64_t minus_ln_s =
+        static_cast<std::uint64_t>(105 - n) * LN2_Q56 - (ln_mantissa_q62(f) >> 6U);
+    cached_gaussian_ = gaussian_part(b2, sum, n, minus_ln_s, b_negative);
+    have_gaussian_ = true;
+    return gaussian_part(a2, sum, n, minus_ln_s, a_negative);
+  }
+
+ private:
+  static constexpr std::uint64_t MULTIPLIER = 0x5DEECE66DULL, ADDEND = 0xBULL, MASK = (std::uint64_t{1} << 48) - 1;
+  static constexpr std::uint64_t LN2_Q56 = 49946518145322873ULL;  // ln 2 * 2^56
+
+  struct U128 {
+    std::uint64_t hi = 0, lo = 0;
+  };
+  static constexpr U128 mul(std::uint64_t x, std::uint64_t y) noexcept {
+    const std::uint64_t x0 = x & 0xffffffffU, x1 = x >> 32U, y0 = y & 0xffffffffU, y1 = y >> 32U;
+    const std::uint64_t p00 = x0 * y0, p01 = x0 * y1, p10 = x1 * y0, p11 = x1 * y1;
+    const std::uint64_t mid = (p00 >> 32U) + (p01 & 0xffffffffU) + (p10 & 0xffffffffU);
+    return U128{p11 + (p01 >> 32U) + (p10 >> 32U) + (mid >> 32U), (mid << 32U) | (p00 & 0xffffffffU)};
+  }
+  static constexpr U128 square(std::int64_t v) noexcept {
+    const std::uint64_t m = v < 0 ? static_cast<std::uint64_t>(-v) : static_cast<std::uint64_t>(v);
+    return mul(m, m);
+  }
+  static constexpr U128 add(U128 x, U128 y) noexcept {
+    const std::uint64_t lo = x.lo + y.lo;
+    return U128{x.hi + y.hi + (lo < x.lo ? 1U : 0U), lo};
+  }
+  static constexpr std::int32_t bit_length(U128 x) noexcept {
+    std::int32_t n = 0;
+    for (std::uint64_t w = x.hi; w != 0; w >>= 1U) ++n;
+    if (n > 0) return n + 64;
+    for (std::uint64_t w = x.lo; w != 0; w >>= 1U) ++n;
+    return n;
+  }
+  /// The 64 bits of x below its top bit's position n - 1, as x * 2^(64 - n) (truncated).
+  static constexpr std::uint64_t top64(U128 x, std::int32_t n) noexcept {
+    if (n <= 64) return x.lo << static_cast<unsigned>(64 - n);
+    const auto r = static_cast<unsigned>(n - 64);
+    return (x.hi << (64U - r)) | (x.lo >> r);  // r in 1..40
+  }
+  /// floor(n * 2^bits / d) for n <= d, d > 0 (long division; 64-bit registers only).
+  static constexpr std::uint64_t div_shift(std::uint64_t n, std::uint64_t d, std::int32_t bits) noexcept {
+    if (n >= d) return std::uint64_t{1} << static_cast<unsigned>(bits);
+    std::uint64_t q = 0, r = n;
+    for (std::int32_t i = 0; i < bits; ++i) {
+      const bool carry = (r >> 63U) != 0;
+      r <<= 1U;
+      q <<= 1U;
+      if (carry || r >= d) {
+        r -= d;
+        q |= 1U;
+      }
+    }
+    return q;
+  }
+  static constexpr std::uint64_t mul_shift62(std::uint64_t x, std::uint64_t y) noexcept {
+    const U128 p = mul(x, y);
+    return (p.hi << 2U) | (p.lo >> 62U);
+  }
+  /// ln(f / 2^63) for f in [2^63, 2^64), in Q62: 2 atanh z with z = (f - 2^63) / (f + 2^63) < 1/3.
+  static constexpr std::uint64_t ln_mantissa_q62(std::uint64_t f) noexcept {
+    const std::uint64_t z = div_shift((f - (std::uint64_t{1} << 63)) >> 1U, (f >> 1U) + (std::uint64_t{1} << 62), 62);
+    const std::uint64_t z2 = mul_shift62(z, z);
+    std::uint64_t term = z, sum = 0;
+    for (std::uint64_t k = 1; term != 0; k += 2) {
+      sum += term / k;
+      term = mul_shift62(term, z2);
+    }
+    return 2 * sum;
+  }
+  /// trunc(v * m) from v^2 (as a 128-bit square of the 53-bit draw), the sum of both squares (bit length n)
+  /// and -ln s in Q56: |k| = max{k : k^2 <= 2 (v^2 / sum) (-ln s)}.
+  static constexpr std::int32_t gaussian_part(U128 v2, U128 sum, std::int32_t n, std::uint64_t minus_ln_s,
+                                              bool negative) noexcept {
+    const auto drop = static_cast<unsigned>(n > 64 ? n - 64 : 0);  // v2 <= sum: both fit 64 bits after this
+    const std::uint64_t v = drop == 0 ? v2.lo : (v2.hi << (64U - drop)) | (v2.lo >> drop);
+    const std::uint64_t d = drop == 0 ? sum.lo : (sum.hi << (64U - drop)) | (sum.lo >> drop);
+    const std::uint64_t ratio = div_shift(v, d, 62);                  // v^2 / s in Q62, <= 1
+    const std::uint64_t q = 2 * mul_shift62(ratio, minus_ln_s);       // v^2 (-2 ln s) / s in Q56, < 2^63
+    std::int32_t k = 0;
+    while (k < 12 && (static_cast<std::uint64_t>((k + 1) * (k + 1)) << 56U) <= q) ++k;
+    return negative ? -k : k;
+  }
+  constexpr std::int64_t next_53() noexcept {
+    return (static_cast<std::int64_t>(next(26)) << 27) + static_cast<std::int64_t>(next(27));
+  }
+
+  std::uint64_t state_ = 0;
+  bool have_gaussian_ = false;
+  std::int32_t cached_gaussian_ = 0;
+};
 
 namespace detail {
 
@@ -180,9 +323,9 @@ class Generator {
       : lv_(level),
         d_(c.difficulty < 0 ? 0 : c.difficulty),
         enemies_(c.enemies),
-        layout_(c.seed, STREAM_LAYOUT),
-        creatures_(c.seed, STREAM_CREATURES),
-        dx_(c.seed, STREAM_DX) {}
+        layout_(c.seed),
+        creatures_(c.seed),
+        dx_(c.seed) {}
 
   void run() noexcept {
     odds_ = {20, 1, 2 + d_, 3 * d_, -10 + 5 * d_, 2 + 2 * d_};
@@ -212,29 +355,24 @@ class Generator {
  private:
   static constexpr std::int32_t H = HEIGHT_TILES, DEFAULT_FLOOR = -1, ANY_HEIGHT = -1, INFINITE = 0x7fffffff;
 
-  std::int32_t next(std::int32_t n) noexcept { return static_cast<std::int32_t>(layout_.below(static_cast<std::uint32_t>(n))); }
-  bool next_bool() noexcept { return (layout_.next_u32() >> 31U) != 0; }
+  std::int32_t next(std::int32_t n) noexcept { return layout_.next_int(n); }
+  bool next_bool() noexcept { return layout_.next_boolean(); }
   bool empty(std::int32_t x, std::int32_t y) const noexcept { return lv_.at(x, y) == EMPTY; }
 
-  /// (int) of a standard normal draw (LevelGenerator.addEnemy's dx): |k| by the normal's CDF at 1..5.
-  std::int32_t gaussian_int() noexcept {
-    static constexpr std::array<std::uint32_t, 5> cdf = {2932129042U, 4099545151U, 4283371760U, 4294695242U,
-                                                         4294964834U};  // 2^32 * erf(k / sqrt 2)
-    const std::uint32_t u = dx_.next_u32();
-    std::int32_t k = 0;
-    while (k < 5 && u >= cdf[static_cast<std::size_t>(k)]) ++k;
-    if (k == 0) return 0;
-    return (dx_.next_u32() >> 31U) != 0 ? -k : k;
-  }
+  /// (int) dxRnd.nextGaussian() (LevelGenerator.addEnemy's dx).
+  constexpr std::int32_t gaussian_int() noexcept { return dx_.next_gaussian_int(); }
 
-  /// RandomCreatureGenerator.nextCreature: goomba at d = 0, six kinds at d = 1..2, nine from d = 3.
+  /// RandomCreatureGenerator.nextCreature: it always draws one of nine kinds, then replaces it by a goomba
+  /// at d = 0 or by a second draw of six kinds at d = 1..2.
   Kind next_creature() noexcept {
-    static constexpr std::array<Kind, 9> kinds = {Kind::goomba,      Kind::goomba_winged,      Kind::red_koopa,
-                                                  Kind::red_koopa_winged, Kind::green_koopa, Kind::green_koopa_winged,
+    // RandomCreatureGenerator.kinds: g, gw, gk, gkw, rk, rkw, s, sw, gww.
+    static constexpr std::array<Kind, 9> kinds = {Kind::goomba,      Kind::goomba_winged,      Kind::green_koopa,
+                                                  Kind::green_koopa_winged, Kind::red_koopa, Kind::red_koopa_winged,
                                                   Kind::spiky,       Kind::spiky_winged,       Kind::wave_goomba};
+    const Kind nine = kinds[static_cast<std::size_t>(creatures_.next_int(9))];
     if (d_ == 0) return Kind::goomba;
-    const std::uint32_t n = d_ < 3 ? 6U : 9U;
-    return kinds[creatures_.below(n)];
+    if (d_ < 3) return kinds[static_cast<std::size_t>(creatures_.next_int(6))];
+    return nine;
   }
 
   void add_enemy(std::int32_t x, std::int32_t y) noexcept {
@@ -261,7 +399,7 @@ class Generator {
     std::int32_t placed = 0;
     for (std::int32_t yy = H; yy > 0; --yy) {
       if (lv_.at(x, yy) == EMPTY &&
-          static_cast<std::int32_t>(creatures_.below(static_cast<std::uint32_t>(d_ + 1))) + 1 > (d_ + 1) / 2 &&
+          creatures_.next_int(d_ + 1) + 1 > (d_ + 1) / 2 &&
           placed < d_ + 1 && lv_.template_at(x, yy) < 0) {
         add_enemy(x, yy);
         ++placed;
@@ -284,7 +422,7 @@ class Generator {
     if (vfloor == DEFAULT_FLOOR) {
       floor = H - 1 - next(4);
     } else {
-      layout_.next_u32();
+      layout_.next_int();
     }
     const std::int32_t y1 = floor_height != INFINITE ? floor + floor_height : H;
     for (std::int32_t x = xo; x < xo + length; ++x)
@@ -328,7 +466,7 @@ class Generator {
     if (vfloor == DEFAULT_FLOOR) {
       floor = H - 1 - next(4);
     } else {
-      layout_.next_u32();
+      layout_.next_int();
     }
     std::int32_t x_tube = xo + 1 + next(4);
     std::int32_t tube_height = floor - next(3) - 1;  // the row of the tube's top
@@ -397,7 +535,7 @@ class Generator {
     if (vfloor == DEFAULT_FLOOR) {
       floor = H - 1 - next(4);
     } else {
-      layout_.next_u32();
+      layout_.next_int();
     }
     if (floor_height == INFINITE) floor_height = H - floor;
     std::int32_t x_cannon = xo + 1 + next(4);
@@ -505,7 +643,7 @@ class Generator {
   Level& lv_;
   std::int32_t d_;
   bool enemies_;
-  Pcg32 layout_, creatures_, dx_;
+  JavaRandom layout_, creatures_, dx_;  // globalRandom, creaturesRandom, dxRnd
   std::array<std::int32_t, 6> odds_{};
   std::int32_t total_odds_ = 1;
 };
