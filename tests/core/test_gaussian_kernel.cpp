@@ -201,6 +201,8 @@ TEST_CASE("gaussian: gaussian_row_dot sums any length exactly", "[gaussian]") {
 }
 
 TEST_CASE("gaussian: the pruning distance is exactly where the posterior's exp becomes 0", "[gaussian]") {
+  // EXP_Q26_ZERO_CUT (= GAUSSIAN_PRUNE_CUT) is also where the MLP's softmax stops adding terms (mlp.hpp).
+  STATIC_REQUIRE(cf::EXP_Q26_ZERO_CUT == cf::detail::GAUSSIAN_PRUNE_CUT);
   // gaussian_scores_core stops a cluster whose score is below the running maximum - GAUSSIAN_PRUNE_CUT; that is
   // exact only if gaussian_decide_raw's exp (Q26, of d = g - g_max in Q16, for d >= -GAUSSIAN_CUT) is 0 for every
   // such d, in both scales (softmax doubles d). Every raw d from -24 up to the cut, and the first one past it.

@@ -96,10 +96,9 @@ constexpr std::int64_t clamp64(std::int64_t v, std::int64_t lim) noexcept {
 
 inline constexpr int GAUSSIAN_Z_FRAC = 20;  ///< W (x - mu) in Q20; saturates at +-2^11 whitened units
 inline constexpr std::int64_t GAUSSIAN_CUT = std::int64_t{24} << 16;  ///< exp(-24) = 3.8e-11: below the Q1.30 LSB
-/// The pruning distance: gaussian_decide_raw's exp (Q26) of any d <= -1226505 / 2^16 = -18.71498 is exactly 0
-/// (tests/core/test_gaussian_kernel.cpp checks every raw value from -24 up), so a cluster more than this far
-/// below the running maximum adds exactly nothing to the posterior, in either scale (softmax doubles d).
-inline constexpr std::int64_t GAUSSIAN_PRUNE_CUT = 1226504;
+/// The pruning distance (EXP_Q26_ZERO_CUT): a cluster more than this far below the running maximum adds exactly
+/// nothing to the posterior, in either scale (softmax doubles d).
+inline constexpr std::int64_t GAUSSIAN_PRUNE_CUT = EXP_Q26_ZERO_CUT;
 /// The score of a cluster the pruned kernel stopped early: below every use (exp underflow, never the best).
 inline constexpr std::int64_t GAUSSIAN_PRUNED = INT64_MIN / 4;
 /// A header's model of up to this many features has its rows unrolled (NF (NF + 1) / 2 multiply-adds of code:

@@ -309,7 +309,7 @@ constexpr void fully_connected_s32(const std::int8_t* in, std::size_t n_in, cons
 constexpr void softmax_max_s32(const std::int32_t* acc, std::size_t n, Requant scale, std::size_t& action,
                                std::int32_t& confidence_raw) noexcept {
   using E = Fixed<std::int32_t, 26>;
-  constexpr std::int64_t CUT = std::int64_t{24} << 16;
+  constexpr std::int64_t CUT = EXP_Q26_ZERO_CUT;  // beyond it a term's exp is 0 raw: skipping it changes nothing
   const RequantStep step = requant_step(scale);
   action = 0;
   for (std::size_t i = 1; i < n; ++i)

@@ -13,10 +13,17 @@
 
 #include <array>
 #include <cstddef>
+#include <cstdint>
 #include <type_traits>
 #include <utility>
 
 namespace chatrl::confidence {
+
+/// Softmax and posterior terms are exp(d) in Q26 (fixed_math's exp on Fixed<int32, 26>) of a Q16 difference d <= 0
+/// to the maximum: for every d <= -1226505 / 2^16 = -18.71498 that exp is exactly 0 raw, and for every d above it
+/// it is not (tests/core/test_gaussian_kernel.cpp checks every raw value from -24 up). A term further than this
+/// below the maximum adds exactly nothing, so kernels may skip it.
+inline constexpr std::int64_t EXP_Q26_ZERO_CUT = 1226504;
 
 template <class Confidence>
 struct Prediction {
