@@ -49,7 +49,7 @@ void append_kwy(std::string& log, const ka::EpisodeRecord& r) {
 /// What the players perceive (--vision, --see): see spec.hpp Rules and domains/keepaway/README.md, "Perception".
 struct Perception {
   std::string vision = "quantised";  // exact | quantised (the ball) | all (the ball, and the players for the holder)
-  bool see_150ms = false;
+  bool see_150ms = true;
   template <class S>
   void apply(ka::Rules<S>& r) const {
     r.quantised_vision = vision != "exact";
@@ -61,7 +61,7 @@ struct Perception {
 Perception parse_perception(const Args& args) {
   Perception p;
   p.vision = args.choice("vision", "quantised", {"quantised", "exact", "all"});
-  p.see_150ms = args.choice("see", "cycle", {"cycle", "150ms"}) == "150ms";
+  p.see_150ms = args.choice("see", "150ms", {"cycle", "150ms"}) == "150ms";
   return p;
 }
 

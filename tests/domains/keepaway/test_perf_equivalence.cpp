@@ -312,6 +312,7 @@ TEST_CASE("players: the 150 ms see cadence sees two cycles of three and is deter
 TEST_CASE("players: without the cadence decide() does not depend on carried beliefs", "[keepaway][players]") {
   using S = Q16_16;
   Game<S> game(Era::v19, 3);
+  game.sim().rules_mut().see_cadence = false;  // the cadence is on by default
   BenchmarkPolicy<S> p1(PolicyKind::hand, 3), p2(PolicyKind::hand, 3);
   std::array<KeeperMemory, NUM_KEEPERS> m1{}, m2{};
   Beliefs<S> stale{};

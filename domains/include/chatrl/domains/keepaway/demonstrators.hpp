@@ -35,16 +35,17 @@ constexpr const char* to_string(DemonstratorKind d) noexcept {
 
 inline constexpr std::uint64_t DEMONSTRATOR_STREAM = 0x64656d6f6e737472ULL;  // "demonstr"
 
-/// The demonstrators' knobs. The defaults were picked by sweeps in this simulator (v19 rules, 300-500
-/// episodes each, seed 7) for Table 1's means: simple_close_m in {1, 2, 3, 4.5, 5, 5.25, 6, 7} gave 12.5,
-/// 21.2, 20.8, 13.5, 11.2, 10.0, 8.1, 6.5 s (5 m, the hand-coded rule's own distance: 11.3 s over 500);
-/// complex at 8 m with margin {15, 30, 36, 40, 45} gave 11.8, 11.7, 10.3, 9.8, 8.9 s; novice with
-/// {50, 70, 100} random decisions per mille gave 8.5, 7.7, 7.0 s (70: 8.0 s over 500).
+/// The demonstrators' knobs. The defaults were picked by sweeps in this simulator (v19 rules, 500 episodes each,
+/// seed 7) for Table 1's means, and picked again when the framework's close intercept and the 150 ms see cadence
+/// became the default: simple_close_m in {3, 3.5, 4, 4.1, 4.25, 4.5, 5} gave 10.97, 11.39, 11.01, 11.10, 10.64,
+/// 9.70, 8.85 s; complex (close, margin) in {(8, 36), (8, 20), (7, 36), (6, 36), (6, 28), (6, 20), (5, 36)} gave
+/// 8.42, 8.83, 8.56, 9.68, 9.26, 10.12, 9.91 s; novice with 70 random decisions per mille (and simple_close_m
+/// 4.25) 7.13 s, with 55 7.27 s. (Before that change: 5 m, (8 m, 36) and 70: 11.3, 10.3 and 8.0 s.)
 template <class S>
 struct DemonstratorParams {
-  S simple_close_m = S::from_int(5);
-  S complex_close_m = S::from_int(8);
-  S complex_margin = S::from_int(36);
+  S simple_close_m = S::from_ratio(17, 4);
+  S complex_close_m = S::from_int(6);
+  S complex_margin = S::from_int(20);
   std::uint32_t novice_random_per_mille = 70;
 };
 

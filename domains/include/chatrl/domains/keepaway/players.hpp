@@ -343,9 +343,9 @@ class Players {
     return true;
   }
 
-  /// The distance at which a moving player counts as having reached the ball: inside the kickable area
-  /// with a margin for the noise of its last step.
-  static constexpr S reach_m() noexcept { return P::PLAYER_SIZE_M + P::KICKABLE_MARGIN_M; }
+  /// The distance at which a moving player counts as having reached the ball: the kickable distance, as the
+  /// framework's predictCommandToInterceptBall (dMaxDist = getMaximalKickDist = 1.085 m).
+  static constexpr S reach_m() noexcept { return P::KICKABLE_AREA_M; }
 
   /// Interception estimates and squared ball distances of this cycle; the takers' estimates only when
   /// `takers` (with quantised vision the takers estimate from their own view instead).
@@ -422,6 +422,124 @@ class Players {
     return Command<S>::dash(clamp((along - fwd) / P::DASH_POWER_RATE, -P::MAX_POWER, P::MAX_POWER));
   }
 
+  /// BasicPlayer::intercept: interceptClose when the ball can be reached in under 3 cycles and it finds a
+  /// command; else, when the position rolled out min(t, 4) cycles is within 0.5 m of the interception point, no
+  /// move (predictCommandToInterceptBall returns CMD_ILLEGAL and intercept turns the body to the player's own
+  /// angle 0); else the move toward the interception point. The takers' own angle 0 is global 180 deg (the right
+  /// side's world model is mirrored). `w` is the world as player i believes it.
+  static Command<S> intercept_cmd(const World<S>& w, std::size_t i, const Intercept<S>& ic,
+                                  const Rules<S>& rules) noexcept {
+    const Body<S>& p = w.players[i];
+    const bool taker = i >= static_cast<std::size_t>(NUM_KEEPERS);
+    const S own0 = taker ? P::PI : S{};
+    if (ic.cycles < K::CLOSE_INTERCEPT_CYCLES) {
+      const Command<S> c = intercept_close(w, i, own0, taker, rules);
+      if (c.type != CommandType::none) return c;
+    }
+    const int roll = ic.cycles < 4 ? ic.cycles : 4;
+    const Vec2<S> rolled = p.pos + p.vel * Kin::PLAYER_ROLL[static_cast<std::size_t>(roll)];
+    if (norm_below(rolled - ic.point, K::INTERCEPT_STAND_M))
+      return turn_to(Body<S>{p.pos + p.vel, p.vel, p.acc, p.angle}, p.pos + polar(S::one(), own0));  // turnBodyToPoint
+    return intercept(p, ic);
+  }
+
+  /// Position after one dash of `power` (no noise), the speed capped at the rules' player_speed_max.
+  static Vec2<S> after_dash(const Body<S>& p, S power, const Rules<S>& rules) noexcept {
+    return p.pos + limit(p.vel + polar(power * P::DASH_POWER_RATE, p.angle), rules.player_speed_max);
+  }
+  /// getPowerForDash(rel, 1 cycle): the along-body distance (capped at player_speed_max) less the forward speed.
+  static S power_for_dash1(const Body<S>& p, Vec2<S> rel, const Rules<S>& rules) noexcept {
+    const Vec2<S> dir = polar(S::one(), p.angle);
+    S acc = dot(dir, rel);
+    if (acc > rules.player_speed_max) acc = rules.player_speed_max;
+    acc -= dot(dir, p.vel);
+    return clamp(acc / P::DASH_POWER_RATE, -P::MAX_POWER, P::MAX_POWER);
+  }
+
+  /// BasicPlayer::interceptClose (none = CMD_ILLEGAL). dash1: one dash onto the body line at 0.385 + 0.7/6 m from
+  /// the ball's next position (the point further along the own x axis first), or toward the ball, if it ends
+  /// within 0.95 x 1.085 m of it. An opponent within 3 m: dash1. Else turn toward the own angle 0 if the ball stays
+  /// within 0.8 x 1.085 m after one (or two) turns and the body then lies within 25 deg of it; else, facing more
+  /// than 25 deg off, collide with the ball on purpose (collideWithBall) or stop with a dash if the ball comes
+  /// within 0.8 x 1.085 m; else the possible turn; else dash1.
+  static Command<S> intercept_close(const World<S>& w, std::size_t i, S own0, bool taker,
+                                    const Rules<S>& rules) noexcept {
+    const Body<S>& p = w.players[i];
+    const S kick_d = P::KICKABLE_AREA_M;
+    const S ball_speed = norm(w.ball.vel);
+    // 3 player_speed_max + (1 + ball_decay) ball_speed_max + kickable distance
+    const S far = rules.player_speed_max * 3 + (S::one() + P::BALL_DECAY) * rules.ball_speed_max + kick_d;
+    if (!norm_within(w.ball.pos - p.pos, far)) return {};
+    const Vec2<S> pred1 = p.pos + p.vel;
+    const Vec2<S> b1 = w.ball.pos + w.ball.vel;
+    const Vec2<S> b2 = b1 + w.ball.vel * P::BALL_DECAY;
+    bool opp_close = false;
+    const std::size_t lo = taker ? 0 : NUM_KEEPERS, hi = taker ? NUM_KEEPERS : NUM_PLAYERS;
+    for (std::size_t j = lo; j < hi; ++j)
+      if (norm2(w.players[j].pos - p.pos) < K::CLOSE_OPPONENT_M * K::CLOSE_OPPONENT_M) opp_close = true;
+    const S ang_turn = wrap_angle(own0 - p.angle);
+    const S thr25 = K::CLOSE_TURN_RAD;
+    const S keep = kick_d * K::CLOSE_KEEP_FRACTION;
+    Command<S> dash1{};
+    {
+      const Vec2<S> dir = polar(S::one(), p.angle);
+      const Vec2<S> rel = b1 - pred1;
+      const S t0 = dot(rel, dir);
+      const S perp = cross(dir, rel);
+      const S r = P::BALL_PLAYER_MIN_M + P::KICKABLE_MARGIN_M / 6;
+      const S reach = kick_d * K::CLOSE_REACH_FRACTION;
+      if (abs(perp) <= r) {
+        const S h = sqrt(r * r - perp * perp);
+        Vec2<S> s1 = pred1 + dir * (t0 - h), s2 = pred1 + dir * (t0 + h);
+        if (taker ? s2.x < s1.x : s2.x > s1.x) {
+          const Vec2<S> t = s1;
+          s1 = s2;
+          s2 = t;
+        }
+        const S pw1 = power_for_dash1(p, s1 - p.pos, rules);
+        if (norm_below(after_dash(p, pw1, rules) - b1, reach)) {
+          dash1 = Command<S>::dash(pw1);
+        } else {
+          const S pw2 = power_for_dash1(p, s2 - p.pos, rules);
+          if (norm_below(after_dash(p, pw2, rules) - b1, reach)) dash1 = Command<S>::dash(pw2);
+        }
+      }
+      if (dash1.type == CommandType::none) {
+        const S pw = power_for_dash1(p, b1 - p.pos, rules);
+        if (norm_below(after_dash(p, pw, rules) - b1, reach)) dash1 = Command<S>::dash(pw);
+      }
+    }
+    if (opp_close && dash1.type != CommandType::none) return dash1;
+    const Command<S> turn1 = turn_to(Body<S>{pred1, p.vel, p.acc, p.angle}, pred1 + polar(S::one(), own0));
+    const S body1 = wrap_angle(p.angle + turn1.power / (S::one() + P::INERTIA_MOMENT * norm(p.vel)));
+    Command<S> can_turn{};
+    if (norm_below(pred1 - b1, keep)) {
+      can_turn = turn1;
+      if (abs(wrap_angle(own0 - body1)) < thr25) return turn1;
+    }
+    {
+      const Vec2<S> v1 = p.vel * P::PLAYER_DECAY;
+      const S div = S::one() + P::INERTIA_MOMENT * norm(v1);
+      const S body2 = wrap_angle(body1 + clamp(wrap_angle(own0 - body1) * div, -P::PI, P::PI) / div);
+      if (norm_below(pred1 + v1 - b2, keep)) {
+        can_turn = turn1;
+        if (abs(wrap_angle(own0 - body2)) < thr25) return turn1;
+      }
+    }
+    if (abs(ang_turn) > thr25) {
+      if (norm_within(w.ball.pos - p.pos, ball_speed + rules.player_speed_max)) {  // collideWithBall
+        if (norm_below(pred1 - b1, P::BALL_PLAYER_MIN_M))
+          return turn_to(Body<S>{pred1, p.vel, p.acc, p.angle}, p.pos + polar(S::one(), own0));
+        const S pw = power_for_dash1(p, b1 - p.pos, rules);
+        if (norm_below(after_dash(p, pw, rules) - b1, P::BALL_PLAYER_MIN_M)) return Command<S>::dash(pw);
+      }
+      const S stop = power_for_dash1(p, Vec2<S>{}, rules);  // dashToPoint(own position)
+      if (norm_below(after_dash(p, stop, rules) - b2, keep)) return Command<S>::dash(stop);
+    }
+    if (can_turn.type != CommandType::none) return can_turn;
+    return dash1;
+  }
+
   // ---- ball skills ----
 
   /// Kick command giving the ball the acceleration `accel` (clipped to full power), or none if out of reach.
@@ -465,9 +583,13 @@ class Players {
     const S spot_dist = P::BALL_PLAYER_MIN_M + ratio * P::KICKABLE_MARGIN_M;
     const Vec2<S> next = h.pos + h.vel;
     const Vec2<S> spot = next + polar(spot_dist, dir);
-    const Vec2<S> near = h.pos + polar(ratio, dir);
+    // BasicPlayer::holdBall tests the ball against pos + polar(ratio, ang) with ang the body-relative kick angle
+    // (0 without a near opponent) taken as a global one; the turn goes toward the player's own opponent goal,
+    // (52.5, 0) for the keepers and (-52.5, 0) for the takers (the right side's world model is mirrored).
+    const S rel = norm2(o.pos - ball.pos) < K::HOLD_TAKER_NEAR_M * K::HOLD_TAKER_NEAR_M ? wrap_angle(dir - h.angle) : S{};
+    const Vec2<S> near = h.pos + polar(ratio, rel);
     if (norm(ball.pos - near) < K::HOLD_TURN_TOL_M && norm(ball.pos + ball.vel - next) < K::HOLD_STAY_M)
-      return turn_to(h, Vec2<S>{K::GOAL_X_M, S{}});
+      return turn_to(h, Vec2<S>{keeper ? K::GOAL_X_M : -K::GOAL_X_M, S{}});
     return kick_to_spot(h, ball, spot);
   }
 
@@ -482,8 +604,10 @@ class Players {
   }
 
   /// directPass / kickTo(target, end speed 1.2): one kick if the needed power is within 105 % (130 % with a
-  /// taker within 2 m); an unreachable speed kicks at full power if that gives >= 0.85 x 2.7 m/cycle; otherwise
-  /// a repositioning kick puts the ball 0.497 m in front of the body for a later cycle.
+  /// taker within 2 m of the ball); above 100 % the kick is accelerateBallToVelocity's full-power kick along the
+  /// pass line. An unreachable speed: full power along the line if that gives > 0.85 x 2.7 m/cycle, else freeze
+  /// the ball when it lies well (kick rate > 0.85), else a repositioning kick puts it 0.497 m in front of the body.
+  /// A pass whose first step would hit the kicker's own body is shortened or lengthened around it.
   static Command<S> pass_to(const World<S>& w, std::size_t i, Vec2<S> target, const Rules<S>& rules) noexcept {
     const Body<S>& k = w.players[i];
     const Body<S>& ball = w.ball;
@@ -491,23 +615,41 @@ class Players {
     const S d = norm(to);
     if (d <= S{}) return hold_ball(w, i, K::KEEPER_HOLD_RATIO);
     const Vec2<S> u = to * (S::one() / d);
-    const S v0 = pass_speed(d);
+    S v0 = pass_speed(d);
+    if (norm_below(k.pos + k.vel - (ball.pos + u * v0), P::BALL_PLAYER_MIN_M)) {
+      // kickTo: the ball would end on the body; aim its first step before or past the body's projection
+      const S along = abs(dot(k.pos - ball.pos, u));
+      v0 = v0 < along ? along - P::BALL_PLAYER_MIN_M : along + P::BALL_PLAYER_MIN_M;
+    }
     const S eff = kick_effectiveness(k.pos, k.angle, ball.pos) * P::KICK_POWER_RATE;
     if (eff <= S{}) return {};
     if (v0 > rules.ball_speed_max) {
-      const Vec2<S> out = ball.vel + u * (P::MAX_POWER * eff);
-      if (norm(out) >= K::MAX_KICK_FRACTION * P::BALL_ACCEL_MAX)
-        return Command<S>::kick(P::MAX_POWER, wrap_angle(heading(u) - k.angle));
+      const Command<S> c = accelerate_max(k, ball, u, eff);
+      const Vec2<S> out = ball.vel + polar(P::MAX_POWER * eff, wrap_angle(c.dir + k.angle));
+      if (norm(out) > K::MAX_KICK_FRACTION * P::BALL_ACCEL_MAX) return c;
+      if (eff > K::MAX_KICK_FRACTION * P::KICK_POWER_RATE) return kick_accel(k, ball, -ball.vel);  // freezeBall
       return reposition(k, ball);
     }
+    const Vec2<S> acc = u * v0 - ball.vel;
     S need{};
-    const Command<S> c = kick_accel(k, ball, u * v0 - ball.vel, &need);
-    bool pressed = false;
+    const Command<S> c = kick_accel(k, ball, acc, &need);
+    bool pressed = false;  // kickTo's dDistOpp: the opponent closest to the ball, measured from the ball
     for (std::size_t j = NUM_KEEPERS; j < NUM_PLAYERS; ++j)
-      if (norm2(w.players[j].pos - k.pos) < K::PASS_PRESSED_M * K::PASS_PRESSED_M) pressed = true;
+      if (norm2(w.players[j].pos - ball.pos) < K::PASS_PRESSED_M * K::PASS_PRESSED_M) pressed = true;
     const S slack = pressed ? K::PASS_POWER_SLACK_PRESSED : K::PASS_POWER_SLACK;
-    if (need <= slack * P::MAX_POWER) return c;
-    return reposition(k, ball);
+    if (need > slack * P::MAX_POWER) return reposition(k, ball);
+    if (need > P::MAX_POWER || !norm_below(acc, P::BALL_ACCEL_MAX)) return accelerate_max(k, ball, u, eff);
+    return c;
+  }
+
+  /// accelerateBallToVelocity when the acceleration cannot be given: full power, in the direction that leaves the
+  /// ball moving along u (the kick cancels the ball's velocity across u; asin of it as atan2).
+  static Command<S> accelerate_max(const Body<S>& k, const Body<S>& ball, Vec2<S> u, S eff) noexcept {
+    S x = cross(u, ball.vel) / (P::MAX_POWER * eff);
+    if (x > S::one()) x = S::one();
+    if (x < -S::one()) x = -S::one();
+    const S asin_x = heading(Vec2<S>{sqrt(S::one() - x * x), x});
+    return Command<S>::kick(P::MAX_POWER, wrap_angle(heading(u) - asin_x - k.angle));
   }
 
   static Command<S> reposition(const Body<S>& k, const Body<S>& ball) noexcept {
@@ -783,7 +925,7 @@ class Players {
     for (std::size_t j = 1; j < NUM_PLAYERS; ++j)
       if (ci.ball_d2[j] < ci.ball_d2[closest]) closest = j;
     if (closest == other && kickable(w, other)) return turn_to(w.players[i], view.ball.pos);
-    return intercept(w.players[i], rules.quantised_vision || rules.see_cadence ? intercept_of(view, i) : ci.icpt[i]);
+    return intercept_cmd(view, i, rules.quantised_vision || rules.see_cadence ? intercept_of(view, i) : ci.icpt[i], rules);
   }
   static Command<S> taker(const World<S>& w, std::size_t i, const CycleInfo<S>& ci, const Rules<S>& rules) noexcept {
     return taker(w, perceive(w, i, rules), i, ci, rules);
@@ -887,7 +1029,7 @@ class Players {
         m.last_action_time = w.time;
         out[i] = keeper_action(view, i, a, rules);
       } else if (fastest) {
-        out[i] = intercept(w.players[i], own_view ? intercept_of(view, i) : ci.icpt[i]);
+        out[i] = intercept_cmd(view, i, own_view ? intercept_of(view, i) : ci.icpt[i], rules);
       } else {
         if (!have_targets) {
           const auto fk = static_cast<std::size_t>(ci.fastest_keeper);

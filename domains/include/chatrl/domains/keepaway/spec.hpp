@@ -72,9 +72,10 @@ struct Rules {
   bool quantised_vision = true;  ///< players see the ball through the server's visual quantisation (README)
   bool noise = true;             ///< movement, turn and kick noise (off only for closed-form tests)
   /// Players see every 150 ms (rcssserver send_step, both eras): a fresh see in two cycles of three, the
-  /// third predicted from the last belief and the player's own kick (UvA world model). Off by default: it
-  /// over-corrects the calibration (README, "Perception"); false = a fresh see every cycle.
-  bool see_cadence = false;
+  /// third predicted from the last belief and the player's own kick (UvA world model). On by default (the real
+  /// server's cadence; with the framework's interceptClose it meets the calibration bands); false = a fresh see
+  /// every cycle.
+  bool see_cadence = true;
   /// With the cadence: a passer says the ball it predicts after its kick, heard by its teammates next cycle
   /// (KA KeepawayPlayer::makeSayMessage, hear_decay 1).
   bool say_passes = true;
@@ -121,6 +122,13 @@ struct Skill {
   static constexpr S HAND_HOLD_DIST_M = S::from_int(5);            // hand-coded: hold if T1 > 5 m
   static constexpr S HAND_HOLD_SCORE = S::from_int(90);            // alpha
   static constexpr std::int32_t HAND_DIST_WEIGHT = 4;              // beta
+  // BasicPlayer::interceptClose and predictCommandToInterceptBall
+  static constexpr int CLOSE_INTERCEPT_CYCLES = 3;                 // interceptClose when the ball is < 3 cycles away
+  static constexpr S CLOSE_TURN_RAD = S::from_double(0.43633231299858239);  // 25 deg: body "facing" its angle 0
+  static constexpr S CLOSE_REACH_FRACTION = S::from_double(0.95);  // a dash must end within 0.95 kickable
+  static constexpr S CLOSE_KEEP_FRACTION = S::from_double(0.8);    // a turn keeps the ball within 0.8 kickable
+  static constexpr S CLOSE_OPPONENT_M = S::from_int(3);            // an opponent this close: dash, do not turn
+  static constexpr S INTERCEPT_STAND_M = S::from_double(0.5);      // rolled-out position this close: no move
 };
 
 }  // namespace chatrl::domains::keepaway
