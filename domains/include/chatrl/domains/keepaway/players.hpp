@@ -445,7 +445,7 @@ class Players {
 
   /// Position after one dash of `power` (no noise), the speed capped at the rules' player_speed_max.
   static Vec2<S> after_dash(const Body<S>& p, S power, const Rules<S>& rules) noexcept {
-    return p.pos + limit(p.vel + polar(power * P::DASH_POWER_RATE, p.angle), rules.player_speed_max);
+    return p.pos + limit(p.vel + polar(power * 3 / 500, p.angle), rules.player_speed_max);  // as Sim::step
   }
   /// getPowerForDash(rel, 1 cycle): the along-body distance (capped at player_speed_max) less the forward speed.
   static S power_for_dash1(const Body<S>& p, Vec2<S> rel, const Rules<S>& rules) noexcept {
