@@ -162,6 +162,7 @@ std::unique_ptr<HostModel> make_base_model(const std::string& m, const chat_trai
     for (int a : f.demo.action) ++rows_of[static_cast<std::size_t>(a)];
     for (std::size_t n : rows_of)
       if (n > 0 && n < ka::NUM_STATE_VARS + 1) g.full_covariance = false;
+    g.skip_sparse_actions = true;  // and a pass seen once gets no classifier
     auto p = std::make_unique<GaussianHostModel>(f, g);
     std::size_t selectable = 0;
     for (std::size_t k = 1; k < p->fit().clusters_per_action.size(); ++k) selectable += p->fit().clusters_per_action[k];

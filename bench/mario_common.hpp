@@ -93,6 +93,7 @@ inline Fitted fit_method(const std::string& name, const chat_train::FitData& f, 
   } else if (method == "gphat" || method == "ensemble") {
     chat_train::GaussianFitOptions go;
     go.full_covariance = false;  // Weka EM's own diagonal Gaussians: rare actions have fewer rows than 27 + 1
+    go.skip_sparse_actions = true;  // an action seen once in a recorded demonstration gets no classifier
     auto g = std::make_unique<GaussianHostModel>(f, go);
     double k = 0, n = 0;
     for (auto c : g->fit().clusters_per_action)

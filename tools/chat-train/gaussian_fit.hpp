@@ -32,6 +32,10 @@ struct GaussianFitOptions {
   double min_std_rel = 0.01;       ///< ridge floor relative to the feature's std-dev over the demonstration
   em::Options em;
   int background_clusters = -1;  ///< clusters of the background (non-selectable) actions; -1: chosen like the rest
+  /// An action with too few rows for its covariance: false (chat-train fit) refuses the demonstration with a
+  /// located error; true (chat-bench, whose demonstrations are recorded in the run) gives it no classifier and a
+  /// note, as an action with no rows, so the model never proposes an action it saw once.
+  bool skip_sparse_actions = false;
 };
 
 /// One exported cluster in double (the trainer's reference model).
@@ -162,6 +166,11 @@ inline GaussianFitResult fit_gaussian(const FitData& f, const GaussianFitOptions
     const std::size_t need = o.full_covariance ? nf + 1 : 2;
     if (rows.empty()) {
       res.notes.push_back("action " + action_label(d, static_cast<int>(a)) + " has no rows: no classifier");
+      continue;
+    }
+    if (rows.size() < need && o.skip_sparse_actions) {
+      res.notes.push_back("action " + action_label(d, static_cast<int>(a)) + " has " + std::to_string(rows.size()) +
+                          " rows, too few for a covariance: no classifier");
       continue;
     }
     if (rows.size() < need)

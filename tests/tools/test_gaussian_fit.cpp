@@ -1,0 +1,59 @@
+// SPDX-License-Identifier: MIT
+// test_gaussian_fit.cpp: chat-train's GPHAT fit on a demonstration where one action is too rare for a
+// covariance: chat-train refuses it with a located error; chat-bench's option (skip_sparse_actions) fits the
+// other actions and leaves that one without a classifier, so the model never proposes it.
+#include <catch2/catch.hpp>
+
+#include "tools/tools_test_util.hpp"
+
+#include "chat-train/gaussian_fit.hpp"
+
+#include <fstream>
+#include <string>
+
+namespace ct = chat_train;
+
+namespace {
+/// 40 rows of actions 0 and 1 in two separated blobs, and one row of action 2.
+std::string write_sparse_demo(const tools_test::Scratch& s) {
+  const std::string path = s.path("sparse.csv");
+  std::ofstream out(path);
+  out << "# chatrl-demo v1 domain=toy features=2 actions=3 source=scripted\n";
+  out << "episode,x,y,action\n";
+  for (int i = 0; i < 20; ++i) {
+    out << "0," << (i % 5) * 0.1 << "," << (i / 5) * 0.1 << ",0\n";
+    out << "0," << 5 + (i % 5) * 0.1 << "," << 5 + (i / 5) * 0.1 << ",1\n";
+  }
+  out << "0,10,-10,2\n";
+  return path;
+}
+}  // namespace
+
+TEST_CASE("gaussian fit: an action with one row is refused, or skipped on request", "[tools][gaussian]") {
+  tools_test::Scratch s("gaussian-sparse");
+  const ct::FitData f = ct::prepare_fit_data(write_sparse_demo(s));
+  ct::HeaderContext h;
+  h.name = "sparse";
+  h.kind = "gaussian";
+  ct::GaussianFitOptions o;
+  o.full_covariance = false;
+  try {
+    ct::fit_gaussian(f, o, h, 0);
+    FAIL("a one-row action must be refused");
+  } catch (const ct::Error& e) {
+    const std::string what = e.what();
+    CHECK(what.find("sparse.csv:43:1") != std::string::npos);  // the row of action 2 (line 43)
+    CHECK(what.find("action 2 has 1 rows") != std::string::npos);
+  }
+  o.skip_sparse_actions = true;
+  const ct::GaussianFitResult r = ct::fit_gaussian(f, o, h, 0);
+  REQUIRE(r.clusters_per_action.size() == 3);
+  CHECK(r.clusters_per_action[0] >= 1);
+  CHECK(r.clusters_per_action[1] >= 1);
+  CHECK(r.clusters_per_action[2] == 0);
+  for (const auto& c : r.model.clusters) CHECK(c.action != 2);
+  bool noted = false;
+  for (const auto& n : r.notes) noted = noted || n.find("action 2 has 1 rows, too few for a covariance") != std::string::npos;
+  CHECK(noted);
+  CHECK(r.training_accuracy == Approx(40.0 / 41.0));  // every row of the fitted actions, not the skipped one
+}
