@@ -239,7 +239,7 @@ int keepaway_eval(const Args& args) {
         "usage: chat-bench eval --domain keepaway --policy random|hold|hand|simple-response|complex-strategy|novice|\n"
         "         learned-policy\n"
         "         [--episodes N=2000] [--seed S=1]\n"
-        "         [--era v19|2003] [--vision quantised|exact|all] [--see cycle|150ms] [--scalar fixed|double] [--kwy FILE]\n"
+        "         [--era v19|2003] [--vision quantised|exact|all] [--see cycle|150ms=150ms] [--scalar fixed|double] [--kwy FILE]\n"
         "         [--json]\n"
         "Runs the framework's benchmark keeper policy against the hand-coded takers; reports episode durations.\n");
     return 0;
@@ -289,7 +289,7 @@ int keepaway_learn(const Args& args) {
   if (args.flag("help")) {
     std::printf(
         "usage: chat-bench learn --domain keepaway --method no-prior [--hours H=20] [--trials K=5] [--seed S=1]\n"
-        "         [--params paper|framework] [--era v19|2003] [--vision quantised|exact|all] [--see cycle|150ms]\n"
+        "         [--params paper|framework] [--era v19|2003] [--vision quantised|exact|all] [--see cycle|150ms=150ms]\n"
         "         [--scalar fixed|double]\n"
         "         [--threads T=2] [--kwy FILE] [--svg FILE] [--json]\n"
         "SMDP SARSA keepers (13 variables x 32 tilings); paper: alpha 0.05, epsilon 0.1; framework: alpha 0.125,\n"

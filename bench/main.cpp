@@ -67,8 +67,8 @@ int paper(const Args& args) {
                 "Figure 5), simple-response with dthat, nnhat and the threshold ensemble, and the ensemble against\n"
                 "gphat@0.5 ... gphat@0.9 (Figure 6); Mario (section 5, Figure 1): no-prior, hat1, dthat, gphat,\n"
                 "nnhat, ensemble; Mario Figures 2-4 (chat-bench figure).\n"
-                "Full: 10 trials x 20 h / 3000 episodes; --quick: 2 trials x 1 h / 200 episodes, figures at 100\n"
-                "episodes and 5 demonstration episodes (about 5 minutes on 2 cores).\n");
+                "Full: 10 trials x 20 h / 3000 episodes; --quick: 2 trials x 1 h / 200 episodes, 5 Mario demonstration\n"
+                "episodes, figures at 100 episodes (under a minute on 2 cores).\n");
     return 0;
   }
   const std::string out = args.str("out", "");
@@ -102,8 +102,9 @@ int paper(const Args& args) {
   std::fprintf(stderr, "paper: mario -> %s.md\n", name.c_str());
   run_words(chatrl::bench::mario_experiment,
             {"chat-bench", "experiment", "--methods", "no-prior,hat1,dthat,gphat,nnhat,ensemble", "--trials", trials,
-             "--episodes", episodes, "--block", quick ? "20" : "100", "--threads", threads, "--json", name + ".json",
-             "--csv", name + ".csv", "--svg", name + ".svg", "--md", name + ".md"});
+             "--episodes", episodes, "--block", quick ? "20" : "100", "--demo-episodes", quick ? "5" : "20",
+             "--threads", threads, "--json", name + ".json", "--csv", name + ".csv", "--svg", name + ".svg", "--md",
+             name + ".md"});
   // Figures 2-4 (section 5). Full: 10 trials; Figure 3 at 2000 episodes and three PhiD values (CPU: each value
   // is a learning run). --quick: 2 trials, 5 demonstration episodes (the model fits dominate), 100 episodes.
   const std::vector<std::pair<std::string, std::vector<std::string>>> figures = {
