@@ -7,6 +7,8 @@
 // Host-only (double, heap).
 #pragma once
 
+#include "chatrl/java_random.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
@@ -18,32 +20,11 @@
 
 namespace chat_train::em {
 
-/// java.util.Random: 48-bit LCG, the exact sequence Weka draws from.
-class JavaRandom {
+/// java.util.Random (core's integer one) plus nextDouble: the exact sequence Weka draws from.
+class JavaRandom : public chatrl::JavaRandom {
  public:
-  explicit JavaRandom(std::int64_t seed) : seed_((static_cast<std::uint64_t>(seed) ^ MULT) & MASK) {}
-  std::int32_t next(int bits) {
-    seed_ = (seed_ * MULT + 0xBULL) & MASK;
-    return static_cast<std::int32_t>(static_cast<std::uint32_t>(seed_ >> (48 - bits)));
-  }
-  std::int32_t next_int() { return next(32); }
-  std::int32_t next_int(std::int32_t n) {
-    if ((n & -n) == n) return static_cast<std::int32_t>((static_cast<std::int64_t>(n) * next(31)) >> 31);
-    std::int32_t bits = 0, val = 0;
-    do {
-      bits = next(31);
-      val = bits % n;
-    } while (static_cast<std::int64_t>(bits) - val + (n - 1) > std::numeric_limits<std::int32_t>::max());
-    return val;
-  }
-  double next_double() {
-    return static_cast<double>((static_cast<std::int64_t>(next(26)) << 27) + next(27)) * 0x1.0p-53;
-  }
-
- private:
-  static constexpr std::uint64_t MULT = 0x5DEECE66DULL;
-  static constexpr std::uint64_t MASK = (std::uint64_t{1} << 48) - 1;
-  std::uint64_t seed_;
+  explicit JavaRandom(std::int64_t seed) : chatrl::JavaRandom(static_cast<std::uint64_t>(seed)) {}
+  double next_double() { return static_cast<double>(next_53()) * 0x1.0p-53; }
 };
 
 /// Rows of numeric data (one action's demonstrations), row-major.

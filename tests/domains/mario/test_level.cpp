@@ -100,7 +100,7 @@ TEST_CASE("mario level: difficulty 1 gaps are 3 tiles wide, difficulty 3 adds ca
 }
 
 TEST_CASE("mario level: JavaRandom is java.util.Random and level seed 0 is MarioAI's level 0", "[mario]") {
-  mario::JavaRandom r(0);
+  chatrl::JavaRandom r(0);
   CHECK(r.next_int() == -1155484576);  // new java.util.Random(0).nextInt()
   auto lv = std::make_unique<mario::Level>();
   mario::generate_level(*lv, {0, 0, 256, true});
