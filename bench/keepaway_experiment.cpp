@@ -157,12 +157,9 @@ std::unique_ptr<HostModel> make_base_model(const std::string& m, const chat_trai
     g.background_clusters = static_cast<int>(o.gp_background_clusters);
     // A full 13 x 13 covariance needs 14 rows per action; a demonstration that rarely passes (the learned
     // policy's 20 episodes can hold 11 Pass1 rows) falls back to EM's own diagonal Gaussians, as chat-train
-    // suggests.
-    std::vector<std::size_t> rows_of(ka::NUM_ACTIONS, 0);
-    for (int a : f.demo.action) ++rows_of[static_cast<std::size_t>(a)];
-    for (std::size_t n : rows_of)
-      if (n > 0 && n < ka::NUM_STATE_VARS + 1) g.full_covariance = false;
-    g.skip_sparse_actions = true;  // and a pass seen once gets no classifier
+    // suggests, and a pass seen once gets no classifier.
+    g.diagonal_if_sparse = true;
+    g.skip_sparse_actions = true;
     auto p = std::make_unique<GaussianHostModel>(f, g);
     std::size_t selectable = 0;
     for (std::size_t k = 1; k < p->fit().clusters_per_action.size(); ++k) selectable += p->fit().clusters_per_action[k];

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
 // test_gaussian_fit.cpp: chat-train's GPHAT fit on a demonstration where one action is too rare for a
-// covariance: chat-train refuses it with a located error; chat-bench's option (skip_sparse_actions) fits the
-// other actions and leaves that one without a classifier, so the model never proposes it.
+// covariance: chat-train refuses it with a located error; chat-bench's options fit the other actions and leave
+// that one without a classifier (skip_sparse_actions), so the model never proposes it, or fit every action with
+// EM's diagonal Gaussians when one is too rare for a full covariance (diagonal_if_sparse).
 #include <catch2/catch.hpp>
 
 #include "tools/tools_test_util.hpp"
@@ -14,9 +15,9 @@
 namespace ct = chat_train;
 
 namespace {
-/// 40 rows of actions 0 and 1 in two separated blobs, and one row of action 2.
-std::string write_sparse_demo(const tools_test::Scratch& s) {
-  const std::string path = s.path("sparse.csv");
+/// 40 rows of actions 0 and 1 in two separated blobs, and `rare` rows of action 2.
+std::string write_sparse_demo(const tools_test::Scratch& s, int rare = 1) {
+  const std::string path = s.path("sparse" + std::to_string(rare) + ".csv");
   std::ofstream out(path);
   out << "# chatrl-demo v1 domain=toy features=2 actions=3 source=scripted\n";
   out << "episode,x,y,action\n";
@@ -24,7 +25,7 @@ std::string write_sparse_demo(const tools_test::Scratch& s) {
     out << "0," << (i % 5) * 0.1 << "," << (i / 5) * 0.1 << ",0\n";
     out << "0," << 5 + (i % 5) * 0.1 << "," << 5 + (i / 5) * 0.1 << ",1\n";
   }
-  out << "0,10,-10,2\n";
+  for (int i = 0; i < rare; ++i) out << "0," << 10 + i * 0.5 << ",-10,2\n";
   return path;
 }
 }  // namespace
@@ -42,7 +43,7 @@ TEST_CASE("gaussian fit: an action with one row is refused, or skipped on reques
     FAIL("a one-row action must be refused");
   } catch (const ct::Error& e) {
     const std::string what = e.what();
-    CHECK(what.find("sparse.csv:43:1") != std::string::npos);  // the row of action 2 (line 43)
+    CHECK(what.find("sparse1.csv:43:1") != std::string::npos);  // the row of action 2 (line 43)
     CHECK(what.find("action 2 has 1 rows") != std::string::npos);
   }
   o.skip_sparse_actions = true;
@@ -56,4 +57,41 @@ TEST_CASE("gaussian fit: an action with one row is refused, or skipped on reques
   for (const auto& n : r.notes) noted = noted || n.find("action 2 has 1 rows, too few for a covariance") != std::string::npos;
   CHECK(noted);
   CHECK(r.training_accuracy == Approx(40.0 / 41.0));  // every row of the fitted actions, not the skipped one
+}
+
+TEST_CASE("gaussian fit: a full covariance falls back to diagonal for the whole model on request",
+          "[tools][gaussian]") {
+  tools_test::Scratch s("gaussian-diagonal");
+  const ct::FitData f = ct::prepare_fit_data(write_sparse_demo(s, 2));  // 2 rows: a variance, not a 2 x 2 covariance
+  ct::HeaderContext h;
+  h.name = "sparse";
+  h.kind = "gaussian";
+  ct::GaussianFitOptions o;  // full covariance
+  o.skip_sparse_actions = true;
+  const ct::GaussianFitResult skipped = ct::fit_gaussian(f, o, h, 0);
+  CHECK(skipped.full_covariance);
+  CHECK(skipped.clusters_per_action[2] == 0);
+
+  o.diagonal_if_sparse = true;
+  const ct::GaussianFitResult r = ct::fit_gaussian(f, o, h, 0);
+  CHECK_FALSE(r.full_covariance);
+  REQUIRE(r.clusters_per_action.size() == 3);
+  CHECK(r.clusters_per_action[2] >= 1);  // action 2 now has its (diagonal) classifier
+  bool noted = false;
+  for (const auto& n : r.notes)
+    noted = noted || n.find("action 2 has 2 rows, too few for a full covariance") != std::string::npos;
+  CHECK(noted);
+  CHECK(r.header.find("diagonal covariance") != std::string::npos);
+
+  // The same model as asking for the diagonal covariance outright.
+  ct::GaussianFitOptions d;
+  d.full_covariance = false;
+  const ct::GaussianFitResult ref = ct::fit_gaussian(f, d, h, 0);
+  REQUIRE(ref.model.clusters.size() == r.model.clusters.size());
+  for (std::size_t c = 0; c < r.model.clusters.size(); ++c) {
+    CHECK(r.model.clusters[c].action == ref.model.clusters[c].action);
+    CHECK(r.model.clusters[c].mean == ref.model.clusters[c].mean);
+    CHECK(r.model.clusters[c].whiten == ref.model.clusters[c].whiten);
+  }
+  CHECK(r.training_accuracy == ref.training_accuracy);
 }

@@ -36,6 +36,10 @@ struct GaussianFitOptions {
   /// located error; true (chat-bench, whose demonstrations are recorded in the run) gives it no classifier and a
   /// note, as an action with no rows, so the model never proposes an action it saw once.
   bool skip_sparse_actions = false;
+  /// With full_covariance: when an action that takes part (selectable, or background) has rows but fewer than
+  /// features + 1, the whole model uses EM's own diagonal Gaussians instead (a note says so); false (chat-train
+  /// fit) keeps full_covariance as asked, and such an action then meets skip_sparse_actions' rule.
+  bool diagonal_if_sparse = false;
 };
 
 /// One exported cluster in double (the trainer's reference model).
@@ -116,6 +120,7 @@ struct GaussianFitResult {
   double agreement = 0;                            ///< fixed vs double action agreement over all rows
   double max_confidence_error = 0;                 ///< max |fixed - double| confidence over all rows
   double training_accuracy = 0;                    ///< double model's action == demonstrated (rows of selectable actions)
+  bool full_covariance = true;                     ///< the covariance fitted (diagonal_if_sparse may turn it off)
   std::size_t rows = 0;
 };
 
@@ -159,11 +164,24 @@ inline GaussianFitResult fit_gaussian(const FitData& f, const GaussianFitOptions
   std::size_t total_rows = 0;
   for (std::size_t a = 0; a < na; ++a)
     if (selectable[a] || o.background) total_rows += rows_of[a].size();
+  bool full = o.full_covariance;
+  if (full && o.diagonal_if_sparse) {
+    for (std::size_t a = 0; a < na && full; ++a) {
+      const std::size_t k = rows_of[a].size();
+      if ((selectable[a] || o.background) && k > 0 && k < nf + 1) {
+        full = false;
+        res.notes.push_back("action " + action_label(d, static_cast<int>(a)) + " has " + std::to_string(k) +
+                            " rows, too few for a full covariance of " + std::to_string(nf) +
+                            " features: diagonal covariance for every action");
+      }
+    }
+  }
+  res.full_covariance = full;
   const double log2pi = std::log(2 * M_PI);
   for (std::size_t a = 0; a < na; ++a) {
     if (!selectable[a] && !o.background) continue;
     const auto& rows = rows_of[a];
-    const std::size_t need = o.full_covariance ? nf + 1 : 2;
+    const std::size_t need = full ? nf + 1 : 2;
     if (rows.empty()) {
       res.notes.push_back("action " + action_label(d, static_cast<int>(a)) + " has no rows: no classifier");
       continue;
@@ -177,7 +195,7 @@ inline GaussianFitResult fit_gaussian(const FitData& f, const GaussianFitOptions
       throw Error(d.source, d.line[rows.front()], 1,
                   "too few rows for a covariance: action " + action_label(d, static_cast<int>(a)) + " has " +
                       std::to_string(rows.size()) + " rows, " +
-                      (o.full_covariance ? "a full covariance of " + std::to_string(nf) + " features needs " +
+                      (full ? "a full covariance of " + std::to_string(nf) + " features needs " +
                                                std::to_string(need) + " (or use --covariance diagonal)"
                                          : std::string("a variance needs 2")));
     em::Matrix mat;
@@ -206,7 +224,7 @@ inline GaussianFitResult fit_gaussian(const FitData& f, const GaussianFitOptions
       if (!(wsum > 0)) continue;  // an empty cluster carries no mass
       for (auto& v : mu) v /= wsum;
       std::vector<double> cov(nf * nf, 0.0);
-      if (o.full_covariance) {
+      if (full) {
         for (std::size_t l = 0; l < rows.size(); ++l) {
           const double w = fit.weights[l][c];
           for (std::size_t i = 0; i < nf; ++i)
@@ -317,7 +335,7 @@ inline GaussianFitResult fit_gaussian(const FitData& f, const GaussianFitOptions
   std::string summary = "// Gaussian (GPHAT): Weka 3.6 EM per action (-N " + std::to_string(o.em.num_clusters) + " -I " +
                         std::to_string(o.em.max_iterations) + " -M " + comment_number(o.em.min_std_dev) + " -S " +
                         std::to_string(o.em.seed) + "), clusters per action [" + ks + "], " +
-                        (o.full_covariance ? "full" : "diagonal") + " covariance, ridge max(" +
+                        (full ? "full" : "diagonal") + " covariance, ridge max(" +
                         comment_number(o.min_std_abs) + ", " + comment_number(o.min_std_rel) + " std), confidence " +
                         chatrl::confidence::to_string(o.mode) + ".\n// Fixed vs double on all " + std::to_string(n) +
                         " rows: action agreement " + comment_number(100 * res.agreement) +

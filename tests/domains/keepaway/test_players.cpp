@@ -27,6 +27,53 @@ TEMPLATE_TEST_CASE("players: pass speed for end speed 1.2 (kickTo)", "[keepaway]
   CHECK(Players<S>::pass_speed(S::from_int(20)).to_double() == Approx(2.52).margin(0.01));
 }
 
+TEMPLATE_TEST_CASE("players: one-cycle dash and turn predictions are the server's noise-free step",
+                   "[keepaway][players]", Q16_16, RealD) {
+  using S = TestType;
+  using Pl = Players<S>;
+  Pcg32 rng(11, 5);
+  auto uniform = [&](double lo, double hi) { return rng.uniform(S::from_double(lo), S::from_double(hi)); };
+  auto bits = [](S x) {  // every bit: the raw value of a Fixed, the value of a double
+    if constexpr (is_fixed_v<S>) {
+      return static_cast<double>(x.raw());
+    } else {
+      return x.to_double();
+    }
+  };
+  for (int n = 0; n < 500; ++n) {
+    Sim<S> sim(Era::v19, 3);
+    sim.rules_mut().noise = false;
+    World<S>& w = sim.world_mut();
+    for (std::size_t i = 0; i < NUM_PLAYERS; ++i) {  // parked apart, far from the ball: no collision
+      w.players[i].pos = {S::from_int(-8), S::from_int(8) - S::from_int(4) * static_cast<std::int32_t>(i)};
+      w.players[i].vel = {};
+    }
+    w.ball.pos = {S::from_int(8), S::from_int(8)};
+    w.ball.vel = {};
+    Body<S>& p = w.players[2];
+    p.vel = {uniform(-0.4, 0.4), uniform(-0.4, 0.4)};
+    p.angle = uniform(-3.1, 3.1);
+    const Body<S> before = p;
+    Commands<S> cmds{};
+    if (n % 2 == 0) {
+      const S power = uniform(-100, 100);
+      cmds[2] = Command<S>::dash(power);
+      sim.step(cmds);
+      // after_dash is the position the dash gives (intercept_close's test), exactly.
+      CHECK(bits(Pl::after_dash(before, power, sim.rules()).x) == bits(sim.world().players[2].pos.x));
+      CHECK(bits(Pl::after_dash(before, power, sim.rules()).y) == bits(sim.world().players[2].pos.y));
+    } else {
+      const S bearing = uniform(-3.1, 3.1);
+      const S speed = norm(before.vel);
+      const S moment = turn_moment(bearing, speed);
+      cmds[2] = Command<S>::turn(moment);
+      sim.step(cmds);
+      // turned_angle is the body angle the turn gives (intercept_close's one- and two-turn tests), exactly.
+      CHECK(bits(turned_angle(before.angle, moment, speed)) == bits(sim.world().players[2].angle));
+    }
+  }
+}
+
 namespace {
 /// Records the SMDP rewards a Brain receives, acting like `hold` or `random`.
 struct Recorder {

@@ -375,7 +375,7 @@ class Players {
   /// Turn command that points the body along `target - pos`, compensating the inertia divisor.
   static Command<S> turn_to(const Body<S>& p, Vec2<S> target) noexcept {
     const S bearing = wrap_angle(heading(target - p.pos) - p.angle);
-    return Command<S>::turn(clamp(bearing * (S::one() + P::INERTIA_MOMENT * norm(p.vel)), -P::PI, P::PI));
+    return Command<S>::turn(turn_moment(bearing, norm(p.vel)));
   }
 
   /// moveToPos (BasicPlayer): seen from the rolled-out position, dash if the bearing is within 7 deg (power to
@@ -393,7 +393,7 @@ class Players {
     const S cap = P::PI / (S::one() + P::INERTIA_MOMENT * speed) +
                   P::PI / (S::one() + P::INERTIA_MOMENT * speed * P::PLAYER_DECAY);
     if (abs(bearing) <= cap) {
-      return Command<S>::turn(clamp(bearing * (S::one() + P::INERTIA_MOMENT * speed), -P::PI, P::PI));
+      return Command<S>::turn(turn_moment(bearing, speed));
     }
     return Command<S>::dash(clamp(-fwd / P::DASH_POWER_RATE, -P::MAX_POWER, P::MAX_POWER));
   }
@@ -415,7 +415,7 @@ class Players {
       // The bearing (an atan2) only matters for a point off the body line.
       const S bearing = wrap_angle(heading(d) - p.angle);
       if (abs(bearing) > K::WHEN_TO_TURN_RAD)
-        return Command<S>::turn(clamp(bearing * (S::one() + P::INERTIA_MOMENT * norm(p.vel)), -P::PI, P::PI));
+        return Command<S>::turn(turn_moment(bearing, norm(p.vel)));
     }
     const S along = dot(dir, ic.point - p.pos);
     const S fwd = dot(dir, p.vel);
@@ -445,7 +445,7 @@ class Players {
 
   /// Position after one dash of `power` (no noise), the speed capped at the rules' player_speed_max.
   static Vec2<S> after_dash(const Body<S>& p, S power, const Rules<S>& rules) noexcept {
-    return p.pos + limit(p.vel + polar(power * 3 / 500, p.angle), rules.player_speed_max);  // as Sim::step
+    return p.pos + limit(p.vel + dash_accel(power, p.angle), rules.player_speed_max);  // as Sim::step
   }
   /// getPowerForDash(rel, 1 cycle): the along-body distance (capped at player_speed_max) less the forward speed.
   static S power_for_dash1(const Body<S>& p, Vec2<S> rel, const Rules<S>& rules) noexcept {
@@ -511,7 +511,7 @@ class Players {
     }
     if (opp_close && dash1.type != CommandType::none) return dash1;
     const Command<S> turn1 = turn_to(Body<S>{pred1, p.vel, p.acc, p.angle}, pred1 + polar(S::one(), own0));
-    const S body1 = wrap_angle(p.angle + turn1.power / (S::one() + P::INERTIA_MOMENT * norm(p.vel)));
+    const S body1 = turned_angle(p.angle, turn1.power, norm(p.vel));
     Command<S> can_turn{};
     if (norm_below(pred1 - b1, keep)) {
       can_turn = turn1;
@@ -519,8 +519,8 @@ class Players {
     }
     {
       const Vec2<S> v1 = p.vel * P::PLAYER_DECAY;
-      const S div = S::one() + P::INERTIA_MOMENT * norm(v1);
-      const S body2 = wrap_angle(body1 + clamp(wrap_angle(own0 - body1) * div, -P::PI, P::PI) / div);
+      const S speed1 = norm(v1);
+      const S body2 = turned_angle(body1, turn_moment(wrap_angle(own0 - body1), speed1), speed1);
       if (norm_below(pred1 + v1 - b2, keep)) {
         can_turn = turn1;
         if (abs(wrap_angle(own0 - body2)) < thr25) return turn1;
@@ -978,7 +978,7 @@ class Players {
     const S eff = kick_effectiveness(p.pos, p.angle, ball.pos);
     if (eff <= S{}) return {};
     const S power = clamp(c.power, -P::MAX_POWER, P::MAX_POWER);
-    return polar(power * 27 / 1000 * eff, wrap_angle(p.angle + clamp(c.dir, -P::PI, P::PI)));
+    return kick_accel_of(power, eff, wrap_angle(p.angle + clamp(c.dir, -P::PI, P::PI)));
   }
 
   /// Commands of all players for this cycle. `brain` decides for keepers with the ball (start / step) and

@@ -50,6 +50,38 @@ constexpr S clamp(S x, S lo, S hi) noexcept {
   return x < lo ? lo : (hi < x ? hi : x);
 }
 
+/// The inertia divisor of a turn, 1 + inertia_moment x speed (rcssserver Player::turn).
+template <class S>
+constexpr S turn_divisor(S speed) noexcept {
+  return S::one() + Phys<S>::INERTIA_MOMENT * speed;
+}
+/// The turn moment that turns a player moving at `speed` by `bearing`: the divisor compensated, clipped to
+/// [-pi, pi] (the framework's turnBodyToDirection).
+template <class S>
+constexpr S turn_moment(S bearing, S speed) noexcept {
+  return clamp(bearing * turn_divisor(speed), -Phys<S>::PI, Phys<S>::PI);
+}
+/// The body angle after a turn of `moment` (the server's noise factor already applied) at `speed`.
+template <class S>
+constexpr S turned_angle(S angle, S moment, S speed) noexcept {
+  return wrap_angle(angle + moment / turn_divisor(speed));
+}
+
+/// The acceleration a dash of `power` (in [-100, 100]) gives a player facing `angle`: dash_power_rate 0.006 as
+/// x 3 / 500 (Q16.16's nearest 0.006 is 5.5e-4 off: 1.3 mm lost every 2.4 m); effort 1, stamina never runs out
+/// (notes 2.5). The server's step and the players' one-dash predictions share it.
+template <class S>
+constexpr Vec2<S> dash_accel(S power, S angle) noexcept {
+  return polar(power * 3 / 500, angle);
+}
+
+/// The acceleration a kick of `power` (in [-100, 100]) at effectiveness `eff` gives the ball in direction `dir`:
+/// kick_power_rate 0.027 as x 27 / 1000, exact. The server's step and the players' kick model share it.
+template <class S>
+constexpr Vec2<S> kick_accel_of(S power, S eff, S dir) noexcept {
+  return polar(power * 27 / 1000 * eff, dir);
+}
+
 /// Kick power rate factor of the server (player.cpp kick): 1 - 0.25 dir_diff/180 - 0.25 dist_gap/margin,
 /// for the ball at `ball` and a kicker at `pos` facing `angle`. Returns 0 when the ball is out of reach.
 template <class S>
@@ -142,14 +174,13 @@ class Sim {
         case CommandType::none: break;
         case CommandType::dash: {
           const S power = clamp(c.power, -P::MAX_POWER, P::MAX_POWER);
-          // power x 0.006 as power x 3 / 500: Q16.16's nearest 0.006 is 5.5e-4 off (1.3 mm lost every 2.4 m)
-          p.acc += polar(power * 3 / 500, p.angle);  // effort 1: stamina never runs out (notes 2.5)
+          p.acc += dash_accel(power, p.angle);
           break;
         }
         case CommandType::turn: {
           const S moment = clamp(c.power, -P::PI, P::PI);
           const S r = rules_.noise ? noise_.uniform(-P::PLAYER_RAND, P::PLAYER_RAND) : S{};
-          p.angle = wrap_angle(p.angle + moment * (S::one() + r) / (S::one() + P::INERTIA_MOMENT * norm(p.vel)));
+          p.angle = turned_angle(p.angle, moment * (S::one() + r), norm(p.vel));
           break;
         }
         case CommandType::kick: {
@@ -157,7 +188,7 @@ class Sim {
           if (eff <= S{}) break;  // out of reach: the server ignores the kick
           const S power = clamp(c.power, -P::MAX_POWER, P::MAX_POWER);
           const S dir = clamp(c.dir, -P::PI, P::PI);
-          world_.ball.acc += polar(power * 27 / 1000 * eff, wrap_angle(p.angle + dir));  // kick_power_rate 0.027, exact
+          world_.ball.acc += kick_accel_of(power, eff, wrap_angle(p.angle + dir));
           if (rules_.noise && rules_.kick_rand > S{}) kick_noise(p, ball, power);
           break;
         }
