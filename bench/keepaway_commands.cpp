@@ -134,6 +134,7 @@ struct LearnOptions {
   ka::Era era;
   Perception perception;
   bool fixed;
+  ka::KeeperTables tables;
 };
 
 struct Trial {
@@ -143,9 +144,8 @@ struct Trial {
   std::string kwy;
 };
 
-template <class S, class W>
-Trial run_learning_trial(const LearnOptions& o, std::int64_t trial, bool want_kwy, std::atomic<std::int64_t>& cycles) {
-  using Keepers = ka::LearningKeepers<W>;
+template <class S, class Keepers>
+Trial run_learning_trial_with(const LearnOptions& o, std::int64_t trial, bool want_kwy, std::atomic<std::int64_t>& cycles) {
   const std::uint64_t seed = o.seed * 1000003ULL + static_cast<std::uint64_t>(trial);
   auto game = std::make_unique<ka::Game<S>>(o.era, seed);
   o.perception.apply(game->sim().rules_mut());
@@ -167,6 +167,14 @@ Trial run_learning_trial(const LearnOptions& o, std::int64_t trial, bool want_kw
   t.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   t.sim_h = static_cast<double>(elapsed) / static_cast<double>(ka::CYCLES_PER_HOUR);
   return t;
+}
+
+template <class S, class W>
+Trial run_learning_trial(const LearnOptions& o, std::int64_t trial, bool want_kwy, std::atomic<std::int64_t>& cycles) {
+  if (o.tables == ka::KeeperTables::shared)
+    return run_learning_trial_with<S, ka::LearningKeepers<W, ka::DEFAULT_MEMORY, ka::KeeperTables::shared>>(
+        o, trial, want_kwy, cycles);
+  return run_learning_trial_with<S, ka::LearningKeepers<W>>(o, trial, want_kwy, cycles);
 }
 
 /// Mean episode duration per simulated hour (episodes binned by their start time), hours [0, H).
@@ -290,10 +298,11 @@ int keepaway_learn(const Args& args) {
     std::printf(
         "usage: chat-bench learn --domain keepaway --method no-prior [--hours H=20] [--trials K=5] [--seed S=1]\n"
         "         [--params paper|framework] [--era v19|2003] [--vision quantised|exact|all] [--see cycle|150ms=150ms]\n"
-        "         [--scalar fixed|double]\n"
+        "         [--scalar fixed|double] [--tables per-keeper|shared=per-keeper]\n"
         "         [--threads T=2] [--kwy FILE] [--svg FILE] [--json]\n"
         "SMDP SARSA keepers (13 variables x 32 tilings); paper: alpha 0.05, epsilon 0.1; framework: alpha 0.125,\n"
-        "epsilon 0.01; gamma 1, lambda 0. Curves: mean duration per simulated hour, and the winsum 1000 0.01 curve.\n");
+        "epsilon 0.01; gamma 1, lambda 0. --tables shared: one weight table for the three keepers (the framework's\n"
+        "hive mind). Curves: mean duration per simulated hour, and the winsum 1000 0.01 curve.\n");
     return 0;
   }
   (void)args.choice("method", "no-prior", {"no-prior"});
@@ -307,6 +316,8 @@ int keepaway_learn(const Args& args) {
   o.era = parse_era(args);
   o.perception = parse_perception(args);
   o.fixed = args.choice("scalar", "fixed", {"fixed", "double"}) == "fixed";
+  o.tables = args.choice("tables", "per-keeper", {"per-keeper", "shared"}) == "shared" ? ka::KeeperTables::shared
+                                                                                        : ka::KeeperTables::per_keeper;
   const std::string kwy_path = args.str("kwy", ""), svg_path = args.str("svg", "");
   const bool json = args.flag("json");
   args.reject_unused();
@@ -349,7 +360,9 @@ int keepaway_learn(const Args& args) {
 
   if (!svg_path.empty()) {
     Plot plot{std::string("Keepaway 3v2, SMDP SARSA (") + ka::to_string(o.params) + " parameters, " +
-                  ka::to_string(o.era) + " rules): mean of " + std::to_string(o.trials) + " trials, 95 % CI",
+                  ka::to_string(o.era) + " rules" +
+                  (o.tables == ka::KeeperTables::shared ? ", one shared table" : "") + "): mean of " +
+                  std::to_string(o.trials) + " trials, 95 % CI",
               "training time (simulated hours)", "episode duration (s)", {}};
     Series s{"chatrl", {}, {}, {}, {}};
     for (int h = 0; h < hours; ++h) {
@@ -399,9 +412,10 @@ int keepaway_learn(const Args& args) {
       takeover.push_back(static_cast<double>(t.taken) / static_cast<double>(t.duration_s.size()));
     }
     std::printf("{\"domain\": \"keepaway\", \"method\": \"no-prior\", \"params\": \"%s\", \"era\": \"%s\", "
-                "\"vision\": \"%s\", \"see\": \"%s\", \"scalar\": \"%s\", \"hours\": %s, \"trials\": %lld, \"seed\": %llu,\n",
+                "\"vision\": \"%s\", \"see\": \"%s\", \"scalar\": \"%s\", \"tables\": \"%s\", \"hours\": %s, \"trials\": %lld, "
+                "\"seed\": %llu,\n",
                 ka::to_string(o.params), ka::to_string(o.era), o.perception.vision.c_str(), o.perception.see_150ms ? "150ms" : "cycle",
-                o.fixed ? "fixed" : "double", json_number(o.hours).c_str(), static_cast<long long>(o.trials),
+                o.fixed ? "fixed" : "double", ka::to_string(o.tables), json_number(o.hours).c_str(), static_cast<long long>(o.trials),
                 static_cast<unsigned long long>(o.seed));
     std::printf(" \"curve\": %s,\n \"curve_winsum\": %s,\n", curve.c_str(), winsum.c_str());
     std::printf(" \"mean_hourly_duration_s\": %s,\n", json_array(mean_hourly).c_str());
@@ -416,8 +430,9 @@ int keepaway_learn(const Args& args) {
     std::printf(" \"simulated_hours_per_s_per_core\": %s, \"wall_s\": %s}\n", json_number(speed).c_str(),
                 json_number(wall).c_str());
   } else {
-    std::printf("Keepaway 3v2 SMDP SARSA, %s parameters, %s rules, %lld trials of %.1f h\n\n", ka::to_string(o.params),
-                ka::to_string(o.era), static_cast<long long>(o.trials), o.hours);
+    std::printf("Keepaway 3v2 SMDP SARSA, %s parameters, %s rules, %s tables, %lld trials of %.1f h\n\n",
+                ka::to_string(o.params), ka::to_string(o.era), ka::to_string(o.tables), static_cast<long long>(o.trials),
+                o.hours);
     std::printf("| hour | mean duration (s) |\n|---|---|\n");
     for (int h = 0; h < hours; ++h) std::printf("| %d | %s |\n", h, fmt1(mean_hourly[static_cast<std::size_t>(h)]).c_str());
     std::printf("\narea %.1f s h (sd %.1f), first 5 h %.1f s h, final hour %.2f s; %.1f simulated h/s per core\n",

@@ -10,6 +10,7 @@
 #include <memory>
 
 #include "chatrl/host/real.hpp"
+#include "chatrl/q_function.hpp"
 #include "chatrl/traces.hpp"
 
 using chatrl::Q16_16;
@@ -126,4 +127,41 @@ TEST_CASE("sarsa: Q-learning bootstraps from the best next action", "[sarsa]") {
   q.start(s, 0);
   q.step(U::from_double(1.0), U::from_double(0.9), s2, 0);  // took action 0 but target uses max = 5
   CHECK(q.q().value(s, 0).value() == Approx(1.0 + 0.9 * 5.0));
+}
+
+TEST_CASE("sarsa: learners on one SharedQ update one table, each with its own bookkeeping", "[sarsa]") {
+  using W = Q16_16;
+  using Table = chatrl::QFunction<W, 2, 16>;
+  using Own = chatrl::LinearLearner<W, 2, 16, 4, 64>;
+  using Shared = chatrl::LinearLearner<W, 2, 16, 4, 64, chatrl::LearnerKind::sarsa, chatrl::SharedQ<Table>>;
+  const chatrl::LearnerParams<Own::Unit> p{Own::Unit::from_ratio(1, 8), Own::Unit::one(), Own::Unit{},
+                                           Own::Unit::from_ratio(1, 100)};
+  const Own::Tiles s = {1, 5, 9, 13}, s2 = {2, 6, 10, 14};
+
+  // One learner on a SharedQ is the learner on its own table, bit for bit (the wrapper only forwards).
+  auto table = std::make_unique<Table>();
+  Shared alone(p, chatrl::SharedQ<Table>(*table));
+  Own own(p);
+  for (int e = 0; e < 30; ++e) {
+    alone.start(s, static_cast<std::size_t>(e % 2));
+    own.start(s, static_cast<std::size_t>(e % 2));
+    alone.step(W::from_int(3), Own::Unit::one(), s2, 1);
+    own.step(W::from_int(3), Own::Unit::one(), s2, 1);
+    alone.end(W::from_int(e % 7));
+    own.end(W::from_int(e % 7));
+  }
+  CHECK(table->table() == own.q().table());
+  CHECK(&alone.q().shared() == table.get());
+
+  // Two learners on one table: the second sees the first's update, and its own pending Q(s, a) (taken before
+  // that update) is what its TD error subtracts, as two framework processes on shared memory do.
+  auto hive = std::make_unique<Table>();
+  Shared a(p, chatrl::SharedQ<Table>(*hive)), b(p, chatrl::SharedQ<Table>(*hive));
+  b.start(s, 0);                // b remembers Q(s, 0) = 0
+  a.start(s, 0);
+  a.end(W::from_int(8));        // Q(s, 0) += 8 / 8 = 1
+  CHECK(b.q().value(s, 0).to_double() == Approx(1.0).margin(1e-4));
+  b.end(W::from_int(8));        // delta = 8 - 0 (b's Q(s, 0) before a's update): + 1 more
+  CHECK(a.q().value(s, 0).to_double() == Approx(2.0).margin(1e-4));
+  CHECK(hive->value(s, 1) == W{});
 }

@@ -15,6 +15,7 @@
 #include <cstdint>
 #include <limits>
 #include <type_traits>
+#include <utility>
 
 namespace chatrl {
 
@@ -124,6 +125,41 @@ class QFunction {
 
   std::array<std::array<Weight, Memory>, NumActions> weights_{};
   std::int64_t bound_ = 0;  ///< saturating Fixed: at least every |raw| the table holds (0 otherwise, unused)
+};
+
+/// A QFunction several learners update together (the keepaway framework's "hive mind": its keepers'
+/// LinearSarsaAgents on one weight table in shared memory): the QFunction interface a LinearLearner uses,
+/// forwarded to a table the owner keeps alive. Not a copy: every learner holding one sees every update.
+template <class Q>
+class SharedQ {
+ public:
+  using weight_type = typename Q::weight_type;
+  using table_type = Q;
+  static constexpr std::size_t NUM_ACTIONS = Q::NUM_ACTIONS;
+  static constexpr std::size_t MEMORY = Q::MEMORY;
+
+  constexpr explicit SharedQ(Q& q) noexcept : q_(&q) {}
+
+  template <std::size_t N>
+  constexpr weight_type value(const std::array<std::uint32_t, N>& tiles, std::size_t action) const noexcept {
+    return q_->value(tiles, action);
+  }
+  template <std::size_t N>
+  constexpr void values(const std::array<std::uint32_t, N>& tiles,
+                        std::array<weight_type, NUM_ACTIONS>& out) const noexcept {
+    q_->values(tiles, out);
+  }
+  constexpr weight_type weight(std::size_t action, std::uint32_t index) const noexcept {
+    return q_->weight(action, index);
+  }
+  constexpr void add(std::size_t action, std::uint32_t index, weight_type delta) noexcept { q_->add(action, index, delta); }
+  constexpr void set(std::size_t action, std::uint32_t index, weight_type v) noexcept { q_->set(action, index, v); }
+  constexpr auto table() const noexcept -> decltype(std::declval<const Q&>().table()) { return q_->table(); }
+  /// The shared table itself.
+  constexpr const Q& shared() const noexcept { return *q_; }
+
+ private:
+  Q* q_;
 };
 
 }  // namespace chatrl

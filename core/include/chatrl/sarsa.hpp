@@ -11,7 +11,8 @@
 // lambda = 0 (with min_trace > 0) takes a one-step path with the same arithmetic: the traces would be exactly
 // one on the last state's distinct tiles, so it keeps those tiles instead of a trace list and adds one product
 // to each; given the caller's Q(s', .) it evaluates Q only when a' = a (the one row the update moved).
-// RAM: the weights, the trace list, NUM_ACTIVE x 4 B of last tiles and a MEMORY-bit dedup map (NUM_ACTIVE > 1).
+// RAM: the weights (or, with a SharedQ table, a pointer to weights shared with other learners), the trace list,
+// NUM_ACTIVE x 4 B of last tiles and a MEMORY-bit dedup map (NUM_ACTIVE > 1).
 #pragma once
 
 #include "chatrl/fixed.hpp"
@@ -35,12 +36,13 @@ struct LearnerParams {
   Unit min_trace;   ///< traces below this are dropped (keepaway framework: 0.01)
 };
 
+/// Table: the learner's own QFunction (the default), or a SharedQ over one that other learners update too.
 template <class Weight, std::size_t NumActions, std::size_t Memory, std::size_t NumActive, std::size_t TraceCapacity,
-          LearnerKind Kind = LearnerKind::sarsa>
+          LearnerKind Kind = LearnerKind::sarsa, class Table = QFunction<Weight, NumActions, Memory>>
 class LinearLearner {
  public:
   using Unit = unit_t<Weight>;
-  using Q = QFunction<Weight, NumActions, Memory>;
+  using Q = Table;
   using Tiles = std::array<std::uint32_t, NumActive>;
   using Values = std::array<Weight, NumActions>;
   using TraceList = Traces<Unit, TraceCapacity, NumActions * Memory>;
@@ -48,13 +50,18 @@ class LinearLearner {
   static constexpr std::size_t NUM_ACTIVE = NumActive;
   static_assert(TraceCapacity >= NumActive, "the trace list must hold at least one state's tiles");
 
+  static_assert(Table::NUM_ACTIONS == NumActions && Table::MEMORY == Memory, "the table's shape is the learner's");
+
+  /// A learner with its own zeroed table.
   constexpr explicit LinearLearner(LearnerParams<Unit> p) noexcept
+      : params_(p), alpha_n_(alpha_n_of(p)), alpha_one_(mul<Unit>(alpha_n_, Unit::one())), one_step_(one_step_of(p)) {}
+  /// A learner on `table` (a SharedQ: the table other learners update too).
+  constexpr LinearLearner(LearnerParams<Unit> p, Table table) noexcept
       : params_(p),
-        alpha_n_(p.alpha / static_cast<std::int32_t>(NumActive)),
+        alpha_n_(alpha_n_of(p)),
         alpha_one_(mul<Unit>(alpha_n_, Unit::one())),
-        // lambda = 0 decays every trace to 0 after its one update, and a positive minimum then drops it: the
-        // list holds only the last state's tiles (min_trace <= 0 would keep zero traces, so no fast path).
-        one_step_(p.lambda == Unit{} && Unit{} < p.min_trace) {}
+        one_step_(one_step_of(p)),
+        q_(table) {}
 
   constexpr const Q& q() const noexcept { return q_; }
   constexpr Q& q() noexcept { return q_; }
@@ -113,6 +120,14 @@ class LinearLearner {
   constexpr std::size_t last_action() const noexcept { return last_action_; }
 
  private:
+  static constexpr Unit alpha_n_of(const LearnerParams<Unit>& p) noexcept {
+    return p.alpha / static_cast<std::int32_t>(NumActive);
+  }
+  /// lambda = 0 decays every trace to 0 after its one update, and a positive minimum then drops it: the list
+  /// holds only the last state's tiles (min_trace <= 0 would keep zero traces, so no fast path).
+  static constexpr bool one_step_of(const LearnerParams<Unit>& p) noexcept {
+    return p.lambda == Unit{} && Unit{} < p.min_trace;
+  }
   static constexpr std::size_t clamp_action(std::size_t a) noexcept { return a < NumActions ? a : NumActions - 1; }
 
   constexpr void start_with(const Tiles& tiles, std::size_t action, Weight q_a) noexcept {
@@ -204,7 +219,7 @@ class LinearLearner {
   Unit alpha_one_;  ///< alpha_n_ * e for e = 1, rounded as update() rounds it
   bool one_step_;
   bool traced_ = false;  ///< one-step path: last_tiles_ hold the traced state (set_traces() set some key)
-  Q q_{};
+  Table q_{};
   TraceList traces_{};
   Tiles last_tiles_{};
   std::array<std::uint32_t, (NumActive > 1 ? (Memory + 31) / 32 : 0)> seen_{};  ///< dedup bitmap, all zero between calls

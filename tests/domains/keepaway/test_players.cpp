@@ -12,6 +12,7 @@
 
 #include <memory>
 #include <string>
+#include <type_traits>
 
 using namespace chatrl;
 using namespace chatrl::domains::keepaway;
@@ -186,4 +187,42 @@ TEST_CASE("agent: learning keepers learn positive values and stay deterministic"
       if (w.raw() < 0) ++negative;
     }
   CHECK(positive > negative);
+}
+
+TEST_CASE("agent: shared-table keepers learn one table (the framework's hive mind), per-keeper ones three",
+          "[keepaway][agent]") {
+  constexpr std::size_t M = std::size_t{1} << 12;
+  using Own = LearningKeepers<Q16_16, M>;
+  using Hive = LearningKeepers<Q16_16, M, KeeperTables::shared>;
+  // RAM: the shared variant holds one table instead of three (the learners keep a pointer each).
+  CHECK(sizeof(Own) - sizeof(Hive) == 2 * sizeof(Own::Table) - 3 * sizeof(void*));
+  static_assert(!std::is_copy_constructible_v<Hive>, "a copy would point at the original's table");
+
+  auto run = [](std::uint64_t seed) {
+    auto k = std::make_unique<Hive>(Hive::params_of(ParamSet::framework), seed);
+    Game<Q16_16> game(Era::v19, seed);
+    std::int64_t total = 0;
+    for (int e = 0; e < 150; ++e) total += game.episode(*k).duration();
+    return std::make_pair(total, std::move(k));
+  };
+  auto a = run(4);
+  auto b = run(4);
+  CHECK(a.first == b.first);
+  const Hive& k = *a.second;
+  CHECK(&k.learner_of(0).q().shared() == &k.learner_of(1).q().shared());
+  CHECK(&k.learner_of(1).q().shared() == &k.learner_of(2).q().shared());
+  std::int64_t positive = 0, negative = 0;
+  for (const auto& row : k.learner_of(2).q().table())
+    for (auto w : row) {
+      if (w.raw() > 0) ++positive;
+      if (w.raw() < 0) ++negative;
+    }
+  CHECK(positive > negative);
+  CHECK(b.second->learner_of(0).q().table() == k.learner_of(0).q().table());
+
+  // Per-keeper tables with the same seed learn another game: keepers 1 and 2 do not see keeper 0's updates.
+  auto own = std::make_unique<Own>(Own::params_of(ParamSet::framework), 4);
+  Game<Q16_16> game(Era::v19, 4);
+  for (int e = 0; e < 150; ++e) game.episode(*own);
+  CHECK(own->learner_of(0).q().table() != own->learner_of(1).q().table());
 }

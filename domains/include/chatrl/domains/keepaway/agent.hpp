@@ -4,7 +4,8 @@
 // (416 active tiles, the framework's widths), epsilon-greedy with random ties; reward = cycles since the
 // keeper's last decision, gamma = 1. It is a Brain for Players::decide (start / step / end).
 // RAM: NUM_KEEPERS x (3 x Memory x sizeof(W) weights + 3 x Memory x 2 B trace index + TRACE_CAPACITY x 8 B
-// + 416 x 4 B last tiles + Memory / 8 B); for Memory = 2^14 and Q16.16 weights, 3 x 300 KB. Cost per decision:
+// + 416 x 4 B last tiles + Memory / 8 B); for Memory = 2^14 and Q16.16 weights, 3 x 300 KB. With one table
+// shared by the three learners (KeeperTables::shared, the framework's hive mind) two tables fewer: 529 KB. Cost per decision:
 // 416 hashes, 3 Q sums (shared by action selection and the update), at most 416 weight updates (lambda = 0).
 #pragma once
 
@@ -13,6 +14,7 @@
 #include "chatrl/domains/keepaway/spec.hpp"
 #include "chatrl/fixed.hpp"
 #include "chatrl/ppr.hpp"
+#include "chatrl/q_function.hpp"
 #include "chatrl/rng.hpp"
 #include "chatrl/sarsa.hpp"
 #include "chatrl/tile_coding.hpp"
@@ -20,6 +22,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <type_traits>
 
 namespace chatrl::domains::keepaway {
 
@@ -29,6 +32,32 @@ inline constexpr std::size_t DEFAULT_MEMORY = std::size_t{1} << 14;
 
 enum class ParamSet : std::uint8_t { paper, framework };
 
+/// One weight table per keeper (the framework's default: three processes, three weight files) or one table
+/// the three keepers share (its "hive mind" option, weights in shared memory). Each keeper keeps its own SMDP
+/// bookkeeping (last tiles, action, Q(s, a)) either way.
+enum class KeeperTables : std::uint8_t { per_keeper, shared };
+
+constexpr const char* to_string(KeeperTables t) noexcept {
+  switch (t) {
+    case KeeperTables::per_keeper: return "per-keeper";
+    case KeeperTables::shared: return "shared";
+  }
+  return "invalid tables";
+}
+
+namespace detail {
+/// LearningKeepers' shared table, a base so that per-keeper tables cost no byte (empty base).
+template <class Table, KeeperTables Mode>
+struct HiveTable {};
+template <class Table>
+struct HiveTable<Table, KeeperTables::shared> {
+  HiveTable() = default;
+  HiveTable(const HiveTable&) = delete;  // the learners point at this table: a copy would share the original's
+  HiveTable& operator=(const HiveTable&) = delete;
+  Table hive{};
+};
+}  // namespace detail
+
 constexpr const char* to_string(ParamSet p) noexcept {
   switch (p) {
     case ParamSet::paper: return "paper";
@@ -37,13 +66,16 @@ constexpr const char* to_string(ParamSet p) noexcept {
   return "invalid params";
 }
 
-/// W: weight and Q format (Q16.16 on the MCU path, Real<double> as reference).
-template <class W, std::size_t Memory = DEFAULT_MEMORY>
-class LearningKeepers {
+/// W: weight and Q format (Q16.16 on the MCU path, Real<double> as reference); Tables: per keeper or shared.
+template <class W, std::size_t Memory = DEFAULT_MEMORY, KeeperTables Tables = KeeperTables::per_keeper>
+class LearningKeepers : private detail::HiveTable<QFunction<W, NUM_ACTIONS, Memory>, Tables> {
  public:
   using Cmac = KeepawayCmac<Memory>;
   using Coder = TileCoder<Cmac>;
-  using Learner = LinearLearner<W, NUM_ACTIONS, Memory, Coder::NUM_ACTIVE, TRACE_CAPACITY>;
+  using Table = QFunction<W, NUM_ACTIONS, Memory>;
+  static constexpr KeeperTables TABLES = Tables;
+  using Learner = LinearLearner<W, NUM_ACTIONS, Memory, Coder::NUM_ACTIVE, TRACE_CAPACITY, LearnerKind::sarsa,
+                                std::conditional_t<Tables == KeeperTables::shared, SharedQ<Table>, Table>>;
   using Unit = typename Learner::Unit;
   using Tiles = typename Coder::Tiles;
 
@@ -61,7 +93,7 @@ class LearningKeepers {
   }
 
   LearningKeepers(Params p, std::uint64_t seed) noexcept
-      : learners_{Learner(p.learner), Learner(p.learner), Learner(p.learner)}, epsilon_(p.epsilon),
+      : learners_{make_learner(p.learner), make_learner(p.learner), make_learner(p.learner)}, epsilon_(p.epsilon),
         rng_(seed, AGENT_STREAM) {}
 
   /// When false, actions are greedy and nothing is learned (the framework's "learned" policy).
@@ -91,6 +123,13 @@ class LearningKeepers {
   std::uint64_t decisions() const noexcept { return decisions_; }
 
  private:
+  Learner make_learner(const LearnerParams<Unit>& lp) noexcept {
+    if constexpr (Tables == KeeperTables::shared) {
+      return Learner(lp, SharedQ<Table>(this->hive));  // the base, constructed before learners_
+    } else {
+      return Learner(lp);
+    }
+  }
   static constexpr std::size_t index(int k) noexcept {
     return k >= 0 && k < NUM_KEEPERS ? static_cast<std::size_t>(k) : 0;
   }
