@@ -130,6 +130,8 @@ int perf(const Args& args) {
   chat_train::GaussianFitOptions go;
   go.actions = {1, 2};
   go.background_clusters = 3;
+  go.diagonal_if_sparse = true;  // as chat-bench experiment fits it: a rare pass never aborts the benchmark
+  go.skip_sparse_actions = true;
   const GaussianHostModel gauss(fd, go);
   const MlpHostModel mlp(fd, chat_train::MlpFitOptions{});
   const double tree_ns = ns_per_decision(tree, fd, ka::NUM_STATE_VARS, 2000000);
@@ -154,8 +156,8 @@ int perf(const Args& args) {
   std::printf("| Mario engine + features + scripted player | %.2f M ticks/s |\n", mario_tps / 1e6);
   std::printf("| Mario with the Q-learner | %.2f M ticks/s |\n", mario_learn_tps / 1e6);
   std::printf("| PPR model query: J48 tree (%zu nodes) | %.1f ns |\n", tree.size(), tree_ns);
-  std::printf("| PPR model query: Gaussian (%zu clusters, 13-d full covariance) | %.0f ns |\n", gauss.clusters(),
-              gauss_ns);
+  std::printf("| PPR model query: Gaussian (%zu clusters, 13-d %s covariance) | %.0f ns |\n", gauss.clusters(),
+              gauss.fit().full_covariance ? "full" : "diagonal", gauss_ns);
   std::printf("| PPR model query: int8 MLP 13-50-50-3 (host adapter allocates 4 vectors per call) | %.0f ns |\n", mlp_ns);
   std::printf("| sizeof LearningKeepers<Q16_16> (3 learners, 2^14 weights per action) | %zu B |\n", sizeof(Keepers));
   std::printf("| sizeof Mario Agent<Q16_16, 2^16> | %zu B |\n", sizeof(*magent));

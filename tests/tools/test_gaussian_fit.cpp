@@ -95,3 +95,48 @@ TEST_CASE("gaussian fit: a full covariance falls back to diagonal for the whole 
   }
   CHECK(r.training_accuracy == ref.training_accuracy);
 }
+
+TEST_CASE("gaussian fit: no selectable action with rows is refused, or never confident on request",
+          "[tools][gaussian]") {
+  tools_test::Scratch s("gaussian-none");
+  const std::string path = s.path("none.csv");
+  {
+    std::ofstream out(path);
+    out << "# chatrl-demo v1 domain=toy features=2 actions=3 source=scripted\n";
+    out << "episode,x,y,action\n";
+    for (int i = 0; i < 30; ++i) out << "0," << (i % 5) * 0.1 << "," << (i / 5) * 0.1 << ",0\n";
+    out << "0,5,5,1\n";  // one row of each selectable action: too few for any covariance
+    out << "0,9,-9,2\n";
+  }
+  const ct::FitData f = ct::prepare_fit_data(path);
+  ct::HeaderContext h;
+  h.name = "none";
+  h.kind = "gaussian";
+  ct::GaussianFitOptions o;
+  o.actions = {1, 2};
+  o.full_covariance = false;
+  CHECK_THROWS_WITH(ct::fit_gaussian(f, o, h, 0), Catch::Contains("action 1 has 1 rows"));
+  o.skip_sparse_actions = true;
+  const ct::GaussianFitResult r = ct::fit_gaussian(f, o, h, 0);
+  for (const auto& c : r.model.clusters) CHECK_FALSE(c.selectable);  // only action 0's background clusters
+  CHECK(r.clusters_per_action[0] >= 1);
+  bool noted = false;
+  for (const auto& n : r.notes) noted = noted || n.find("the model is never confident") != std::string::npos;
+  CHECK(noted);
+  // The double model and the device kernel both decide action 0 at confidence 0, on every row.
+  CHECK(r.agreement == 1.0);
+  for (std::size_t row = 0; row < f.demo.rows(); ++row) {
+    std::size_t a = 9;
+    double c = 1;
+    ct::gaussian_decide(r.model, f.demo.row(row), a, c);
+    CHECK(a == 0);
+    CHECK(c == 0.0);
+  }
+  // A selected action the demonstration never shows: chat-train says so instead of writing a model that can
+  // propose nothing.
+  ct::GaussianFitOptions absent;
+  absent.actions = {2};
+  absent.full_covariance = false;
+  const ct::FitData f2 = ct::prepare_fit_data(write_sparse_demo(s, 0));  // actions 0 and 1 only
+  CHECK_THROWS_WITH(ct::fit_gaussian(f2, absent, h, 0), Catch::Contains("--actions: no selected action has rows"));
+}

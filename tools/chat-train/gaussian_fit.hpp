@@ -63,6 +63,10 @@ inline void gaussian_decide(const GaussianModel& m, const double* x, std::size_t
                             std::vector<double>* scores = nullptr) {
   using chatrl::confidence::GaussianConfidence;
   const std::size_t nc = m.clusters.size(), d = m.d;
+  action = 0;  // no selectable cluster: action 0, confidence 0, as the device kernel
+  confidence = 0;
+  if (scores != nullptr) scores->clear();
+  if (nc == 0) return;
   std::vector<double> g(nc);
   for (std::size_t c = 0; c < nc; ++c) {
     const auto& cl = m.clusters[c];
@@ -81,6 +85,7 @@ inline void gaussian_decide(const GaussianModel& m, const double* x, std::size_t
     g_max = std::max(g_max, g[c]);
     if (m.clusters[c].selectable && (best == nc || g[c] > g[best])) best = c;
   }
+  if (best == nc) return;
   action = static_cast<std::size_t>(m.clusters[best].action);
   if (m.mode == GaussianConfidence::literal_raw) {
     confidence = std::min(1.0, std::exp(2 * g[best]));
@@ -280,6 +285,16 @@ inline GaussianFitResult fit_gaussian(const FitData& f, const GaussianFitOptions
     }
   }
   if (m.clusters.size() > 0xFFFF) throw Error("too many clusters for format 1");
+  bool any_selectable = false;
+  for (const auto& cl : m.clusters) any_selectable = any_selectable || cl.selectable;
+  if (!any_selectable) {
+    // No action to propose. chat-train refuses the demonstration (a header without a selectable cluster fails
+    // the model's validation); chat-bench (skip_sparse_actions) keeps a model that is never confident, which
+    // PPR then never follows, as the device kernel decides it (action 0, confidence 0).
+    if (!o.skip_sparse_actions)
+      throw Error("--actions: no selected action has rows for a classifier in " + d.source);
+    res.notes.push_back("no selectable action has a classifier: the model is never confident");
+  }
 
   // Quantise: means and log weights Q16.16; W in the largest Q format its largest entry allows.
   Quantised& q = res.q;
@@ -311,7 +326,7 @@ inline GaussianFitResult fit_gaussian(const FitData& f, const GaussianFitOptions
   std::vector<std::size_t> act_double(n), act_fixed(n);
   std::vector<double> conf_double(n);
   std::size_t agree = 0, correct = 0, counted = 0;
-  std::vector<std::int64_t> xr(nf), g(m.clusters.size());
+  std::vector<std::int64_t> xr(nf), g(std::max<std::size_t>(m.clusters.size(), 1));  // g[0] read with no cluster
   for (std::size_t r = 0; r < n; ++r) {
     gaussian_decide(m, d.row(r), act_double[r], conf_double[r]);
     for (std::size_t j = 0; j < nf; ++j) xr[j] = f.raw[r * nf + j];

@@ -48,7 +48,8 @@ class JavaRandom {
   /// (int) nextGaussian(), in integers only. The polar method draws v1, v2 = X / 2^52 - 1 (X of 53 bits)
   /// until s = v1^2 + v2^2 is in (0, 1) and returns v1 * m, caching v2 * m, with m = sqrt(-2 ln s / s). Their
   /// integer parts are k = max{k : k^2 <= 2 (v^2 / s) (-ln s)}, evaluated here in 64-bit fixed point (error
-  /// about 2^-55, so a level differs from Java's only if a draw falls that close to an integer).
+  /// about 2^-55, so a level differs from Java's only if a draw falls that close to an integer). The test
+  /// 0 < s < 1 uses the exact s (Java's is the rounded double: they differ only within 2^-53 of 1).
   constexpr std::int32_t next_gaussian_int() noexcept {
     if (have_gaussian_) {
       have_gaussian_ = false;
@@ -148,7 +149,7 @@ class JavaRandom {
     const std::uint64_t v = drop == 0 ? v2.lo : (v2.hi << (64U - drop)) | (v2.lo >> drop);
     const std::uint64_t d = drop == 0 ? sum.lo : (sum.hi << (64U - drop)) | (sum.lo >> drop);
     const std::uint64_t ratio = div_shift(v, d, 62);                  // v^2 / s in Q62, <= 1
-    const std::uint64_t q = 2 * mul_shift62(ratio, minus_ln_s);       // v^2 (-2 ln s) / s in Q56, < 2^63
+    const std::uint64_t q = 2 * mul_shift62(ratio, minus_ln_s);       // v^2 (-2 ln s) / s in Q56, < 1.13 x 2^63 (unsigned: no overflow)
     std::int32_t k = 0;
     while (k < 12 && (static_cast<std::uint64_t>((k + 1) * (k + 1)) << 56U) <= q) ++k;
     return negative ? -k : k;

@@ -10,9 +10,12 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+#include <cmath>
 #include <memory>
 #include <string>
 #include <type_traits>
+#include <utility>
 
 using namespace chatrl;
 using namespace chatrl::domains::keepaway;
@@ -60,17 +63,36 @@ TEMPLATE_TEST_CASE("players: one-cycle dash and turn predictions are the server'
       const S power = uniform(-100, 100);
       cmds[2] = Command<S>::dash(power);
       sim.step(cmds);
-      // after_dash is the position the dash gives (intercept_close's test), exactly.
-      CHECK(bits(Pl::after_dash(before, power, sim.rules()).x) == bits(sim.world().players[2].pos.x));
-      CHECK(bits(Pl::after_dash(before, power, sim.rules()).y) == bits(sim.world().players[2].pos.y));
+      // after_dash is the position the dash gives (intercept_close's test), exactly, and both are the closed form
+      // x + v', v' = v + 0.006 power (cos a, sin a) with its length capped at player_speed_max 1.05.
+      const Vec2<S> after = Pl::after_dash(before, power, sim.rules());
+      CHECK(bits(after.x) == bits(sim.world().players[2].pos.x));
+      CHECK(bits(after.y) == bits(sim.world().players[2].pos.y));
+      const double a = before.angle.to_double(), pw = power.to_double();
+      double vx = before.vel.x.to_double() + 0.006 * pw * std::cos(a), vy = before.vel.y.to_double() + 0.006 * pw * std::sin(a);
+      const double sp = std::hypot(vx, vy);
+      if (sp > 1.05) {
+        vx *= 1.05 / sp;
+        vy *= 1.05 / sp;
+      }
+      CHECK(after.x.to_double() == Approx(before.pos.x.to_double() + vx).margin(2e-4));
+      CHECK(after.y.to_double() == Approx(before.pos.y.to_double() + vy).margin(2e-4));
     } else {
       const S bearing = uniform(-3.1, 3.1);
       const S speed = norm(before.vel);
       const S moment = turn_moment(bearing, speed);
       cmds[2] = Command<S>::turn(moment);
       sim.step(cmds);
-      // turned_angle is the body angle the turn gives (intercept_close's one- and two-turn tests), exactly.
+      // turned_angle is the body angle the turn gives (intercept_close's one- and two-turn tests), exactly, and
+      // the closed form: the moment compensates the inertia, so the body turns by the bearing (clipped to the
+      // +-180 deg moment over 1 + 5 |v|), wrapped into (-pi, pi].
+      const double turned = turned_angle(before.angle, moment, speed).to_double();
       CHECK(bits(turned_angle(before.angle, moment, speed)) == bits(sim.world().players[2].angle));
+      const double div = 1 + 5 * std::hypot(before.vel.x.to_double(), before.vel.y.to_double());
+      const double pi = 3.141592653589793;
+      const double turn = std::max(-pi / div, std::min(pi / div, bearing.to_double()));
+      const double expect = std::remainder(before.angle.to_double() + turn, 2 * pi);
+      CHECK(std::remainder(turned - expect, 2 * pi) == Approx(0.0).margin(5e-4));
     }
   }
 }
@@ -166,17 +188,22 @@ TEST_CASE("kwy: line format and back-to-back episodes", "[keepaway][kwy]") {
   }
 }
 
+namespace {
+/// 150 episodes of learning keepers (framework parameters) from `seed`: total cycles and the keepers.
+template <class Keepers>
+std::pair<std::int64_t, std::unique_ptr<Keepers>> learn_episodes(std::uint64_t seed) {
+  auto k = std::make_unique<Keepers>(Keepers::params_of(ParamSet::framework), seed);
+  Game<Q16_16> game(Era::v19, seed);
+  std::int64_t total = 0;
+  for (int e = 0; e < 150; ++e) total += game.episode(*k).duration();
+  return {total, std::move(k)};
+}
+}  // namespace
+
 TEST_CASE("agent: learning keepers learn positive values and stay deterministic", "[keepaway][agent]") {
   using Keepers = LearningKeepers<Q16_16, std::size_t{1} << 12>;
-  auto run = [](std::uint64_t seed) {
-    auto k = std::make_unique<Keepers>(Keepers::params_of(ParamSet::framework), seed);
-    Game<Q16_16> game(Era::v19, seed);
-    std::int64_t total = 0;
-    for (int e = 0; e < 150; ++e) total += game.episode(*k).duration();
-    return std::make_pair(total, std::move(k));
-  };
-  auto a = run(4);
-  auto b = run(4);
+  auto a = learn_episodes<Keepers>(4);
+  auto b = learn_episodes<Keepers>(4);
   CHECK(a.first == b.first);
   CHECK(a.second->decisions() > 0);
   // Q = sum of weights: after learning from rewards of +1 per cycle, the weights are mostly positive
@@ -198,15 +225,8 @@ TEST_CASE("agent: shared-table keepers learn one table (the framework's hive min
   CHECK(sizeof(Own) - sizeof(Hive) == 2 * sizeof(Own::Table) - 3 * sizeof(void*));
   static_assert(!std::is_copy_constructible_v<Hive>, "a copy would point at the original's table");
 
-  auto run = [](std::uint64_t seed) {
-    auto k = std::make_unique<Hive>(Hive::params_of(ParamSet::framework), seed);
-    Game<Q16_16> game(Era::v19, seed);
-    std::int64_t total = 0;
-    for (int e = 0; e < 150; ++e) total += game.episode(*k).duration();
-    return std::make_pair(total, std::move(k));
-  };
-  auto a = run(4);
-  auto b = run(4);
+  auto a = learn_episodes<Hive>(4);
+  auto b = learn_episodes<Hive>(4);
   CHECK(a.first == b.first);
   const Hive& k = *a.second;
   CHECK(&k.learner_of(0).q().shared() == &k.learner_of(1).q().shared());
@@ -221,8 +241,6 @@ TEST_CASE("agent: shared-table keepers learn one table (the framework's hive min
   CHECK(b.second->learner_of(0).q().table() == k.learner_of(0).q().table());
 
   // Per-keeper tables with the same seed learn another game: keepers 1 and 2 do not see keeper 0's updates.
-  auto own = std::make_unique<Own>(Own::params_of(ParamSet::framework), 4);
-  Game<Q16_16> game(Era::v19, 4);
-  for (int e = 0; e < 150; ++e) game.episode(*own);
-  CHECK(own->learner_of(0).q().table() != own->learner_of(1).q().table());
+  const auto own = learn_episodes<Own>(4);
+  CHECK(own.second->learner_of(0).q().table() != own.second->learner_of(1).q().table());
 }

@@ -25,10 +25,11 @@ TEST_CASE("mario demonstrators: the scripted player is reproducible and clears a
 }
 
 // The learning level is MarioAI's level 0 (JavaRandom): the scripted player wins every episode there with about
-// 2,166 points, 15.5 % above the paper's human (1,876 on the paper's level, which the paper does not name). It was
+// 2,165 points, 15.4 % above the paper's human (1,876 on the paper's level, which the paper does not name). It was
 // calibrated to 1,876 on the earlier Pcg32 level 0 (1,733 there) and not retuned: a slip rate of 3-15 % changes
 // its mean by under 10 points on this level (domains/mario/README.md).
-TEST_CASE("mario demonstrators: 20 episodes on the learning level win and score near the paper's 1,876 points",
+TEST_CASE("mario demonstrators: 20 episodes on the learning level win, within 20 % of the paper's 1,876 points "
+          "(a regression pin on the measured 2,165.4)",
           "[mario]") {
   auto level = std::make_unique<mario::Level>();
   auto env = std::make_unique<mario::Env<mario::Px>>();
@@ -43,7 +44,7 @@ TEST_CASE("mario demonstrators: 20 episodes on the learning level win and score 
   }
   const double mean = sum / 20;
   CAPTURE(mean, wins);
-  CHECK(mean >= 0.85 * 1876);
+  CHECK(mean >= 0.80 * 1876);  // the paper's level is not named: the human's score is a band, not a value
   CHECK(mean <= 1.20 * 1876);
   CHECK(mean == Approx(2165.4).margin(0.05));  // the measured value: a change to the player or the level shows
   CHECK(wins == 20);

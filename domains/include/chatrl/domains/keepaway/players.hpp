@@ -224,9 +224,10 @@ class Players {
         turn_model = true;
         dir = polar(S::one(), p.angle);
         const S speed = norm(p.vel);
-        const S five = P::INERTIA_MOMENT;
-        const S cap1 = P::PI / (S::one() + five * speed);
-        const S cap2 = cap1 + P::PI / (S::one() + five * speed * P::PLAYER_DECAY);
+        // The most one turn gives, pi / (1 + 5 |v|), and two (the second at the decayed speed; 5 |v| x 0.4 rounds
+        // once, as (1 + 5 |v| x 0.4) is not turn_divisor(|v| x 0.4) in Fixed).
+        const S cap1 = P::PI / turn_divisor(speed);
+        const S cap2 = cap1 + P::PI / (S::one() + P::INERTIA_MOMENT * speed * P::PLAYER_DECAY);
         c0 = when_to_turn_cos();
         c1 = cos(min(cap1, P::PI));
         c2 = cos(min(cap2, P::PI));
@@ -390,8 +391,7 @@ class Players {
       return Command<S>::dash(clamp((along - fwd) / P::DASH_POWER_RATE, -P::MAX_POWER, P::MAX_POWER));
     }
     const S speed = norm(p.vel);
-    const S cap = P::PI / (S::one() + P::INERTIA_MOMENT * speed) +
-                  P::PI / (S::one() + P::INERTIA_MOMENT * speed * P::PLAYER_DECAY);
+    const S cap = P::PI / turn_divisor(speed) + P::PI / (S::one() + P::INERTIA_MOMENT * speed * P::PLAYER_DECAY);
     if (abs(bearing) <= cap) {
       return Command<S>::turn(turn_moment(bearing, speed));
     }
@@ -735,6 +735,7 @@ class Players {
       return p.x.raw() <= LIM && p.x.raw() >= -LIM && p.y.raw() <= LIM && p.y.raw() >= -LIM;
     };
     static_assert(K::GETOPEN_CONE_RATIO.raw() >= 0 && K::GETOPEN_CONE_RATIO < S::one(), "open_fits assumes a ratio in [0, 1)");
+    static_assert(NUM_PLAYERS == NUM_KEEPERS + 2, "open_fits checks the two takers point_open tests");
     return in(from) && in(c) && in(w.players[NUM_KEEPERS].pos) && in(w.players[NUM_KEEPERS + 1].pos);
   }
 
@@ -785,8 +786,9 @@ class Players {
         if (i != skip) target[i] = least_congested(g, i);
     } else {
       constexpr std::size_t N = OpenGrid::POINTS;
-      // lo, hi and their sums over all players are read only at open points, inv only where exact: left
-      // unzeroed. A keeper's bound sums leave its own term out of the all-player sums (exact integer sums).
+      // lo, hi and their sums over all players are read only at open points: left unzeroed (inv and point are
+      // zeroed by their types' initialisers anyway). A keeper's bound sums leave its own term out of the
+      // all-player sums (exact integer sums).
       std::array<bool, N> open{}, exact{};
       std::array<std::array<std::int64_t, NUM_PLAYERS>, N> lo, hi;
       std::array<std::int64_t, N> lo_all, hi_all;

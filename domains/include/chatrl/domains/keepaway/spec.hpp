@@ -112,7 +112,7 @@ struct Skill {
   static constexpr S PASS_POWER_SLACK = S::from_double(1.05);      // one-kick pass if power <= 105 %
   static constexpr S PASS_POWER_SLACK_PRESSED = S::from_double(1.3);  // ... or 130 % with a taker within 2 m
   static constexpr S PASS_PRESSED_M = S::from_int(2);
-  static constexpr S MAX_KICK_FRACTION = S::from_double(0.85);     // max-power kick if it gives >= 0.85 * 2.7
+  static constexpr S MAX_KICK_FRACTION = S::from_double(0.85);     // max-power kick if it gives > 0.85 * 2.7
   static constexpr S FREEZE_SPEED = S::from_ratio(1, 10);           // kickBallCloseToBody: freeze above 0.1
   static constexpr S GOAL_X_M = S::from_double(52.5);              // holdBall turns toward the far goal
   static constexpr S GETOPEN_GRID_M = S::from_double(3.5);         // 5 x 5 grid, region minus 15 % border
