@@ -235,3 +235,14 @@ TEST_CASE("gaussian: the posterior's exp equals fixed_math's exp at every raw d 
   static_assert(cf::detail::gaussian_exp_q26(0) == (1 << 26) && cf::detail::gaussian_exp_q26(-(1 << 16)) != 0,
                 "exp(0) = 1 in Q26; the constexpr path is the same code");
 }
+
+TEST_CASE("gaussian kernel: a model with no cluster decides action 0 at confidence 0 without reading a score",
+          "[confidence][gaussian]") {
+  const cf::detail::GaussianView empty{13, 3, 0, 28, cf::GaussianConfidence::posterior_cluster,
+                                       nullptr, nullptr, nullptr, nullptr, nullptr};
+  std::size_t action = 7;
+  std::int32_t confidence = 123;
+  cf::detail::gaussian_decide_raw(empty, nullptr, action, confidence);  // no score array at all
+  CHECK(action == 0);
+  CHECK(confidence == 0);
+}

@@ -326,7 +326,7 @@ inline GaussianFitResult fit_gaussian(const FitData& f, const GaussianFitOptions
   std::vector<std::size_t> act_double(n), act_fixed(n);
   std::vector<double> conf_double(n);
   std::size_t agree = 0, correct = 0, counted = 0;
-  std::vector<std::int64_t> xr(nf), g(std::max<std::size_t>(m.clusters.size(), 1));  // g[0] read with no cluster
+  std::vector<std::int64_t> xr(nf), g(m.clusters.size());
   for (std::size_t r = 0; r < n; ++r) {
     gaussian_decide(m, d.row(r), act_double[r], conf_double[r]);
     for (std::size_t j = 0; j < nf; ++j) xr[j] = f.raw[r * nf + j];

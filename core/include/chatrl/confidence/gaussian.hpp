@@ -558,7 +558,7 @@ constexpr void gaussian_decide_top(const GaussianView& v, const std::int64_t* g,
 constexpr void gaussian_decide_raw(const GaussianView& v, const std::int64_t* g, std::size_t& action,
                                    std::int32_t& confidence_raw) noexcept {
   std::size_t best = v.num_clusters;
-  std::int64_t g_max = g[0];
+  std::int64_t g_max = v.num_clusters > 0 ? g[0] : 0;  // no cluster: no score to read (action 0, confidence 0)
   for (std::size_t c = 0; c < v.num_clusters; ++c) {
     if (g[c] > g_max) g_max = g[c];
     if (v.selectable[c] != 0 && (best == v.num_clusters || g[c] > g[best])) best = c;
