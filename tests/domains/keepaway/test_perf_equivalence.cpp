@@ -193,6 +193,68 @@ TEST_CASE("players: intercept_of on raw integers equals the Fixed roll-out", "[k
   }
 }
 
+TEST_CASE("players: cycle_info's bounded searches choose the fastest keeper of the full estimates", "[keepaway][players]") {
+  using S = Q16_16;
+  using Pl = Players<S>;
+  std::int64_t bounded = 0, early_stops = 0;
+  auto check = [&](const World<S>& w) {
+    std::array<Intercept<S>, NUM_PLAYERS> full{};
+    for (std::size_t i = 0; i < NUM_PLAYERS; ++i) full[i] = Pl::intercept_of(w, i);
+    // The rule before the bound: fewest cycles of the full estimates, ties to the nearer keeper (then the first).
+    std::size_t best = 0;
+    for (std::size_t i = 1; i < static_cast<std::size_t>(NUM_KEEPERS); ++i) {
+      const bool nearer = norm2(w.players[i].pos - w.ball.pos) < norm2(w.players[best].pos - w.ball.pos);
+      if (full[i].cycles < full[best].cycles || (full[i].cycles == full[best].cycles && nearer)) best = i;
+    }
+    for (bool takers : {true, false}) {
+      const CycleInfo<S> ci = Pl::cycle_info(w, takers);
+      REQUIRE(ci.fastest_keeper == static_cast<int>(best));
+      REQUIRE(ci.icpt[best].cycles == full[best].cycles);
+      REQUIRE(ci.icpt[best].point == full[best].point);
+      for (std::size_t i = 0; i < static_cast<std::size_t>(NUM_KEEPERS); ++i) {
+        if (ci.icpt[i].cycles == NOT_FASTEST) {
+          ++early_stops;
+        } else {
+          REQUIRE(ci.icpt[i].cycles == full[i].cycles);
+        }
+      }
+      if (takers)
+        for (std::size_t i = static_cast<std::size_t>(NUM_KEEPERS); i < NUM_PLAYERS; ++i) REQUIRE(ci.icpt[i].cycles == full[i].cycles);
+    }
+    // A search ending at last_t finds the full estimate when it is within last_t, else says NOT_FASTEST.
+    for (std::size_t i = 0; i < NUM_PLAYERS; ++i) {
+      for (int last_t = 0; last_t < Skill<S>::INTERCEPT_HORIZON; last_t += 3) {
+        const Intercept<S> b = Pl::intercept_of(w, i, last_t);
+        ++bounded;
+        if (full[i].cycles <= last_t) {
+          REQUIRE(b.cycles == full[i].cycles);
+          REQUIRE(b.point == full[i].point);
+        } else {
+          REQUIRE(b.cycles == NOT_FASTEST);
+        }
+      }
+    }
+  };
+  for (Era era : {Era::v19, Era::y2003}) {
+    Game<S> game(era, 23);
+    BenchmarkPolicy<S> policy(PolicyKind::hand, 23);
+    for (int c = 0; c < 4000; ++c) {
+      check(game.world());
+      game.cycle(policy);
+    }
+  }
+  std::uint64_t s = 7;
+  for (int n = 0; n < 20000; ++n) {
+    World<S> w = random_world(s, std::int64_t{15} << 16, std::int64_t{2} << 16);
+    if (n % 4 == 0) w.players[2].pos = w.players[1].pos;  // equal estimates and distances: the first keeper wins
+    if (n % 7 == 0) w.ball.pos = w.ball.pos * S::from_int(3);  // far balls: searches beyond the horizon
+    check(w);
+  }
+  // The bound does stop searches early (else the test above would be vacuous for it).
+  REQUIRE(early_stops > 10000);
+  REQUIRE(bounded > 0);
+}
+
 TEST_CASE("players: the seen-distance table equals its expression", "[keepaway][players]") {
   for (int k = -200; k <= 200; ++k) {
     CAPTURE(k);

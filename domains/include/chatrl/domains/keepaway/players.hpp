@@ -72,6 +72,9 @@ struct Kinematics {
 };
 
 /// Per-player interception estimate of this cycle.
+/// Intercept::cycles of a search that stopped early: slower than it needed to be.
+inline constexpr int NOT_FASTEST = std::numeric_limits<int>::max();
+
 template <class S>
 struct Intercept {
   int cycles = 0;     ///< estimated cycles to reach the ball (31+ when beyond the horizon)
@@ -81,6 +84,8 @@ struct Intercept {
 /// Shared facts of one cycle, computed once from the pre-move world.
 template <class S>
 struct CycleInfo {
+  /// Interception estimates: exact for the fastest keeper and (when asked for) the takers; another keeper's
+  /// search stops once it cannot be the fastest, and its entry then says only that (cycles = NOT_FASTEST).
   std::array<Intercept<S>, NUM_PLAYERS> icpt{};
   std::array<S, NUM_PLAYERS> ball_d2{};  ///< squared distance to the ball
   int fastest_keeper = 0;
@@ -207,7 +212,8 @@ class Players {
   /// Cost: per t one squared norm and two compares; the norm, the bearing and the turn count only for the
   /// few t at which t full dashes would already arrive (the turn count can only lower the dashes left). For
   /// Fixed, when rollout_fits() the roll-out runs on raw integers (4 multiplies a step, no narrowing).
-  static Intercept<S> intercept_of(const World<S>& w, std::size_t i) noexcept {
+  /// `last_t` < the horizon ends the search there: no arrival by then gives {NOT_FASTEST, ball position}.
+  static Intercept<S> intercept_of(const World<S>& w, std::size_t i, int last_t = K::INTERCEPT_HORIZON) noexcept {
     const Body<S>& p = w.players[i];
     const S reach = reach_m();
     // A ball another player can kick is a controlled ball: it will be kicked again before it rolls, so it is
@@ -247,7 +253,7 @@ class Players {
         constexpr int F = S::FRAC_BITS;
         const std::int64_t bpx = w.ball.pos.x.raw(), bpy = w.ball.pos.y.raw(), bvx = ball_vel.x.raw(), bvy = ball_vel.y.raw();
         const std::int64_t ppx = p.pos.x.raw(), ppy = p.pos.y.raw(), pvx = p.vel.x.raw(), pvy = p.vel.y.raw();
-        for (int t = 0; t <= K::INTERCEPT_HORIZON; ++t) {
+        for (int t = 0; t <= last_t; ++t) {
           const auto ti = static_cast<std::size_t>(t);
           const std::int64_t br = Kin::BALL_ROLL[ti].raw(), pr = Kin::PLAYER_ROLL[ti].raw();
           const std::int64_t bx = bpx + chatrl::detail::shift_round<Rd>(bvx * br, F);
@@ -260,10 +266,10 @@ class Players {
           const Vec2<S> d{S::from_raw(static_cast<Rep>(dx)), S::from_raw(static_cast<Rep>(dy))};
           if (norm_within(d, reach) || turn_then_dash(t, d, norm(d))) return {t, b};
         }
-        return beyond_horizon(w, p, ball_vel);
+        return last_t < K::INTERCEPT_HORIZON ? Intercept<S>{NOT_FASTEST, w.ball.pos} : beyond_horizon(w, p, ball_vel);
       }
     }
-    for (int t = 0; t <= K::INTERCEPT_HORIZON; ++t) {
+    for (int t = 0; t <= last_t; ++t) {
       const auto ti = static_cast<std::size_t>(t);
       const Vec2<S> b = w.ball.pos + ball_vel * Kin::BALL_ROLL[ti];
       const Vec2<S> me = p.pos + p.vel * Kin::PLAYER_ROLL[ti];
@@ -280,7 +286,7 @@ class Players {
       }
       if (turn_then_dash(t, d, dd)) return {t, b};
     }
-    return beyond_horizon(w, p, ball_vel);
+    return last_t < K::INTERCEPT_HORIZON ? Intercept<S>{NOT_FASTEST, w.ball.pos} : beyond_horizon(w, p, ball_vel);
   }
 
   /// intercept_of's answer when no t <= 30 arrives: the ball at the horizon, 31 + its distance in cycles.
@@ -350,20 +356,24 @@ class Players {
 
   /// Interception estimates and squared ball distances of this cycle; the takers' estimates only when
   /// `takers` (with quantised vision the takers estimate from their own view instead).
+  /// The fastest keeper is the one with the fewest cycles, ties to the one nearer the ball: a keeper after
+  /// the first is searched only up to the cycles that would still make it the fastest (the same choice as
+  /// comparing full estimates; a search beyond the horizon compares full estimates).
   static CycleInfo<S> cycle_info(const World<S>& w, bool takers = true) noexcept {
     CycleInfo<S> c{};
-    for (std::size_t i = 0; i < NUM_PLAYERS; ++i) {
-      if (takers || i < NUM_KEEPERS) c.icpt[i] = intercept_of(w, i);
-      c.ball_d2[i] = norm2(w.players[i].pos - w.ball.pos);
+    for (std::size_t i = 0; i < NUM_PLAYERS; ++i) c.ball_d2[i] = norm2(w.players[i].pos - w.ball.pos);
+    c.icpt[0] = intercept_of(w, 0);
+    std::size_t best = 0;
+    for (std::size_t i = 1; i < static_cast<std::size_t>(NUM_KEEPERS); ++i) {
+      const bool nearer = c.ball_d2[i] < c.ball_d2[best];
+      const int best_t = c.icpt[best].cycles;
+      const int last_t = best_t > K::INTERCEPT_HORIZON ? K::INTERCEPT_HORIZON : (nearer ? best_t : best_t - 1);
+      c.icpt[i] = last_t < 0 ? Intercept<S>{NOT_FASTEST, w.ball.pos} : intercept_of(w, i, last_t);
+      if (c.icpt[i].cycles < best_t || (c.icpt[i].cycles == best_t && nearer)) best = i;
     }
-    int best = 0;
-    for (int i = 1; i < NUM_KEEPERS; ++i) {
-      const auto a = static_cast<std::size_t>(i), b = static_cast<std::size_t>(best);
-      if (c.icpt[a].cycles < c.icpt[b].cycles ||
-          (c.icpt[a].cycles == c.icpt[b].cycles && c.ball_d2[a] < c.ball_d2[b]))
-        best = i;
-    }
-    c.fastest_keeper = best;
+    c.fastest_keeper = static_cast<int>(best);
+    if (takers)
+      for (std::size_t i = static_cast<std::size_t>(NUM_KEEPERS); i < NUM_PLAYERS; ++i) c.icpt[i] = intercept_of(w, i);
     return c;
   }
 
