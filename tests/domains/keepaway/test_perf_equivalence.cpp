@@ -4,7 +4,8 @@
 // norm_below equal norm() <= r and norm() < r, limit's fast path and the raw-integer interception roll-out equal
 // the Fixed code (kept here as the reference), the seen-distance table equals its expression, the shared GetOpen
 // grid and the pruned GetOpen search pick the point a keeper's own search picks, the whole-degree unit table and
-// the raw-integer pass-cone test equal their Fixed expressions, decide() without the see
+// the raw-integer pass-cone test equal their Fixed expressions, cycle_info's bounded keeper searches choose the
+// fastest keeper of the full estimates (fixed and double), decide() without the see
 // cadence does not depend on carried beliefs; and the 150 ms see cadence (README, "Perception") is deterministic.
 #include "chatrl/domains/keepaway/agent.hpp"
 #include "chatrl/domains/keepaway/kwy.hpp"
@@ -193,66 +194,121 @@ TEST_CASE("players: intercept_of on raw integers equals the Fixed roll-out", "[k
   }
 }
 
-TEST_CASE("players: cycle_info's bounded searches choose the fastest keeper of the full estimates", "[keepaway][players]") {
-  using S = Q16_16;
-  using Pl = Players<S>;
-  std::int64_t bounded = 0, early_stops = 0;
-  auto check = [&](const World<S>& w) {
-    std::array<Intercept<S>, NUM_PLAYERS> full{};
-    for (std::size_t i = 0; i < NUM_PLAYERS; ++i) full[i] = Pl::intercept_of(w, i);
-    // The rule before the bound: fewest cycles of the full estimates, ties to the nearer keeper (then the first).
-    std::size_t best = 0;
-    for (std::size_t i = 1; i < static_cast<std::size_t>(NUM_KEEPERS); ++i) {
-      const bool nearer = norm2(w.players[i].pos - w.ball.pos) < norm2(w.players[best].pos - w.ball.pos);
-      if (full[i].cycles < full[best].cycles || (full[i].cycles == full[best].cycles && nearer)) best = i;
-    }
-    for (bool takers : {true, false}) {
-      const CycleInfo<S> ci = Pl::cycle_info(w, takers);
-      REQUIRE(ci.fastest_keeper == static_cast<int>(best));
-      REQUIRE(ci.icpt[best].cycles == full[best].cycles);
-      REQUIRE(ci.icpt[best].point == full[best].point);
-      for (std::size_t i = 0; i < static_cast<std::size_t>(NUM_KEEPERS); ++i) {
-        if (ci.icpt[i].cycles == NOT_FASTEST) {
-          ++early_stops;
-        } else {
-          REQUIRE(ci.icpt[i].cycles == full[i].cycles);
-        }
-      }
-      if (takers)
-        for (std::size_t i = static_cast<std::size_t>(NUM_KEEPERS); i < NUM_PLAYERS; ++i) REQUIRE(ci.icpt[i].cycles == full[i].cycles);
-    }
-    // A search ending at last_t finds the full estimate when it is within last_t, else says NOT_FASTEST.
-    for (std::size_t i = 0; i < NUM_PLAYERS; ++i) {
-      for (int last_t = 0; last_t < Skill<S>::INTERCEPT_HORIZON; last_t += 3) {
-        const Intercept<S> b = Pl::intercept_of(w, i, last_t);
-        ++bounded;
-        if (full[i].cycles <= last_t) {
-          REQUIRE(b.cycles == full[i].cycles);
-          REQUIRE(b.point == full[i].point);
-        } else {
-          REQUIRE(b.cycles == NOT_FASTEST);
-        }
-      }
-    }
+namespace {
+/// w with every coordinate converted to the scalar S (Q16_16 itself, or the double reference).
+template <class S>
+World<S> world_as(const World<Q16_16>& w) {
+  auto v = [](Vec2<Q16_16> a) { return Vec2<S>{convert<S>(a.x), convert<S>(a.y)}; };
+  auto body = [&](const Body<Q16_16>& b) {
+    Body<S> r{};
+    r.pos = v(b.pos);
+    r.vel = v(b.vel);
+    r.acc = v(b.acc);
+    r.angle = convert<S>(b.angle);
+    return r;
   };
+  World<S> r{};
+  r.ball = body(w.ball);
+  for (std::size_t i = 0; i < NUM_PLAYERS; ++i) r.players[i] = body(w.players[i]);
+  return r;
+}
+
+/// Tie cases the reference rule met (so that a test of the rule is known to have exercised them).
+struct TieCounts {
+  std::int64_t nearer_tie = 0;   ///< equal cycles, the later keeper strictly nearer: it wins
+  std::int64_t equal_tie = 0;    ///< equal cycles and distances: the earlier keeper stays
+  std::int64_t early_stop = 0;   ///< cycle_info entries that stopped at NOT_FASTEST
+  std::int64_t beyond = 0;       ///< fastest keeper beyond the 30-cycle horizon
+};
+
+/// cycle_info's bounded keeper searches against full estimates compared by the rule they replace, and
+/// intercept_of(w, i, last_t) against intercept_of(w, i) for every last_t (and past the horizon, clamped).
+template <class S>
+void check_bounded_searches(const World<S>& w, TieCounts& n) {
+  using Pl = Players<S>;
+  constexpr int H = Skill<S>::INTERCEPT_HORIZON;
+  std::array<Intercept<S>, NUM_PLAYERS> full{};
+  for (std::size_t i = 0; i < NUM_PLAYERS; ++i) full[i] = Pl::intercept_of(w, i);
+  // The rule before the bound: fewest cycles of the full estimates, ties to the strictly nearer keeper, then the
+  // earlier one.
+  std::size_t best = 0;
+  for (std::size_t i = 1; i < static_cast<std::size_t>(NUM_KEEPERS); ++i) {
+    const bool nearer = norm2(w.players[i].pos - w.ball.pos) < norm2(w.players[best].pos - w.ball.pos);
+    const bool same_d = norm2(w.players[i].pos - w.ball.pos) == norm2(w.players[best].pos - w.ball.pos);
+    if (full[i].cycles == full[best].cycles) {
+      if (nearer) ++n.nearer_tie;
+      if (same_d) ++n.equal_tie;
+    }
+    if (full[i].cycles < full[best].cycles || (full[i].cycles == full[best].cycles && nearer)) best = i;
+  }
+  if (full[best].cycles > H) ++n.beyond;
+  for (bool takers : {true, false}) {
+    const CycleInfo<S> ci = Pl::cycle_info(w, takers);
+    REQUIRE(ci.fastest_keeper == static_cast<int>(best));
+    REQUIRE(ci.icpt[best].cycles == full[best].cycles);
+    REQUIRE(ci.icpt[best].point == full[best].point);
+    for (std::size_t i = 0; i < static_cast<std::size_t>(NUM_KEEPERS); ++i) {
+      if (ci.icpt[i].cycles == NOT_FASTEST) {
+        if (takers) ++n.early_stop;
+      } else {
+        REQUIRE(ci.icpt[i].cycles == full[i].cycles);
+      }
+    }
+    if (takers)
+      for (std::size_t i = static_cast<std::size_t>(NUM_KEEPERS); i < NUM_PLAYERS; ++i) {
+        REQUIRE(ci.icpt[i].cycles == full[i].cycles);
+        REQUIRE(ci.icpt[i].point == full[i].point);
+      }
+  }
+  for (std::size_t i = 0; i < NUM_PLAYERS; ++i) {
+    for (int last_t = -1; last_t <= H + 2; ++last_t) {
+      const Intercept<S> b = Pl::intercept_of(w, i, last_t);
+      CAPTURE(i, last_t, full[i].cycles);
+      if (full[i].cycles <= last_t || last_t >= H) {
+        REQUIRE(b.cycles == full[i].cycles);
+        REQUIRE(b.point == full[i].point);
+      } else {
+        REQUIRE(b.cycles == NOT_FASTEST);
+      }
+    }
+  }
+}
+}  // namespace
+
+TEMPLATE_TEST_CASE("players: cycle_info's bounded searches choose the fastest keeper of the full estimates",
+                   "[keepaway][players]", Q16_16, RealD) {
+  using S = TestType;
+  TieCounts n{};
   for (Era era : {Era::v19, Era::y2003}) {
     Game<S> game(era, 23);
     BenchmarkPolicy<S> policy(PolicyKind::hand, 23);
     for (int c = 0; c < 4000; ++c) {
-      check(game.world());
+      check_bounded_searches(game.world(), n);
       game.cycle(policy);
     }
   }
   std::uint64_t s = 7;
-  for (int n = 0; n < 20000; ++n) {
-    World<S> w = random_world(s, std::int64_t{15} << 16, std::int64_t{2} << 16);
-    if (n % 4 == 0) w.players[2].pos = w.players[1].pos;  // equal estimates and distances: the first keeper wins
-    if (n % 7 == 0) w.ball.pos = w.ball.pos * S::from_int(3);  // far balls: searches beyond the horizon
-    check(w);
+  for (int k = 0; k < 8000; ++k) {
+    // In the region (Fixed: the raw-integer roll-out), and k % 10 == 9 far outside it (Fixed: rollout_fits
+    // fails and the Fixed loop runs).
+    const std::int64_t pos_m = (k % 10 == 9 ? std::int64_t{5000} : std::int64_t{15}) << 16;
+    World<Q16_16> w = random_world(s, pos_m, std::int64_t{2} << 16);
+    if (k % 4 == 0) w.players[2] = w.players[1];  // equal estimates and distances: the earlier keeper stays
+    if (k % 4 == 1) {
+      // keeper 2 as keeper 1 but a step toward the ball: usually the same estimate, strictly nearer
+      w.players[2] = w.players[1];
+      const Vec2<Q16_16> d = w.ball.pos - w.players[1].pos;
+      w.players[2].pos += d * Q16_16::from_ratio(1, 64);
+    }
+    if (k % 7 == 0) w.ball.pos = w.ball.pos * Q16_16::from_int(3);  // far balls: estimates beyond the horizon
+    check_bounded_searches(world_as<S>(w), n);
   }
-  // The bound does stop searches early (else the test above would be vacuous for it).
-  REQUIRE(early_stops > 10000);
-  REQUIRE(bounded > 0);
+  // Every case the rule distinguishes occurred (else the checks above could pass with that case wrong).
+  CAPTURE(n.nearer_tie, n.equal_tie, n.early_stop, n.beyond);
+  REQUIRE(n.nearer_tie > 100);
+  REQUIRE(n.equal_tie > 100);
+  REQUIRE(n.early_stop > 10000);
+  REQUIRE(n.beyond > 100);
 }
 
 TEST_CASE("players: the seen-distance table equals its expression", "[keepaway][players]") {

@@ -3,7 +3,7 @@
 // WorldModel::keeperStateVars; research notes 5.1) and the CMAC spec with the framework's tile widths
 // (KA LinearSarsaAgent / keeperStateRangesAndResolutions: 2,2,3,2,3,2,3,3,3,4,4,10,10; 32 tilings each).
 // K1 = keeper closest to the ball; K2, K3 = the others by distance from K1; T1, T2 = takers by distance
-// from K1; C = region centre. Distances in metres, angles in degrees in [0, 180]. Cost: 20 norms, 4 atan2.
+// from K1; C = region centre. Distances in metres, angles in degrees in [0, 180]. Cost: 13 norms, 4 atan2.
 #pragma once
 
 #include "chatrl/domains/keepaway/spec.hpp"

@@ -6,7 +6,9 @@
 //           else fastest keeper to the ball -> intercept; else GetOpen (5 x 5 grid, congestion, pass cone).
 //   taker:  ball kickable and closest taker -> holdBall(0.3); other taker has the ball -> face it; else intercept.
 // Interception times use the framework's turn-then-dash estimate against the noise-free ball roll-out
-// (t <= 30 cycles). Cost per cycle: 5 x 31 interception tests, 2 x 25 GetOpen points; no heap.
+// (t <= 30 cycles). Cost per cycle (default rules): six interception searches of up to 31 steps (the keepers'
+// bounded by the fastest so far, the fastest keeper's and the takers' own views), one 25-point GetOpen grid shared by
+// the two keepers getting open; no heap.
 #pragma once
 
 #include "chatrl/domains/keepaway/features.hpp"
@@ -214,6 +216,7 @@ class Players {
   /// Fixed, when rollout_fits() the roll-out runs on raw integers (4 multiplies a step, no narrowing).
   /// `last_t` < the horizon ends the search there: no arrival by then gives {NOT_FASTEST, ball position}.
   static Intercept<S> intercept_of(const World<S>& w, std::size_t i, int last_t = K::INTERCEPT_HORIZON) noexcept {
+    if (last_t > K::INTERCEPT_HORIZON) last_t = K::INTERCEPT_HORIZON;  // the tables end at the horizon
     const Body<S>& p = w.players[i];
     const S reach = reach_m();
     // A ball another player can kick is a controlled ball: it will be kicked again before it rolls, so it is

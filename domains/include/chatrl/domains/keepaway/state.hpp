@@ -3,7 +3,7 @@
 // pending acceleration, body angle in radians), and World: the ball, 5 players (0..2 keepers, 3..4 takers),
 // the cycle counter and the referee's bookkeeping. Geometry helpers are exact for Real and, for Fixed,
 // compute norms from the raw squares in 64-bit integers (a Q16.16 square of 0.001 m would round to zero).
-// RAM: World<Q16_16> is 6 bodies x 28 bytes + 20 bytes.
+// RAM: World<Q16_16> is 6 bodies x 28 bytes + 16 bytes.
 #pragma once
 
 #include "chatrl/domains/keepaway/spec.hpp"
