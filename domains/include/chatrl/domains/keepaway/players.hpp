@@ -73,10 +73,10 @@ struct Kinematics {
   static constexpr S INV_DECAY_M1 = S::from_double(0.0638297872340);   // 1/0.94 - 1
 };
 
-/// Per-player interception estimate of this cycle.
 /// Intercept::cycles of a search that stopped early: slower than it needed to be.
 inline constexpr int NOT_FASTEST = std::numeric_limits<int>::max();
 
+/// Per-player interception estimate of this cycle.
 template <class S>
 struct Intercept {
   int cycles = 0;     ///< estimated cycles to reach the ball (31+ when beyond the horizon)
@@ -217,6 +217,7 @@ class Players {
   /// `last_t` < the horizon ends the search there: no arrival by then gives {NOT_FASTEST, ball position}.
   static Intercept<S> intercept_of(const World<S>& w, std::size_t i, int last_t = K::INTERCEPT_HORIZON) noexcept {
     if (last_t > K::INTERCEPT_HORIZON) last_t = K::INTERCEPT_HORIZON;  // the tables end at the horizon
+    if (last_t < 0) return {NOT_FASTEST, w.ball.pos};                  // nothing to search
     const Body<S>& p = w.players[i];
     const S reach = reach_m();
     // A ball another player can kick is a controlled ball: it will be kicked again before it rolls, so it is
@@ -269,7 +270,7 @@ class Players {
           const Vec2<S> d{S::from_raw(static_cast<Rep>(dx)), S::from_raw(static_cast<Rep>(dy))};
           if (norm_within(d, reach) || turn_then_dash(t, d, norm(d))) return {t, b};
         }
-        return last_t < K::INTERCEPT_HORIZON ? Intercept<S>{NOT_FASTEST, w.ball.pos} : beyond_horizon(w, p, ball_vel);
+        return no_arrival(w, p, ball_vel, last_t);
       }
     }
     for (int t = 0; t <= last_t; ++t) {
@@ -289,6 +290,12 @@ class Players {
       }
       if (turn_then_dash(t, d, dd)) return {t, b};
     }
+    return no_arrival(w, p, ball_vel, last_t);
+  }
+
+  /// intercept_of's answer when no t <= last_t arrives: NOT_FASTEST for a search stopped before the horizon, else
+  /// beyond_horizon.
+  static Intercept<S> no_arrival(const World<S>& w, const Body<S>& p, Vec2<S> ball_vel, int last_t) noexcept {
     return last_t < K::INTERCEPT_HORIZON ? Intercept<S>{NOT_FASTEST, w.ball.pos} : beyond_horizon(w, p, ball_vel);
   }
 
@@ -371,7 +378,7 @@ class Players {
       const bool nearer = c.ball_d2[i] < c.ball_d2[best];
       const int best_t = c.icpt[best].cycles;
       const int last_t = best_t > K::INTERCEPT_HORIZON ? K::INTERCEPT_HORIZON : (nearer ? best_t : best_t - 1);
-      c.icpt[i] = last_t < 0 ? Intercept<S>{NOT_FASTEST, w.ball.pos} : intercept_of(w, i, last_t);
+      c.icpt[i] = intercept_of(w, i, last_t);
       if (c.icpt[i].cycles < best_t || (c.icpt[i].cycles == best_t && nearer)) best = i;
     }
     c.fastest_keeper = static_cast<int>(best);
