@@ -3,8 +3,13 @@
 # double and threads). Every bench/*.cpp is part of it.
 file(GLOB CHATRL_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(chat-bench ${CHATRL_BENCH_SOURCES})
-target_link_libraries(chat-bench PRIVATE chatrl::core chatrl::domains chatrl_warnings)
-target_include_directories(chat-bench PRIVATE ${PROJECT_SOURCE_DIR}/tools)  # chat-train's trainers, in process
+if(NOT TARGET chatrl_train)  # the demo preset builds the bench without tools/ (CHATRL_BUILD_TOOLS=OFF)
+  add_subdirectory(${PROJECT_SOURCE_DIR}/tools/train ${PROJECT_BINARY_DIR}/tools/train)
+endif()
+target_link_libraries(chat-bench PRIVATE chatrl::train chatrl::core chatrl::domains chatrl_warnings)
+# TODO(#18): only keepaway_commands.cpp's `--policy learned-policy` still includes a chat-train header
+# (chat-train/record_cmd.hpp, train_keepers); the fitting code is chatrl::train above.
+target_include_directories(chat-bench PRIVATE ${PROJECT_SOURCE_DIR}/tools)
 find_package(Threads REQUIRED)
 target_link_libraries(chat-bench PRIVATE Threads::Threads)
 install(TARGETS chat-bench)

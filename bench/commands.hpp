@@ -8,6 +8,9 @@
 namespace chatrl::bench {
 
 int mountain_car_learn(const Args& args);  // mountain_car_commands.cpp
+int cartpole_learn(const Args& args);      // cartpole_commands.cpp
+int cartpole_eval(const Args& args);       // cartpole_commands.cpp
+int cartpole_experiment(const Args& args);  // cartpole_experiment.cpp
 int keepaway_eval(const Args& args);       // keepaway_commands.cpp
 int keepaway_learn(const Args& args);      // keepaway_commands.cpp
 int keepaway_experiment(const Args& args);  // keepaway_experiment.cpp

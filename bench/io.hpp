@@ -1,12 +1,13 @@
 // SPDX-License-Identifier: MIT
 // io.hpp: chat-bench's file output (host only). write_file_atomic is chat-train's atomic writer
-// (tools/chat-train/atomic_file.hpp: PATH.tmp, fsync, rename; cleanup on SIGINT/SIGTERM), so an interrupted or
+// (chatrl/train/atomic_file.hpp: PATH.tmp, fsync, rename; cleanup on SIGINT/SIGTERM), so an interrupted or
 // failed run never leaves a partial file nor clobbers the old one; failures throw UsageError naming the file
 // (main prints one line and exits with 2).
 #pragma once
 
-#include "chat-train/atomic_file.hpp"
 #include "cli.hpp"
+
+#include "chatrl/train/atomic_file.hpp"
 
 #include <string>
 

@@ -12,6 +12,7 @@
 #include "experiment.hpp"
 #include "merge.hpp"
 #include "models.hpp"
+#include "runner.hpp"
 
 #include "chatrl/confidence/ensemble.hpp"
 #include "chatrl/domains/keepaway/chat_agent.hpp"
@@ -45,6 +46,7 @@ struct Options {
   bool fixed = true;
   ka::ParamSet params = ka::ParamSet::paper;
   ka::Era era = ka::Era::v19;
+  std::shared_ptr<const Demonstration> demo;  ///< --demo's rows, read and checked once before any run
 };
 
 std::uint64_t trial_seed(const Options& o, std::int64_t t) { return o.seed * 1000003ULL + static_cast<std::uint64_t>(t); }
@@ -112,12 +114,12 @@ Demonstration record(const Options& o, std::uint64_t seed, DemoStats& st) {
   return d;
 }
 
-/// Demonstration from a chatrl CSV (the same rows for every trial).
+/// Demonstration from a chatrl CSV (the same rows for every trial); a malformed file throws chat_train::Error.
 Demonstration load_demo(const std::string& path) {
   const chat_train::Demo in = chat_train::read_demo(path);
   if (in.num_features() != ka::NUM_STATE_VARS || in.num_actions != ka::NUM_ACTIONS)
-    throw UsageError(path + ":1:1: error: a Keepaway demonstration has 13 features and 3 actions, got " +
-                     std::to_string(in.num_features()) + " and " + std::to_string(in.num_actions));
+    throw chat_train::Error(path, 1, 1, "a Keepaway demonstration has 13 features and 3 actions, got " +
+                                            std::to_string(in.num_features()) + " and " + std::to_string(in.num_actions));
   Demonstration d = empty_demo();
   d.x = in.x;
   d.action = in.action;
@@ -186,10 +188,10 @@ ex::Curve learn(const Options& o, const Model& model, double threshold, double p
                 chatrl::PprCounts& counts) {
   using K = ka::ChatKeepers<W, Model>;
   using P = typename K::P;
-  auto pp = K::ppr_params(P::from_double(threshold), convert<P>(K::Base::params_of(o.params).epsilon));
+  auto pp = K::ppr_params(P::from_double(threshold), convert<P>(K::params_of(o.params).epsilon));
   pp.phi0 = P::from_double(phi0);
   pp.phi_decay = P::from_double(o.phi_decay);
-  auto keepers = std::make_unique<K>(K::Base::params_of(o.params), pp, model, seed);
+  auto keepers = std::make_unique<K>(K::params_of(o.params), pp, model, seed);
   auto game = std::make_unique<ka::Game<S>>(o.era, seed);
   ex::Curve c;
   const auto limit = static_cast<std::int64_t>(o.hours * static_cast<double>(ka::CYCLES_PER_HOUR));
@@ -217,7 +219,7 @@ void run_job(const Options& o, Job& job) {
   using P = probability_t<W>;
   using Ref = ModelRef<P, ka::NUM_STATE_VARS, ka::NUM_ACTIONS>;
   const std::uint64_t seed = trial_seed(o, job.trial);
-  const Demonstration demo = o.demo_path.empty() ? record(o, seed, job.ds) : load_demo(o.demo_path);
+  const Demonstration demo = o.demo ? *o.demo : record(o, seed, job.ds);
   job.ds.rows = demo.rows();
   const chat_train::FitData f = fit_data(demo);
   double threshold = 0;
@@ -338,7 +340,7 @@ std::string raw_json(const std::vector<Row>& rows) {
 }
 
 /// Tables, JSON, CSV and SVG from the rows (trial order, then method order), for a run or a merge.
-MergeOutputs summarize(const Options& o, const std::vector<Row>& rows, double wall) {
+MergeOutputs summary_of(const Options& o, const std::vector<Row>& rows, double wall) {
   const std::size_t nbins = num_bins(o);
   struct PerMethod {
     std::vector<double> js, area5, area, final_bin, depth, acc, clusters, reuse;
@@ -446,71 +448,73 @@ MergeOutputs summarize(const Options& o, const std::vector<Row>& rows, double wa
   return out;
 }
 
-void write_outputs(const MergeOutputs& paths, const MergeOutputs& out) {
-  std::fputs(out.md.c_str(), stdout);
-  if (!paths.md.empty()) write_file_atomic(paths.md, out.md);
-  if (!paths.json.empty()) write_file_atomic(paths.json, out.json);
-  if (!paths.csv.empty()) write_file_atomic(paths.csv, out.csv);
-  if (!paths.svg.empty()) write_file_atomic(paths.svg, out.svg);
-}
+/// Keepaway for the one runner (runner.hpp): its options, the (trial, method) job on the fixed or float path,
+/// its rows and its summary (training time in simulated hours).
+struct KeepawayExperiment {
+  using Options = bench::Options;
+  using Job = bench::Job;
+  using Row = bench::Row;
+  static const char* help() {
+    return
+    "usage: chat-bench experiment --domain keepaway [--methods LIST=no-prior,hat1,hat2,gphat]\n"
+    "         [--source simple-response|complex-strategy|novice|learned-policy=simple-response | --demo FILE]\n"
+    "         [--trials K=10] [--hours H=20] [--seed S=1] [--threads T=2] [--trial-range A:B]\n"
+    "         [--scalar fixed|float=fixed] [--params paper|framework=paper] [--era v19|2003=v19]\n"
+    "         [--demo-episodes 20] [--jumpstart-episodes 10] [--learned-hours 2] [--phi-decay 0.999]\n"
+    "         [--threshold-gp 0.9] [--threshold-nn 0.6] [--threshold-dt 0.85]\n"
+    "         [--gp-confidence posterior-cluster|posterior-action] [--gp-background-clusters 3|-1]\n"
+    "         [--json F] [--csv F] [--svg F] [--md F]\n"
+    "Methods: no-prior hat1 hat2 gphat nnhat dthat ensemble (CHAT section 6); gphat@T, nnhat@T, dthat@T\n"
+    "follow the model where its confidence >= T (Figure 6: gphat@0.5,...,gphat@0.9,ensemble). Jumpstart: mean duration of\n"
+    "the first --jumpstart-episodes episodes minus no-prior's; total reward: area under duration vs hours.\n";
+  }
+  static const char* label() { return "keepaway experiment (trial, method) runs"; }
+  static Options parse_options(const Args& args) { return bench::parse_options(args); }
+  /// Every input is read and checked before the first run: a malformed --demo is chat-train's one located line
+  /// (file:line:col: error: ...) and exit 2, with no run started and no output written.
+  static int load_inputs(Options& o) {
+    if (o.demo_path.empty()) return 0;
+    try {
+      o.demo = std::make_shared<const Demonstration>(load_demo(o.demo_path));
+    } catch (const chat_train::Error& e) {
+      std::fprintf(stderr, "%s\n", e.what());
+      return chat_train::EXIT_BAD_INPUT;
+    }
+    return 0;
+  }
+  static const Options* context(const Options& o) { return &o; }  // every job reads only the options
+  static Job job(std::int64_t t, const std::string& m) { return Job{t, m, {}, {}, {}, {}}; }
+  static void run_job(const Options& o, const Options*, Job& j) {
+    if (o.fixed) {
+      bench::run_job<Q16_16, Q16_16>(o, j);
+    } else {
+      bench::run_job<RealD, RealD>(o, j);
+    }
+  }
+  static Row row_of(const Options& o, const Job& j) { return bench::row_of(o, j); }
+  static std::size_t num_bins(const Options& o) { return bench::num_bins(o); }
+  static void read_row(const json::Reader& r, const json::Value& v, Row& row) {
+    row.js = r.number(v, "jumpstart");
+    row.area5 = r.number(v, "area5");
+    row.area = r.number(v, "area");
+    row.final_bin = r.number(v, "final_bin");
+    row.depth = r.number(v, "depth");
+    row.acc = r.number(v, "accuracy");
+    row.clusters = r.number(v, "clusters");
+    row.reuse = r.number(v, "model_decisions");
+    row.demo_mean = r.number(v, "demo_mean");
+  }
+  static MergeOutputs summarize(const Options& o, const std::vector<Row>& rows, double wall) {
+    return summary_of(o, rows, wall);
+  }
+};
 
 }  // namespace
 
-int keepaway_experiment(const Args& args) {
-  if (args.flag("help")) {
-    std::printf(
-        "usage: chat-bench experiment --domain keepaway [--methods LIST=no-prior,hat1,hat2,gphat]\n"
-        "         [--source simple-response|complex-strategy|novice|learned-policy=simple-response | --demo FILE]\n"
-        "         [--trials K=10] [--hours H=20] [--seed S=1] [--threads T=2] [--trial-range A:B]\n"
-        "         [--scalar fixed|float=fixed] [--params paper|framework=paper] [--era v19|2003=v19]\n"
-        "         [--demo-episodes 20] [--jumpstart-episodes 10] [--learned-hours 2] [--phi-decay 0.999]\n"
-        "         [--threshold-gp 0.9] [--threshold-nn 0.6] [--threshold-dt 0.85]\n"
-        "         [--gp-confidence posterior-cluster|posterior-action] [--gp-background-clusters 3|-1]\n"
-        "         [--json F] [--csv F] [--svg F] [--md F]\n"
-        "Methods: no-prior hat1 hat2 gphat nnhat dthat ensemble (CHAT section 6); gphat@T, nnhat@T, dthat@T\n"
-        "follow the model where its confidence >= T (Figure 6: gphat@0.5,...,gphat@0.9,ensemble). Jumpstart: mean duration of\n"
-        "the first --jumpstart-episodes episodes minus no-prior's; total reward: area under duration vs hours.\n");
-    return 0;
-  }
-  const Options o = parse_options(args);
-
-  std::vector<Job> jobs;
-  for (std::int64_t t = o.range.first; t < o.range.second; ++t)
-    for (const auto& m : o.methods) jobs.push_back(Job{t, m, {}, {}, {}, {}});
-  const auto t0 = std::chrono::steady_clock::now();
-  ex::run_parallel(jobs, o.threads, "keepaway experiment (trial, method) runs", [&](Job& j) {
-    if (o.fixed) {
-      run_job<Q16_16, Q16_16>(o, j);
-    } else {
-      run_job<RealD, RealD>(o, j);
-    }
-  });
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  std::vector<Row> rows;
-  for (const Job& j : jobs) rows.push_back(row_of(o, j));
-  write_outputs({o.json_path, o.csv_path, o.svg_path, o.md_path}, summarize(o, rows, wall));
-  return 0;
-}
+int keepaway_experiment(const Args& args) { return runner::experiment<KeepawayExperiment>(args); }
 
 int keepaway_merge(const std::vector<MergeSlice>& slices, const MergeOutputs& paths) {
-  const Options o = merged_options<Options>(slices, parse_options);
-  double wall = 0;
-  const std::vector<Row> rows = merged_rows<Row>(
-      slices, o, num_bins(o),
-      [](const json::Reader& r, const json::Value& v, Row& row) {
-        row.js = r.number(v, "jumpstart");
-        row.area5 = r.number(v, "area5");
-        row.area = r.number(v, "area");
-        row.final_bin = r.number(v, "final_bin");
-        row.depth = r.number(v, "depth");
-        row.acc = r.number(v, "accuracy");
-        row.clusters = r.number(v, "clusters");
-        row.reuse = r.number(v, "model_decisions");
-        row.demo_mean = r.number(v, "demo_mean");
-      },
-      wall);
-  write_outputs(paths, summarize(o, rows, wall));
-  return 0;
+  return runner::merge<KeepawayExperiment>(slices, paths);
 }
 
 }  // namespace chatrl::bench

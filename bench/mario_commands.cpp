@@ -75,16 +75,16 @@ struct LearnRun {
 
   static Curve trial(const mario::Level& level, std::int64_t episodes, std::uint64_t seed, std::int64_t t, double alpha,
                      double epsilon, double gamma, mario::TieBreak ties) {
-    auto p = Agent::default_params();
+    auto p = mario::default_params<Q16_16>();
     p.alpha = Unit::from_double(alpha);
     p.gamma = Unit::from_double(gamma);
-    auto agent = std::make_unique<Agent>(p, Unit::from_double(epsilon), ties);
     auto env = std::make_unique<mario::Env<mario::Px>>();
     Pcg32 rng(seed, AGENT_STREAM + static_cast<std::uint64_t>(t));
+    auto agent = std::make_unique<Agent>(p, EpsilonGreedy<Unit>(Unit::from_double(epsilon), ties), rng);
     Curve c;
     const auto t0 = std::chrono::steady_clock::now();
     for (std::int64_t e = 0; e < episodes; ++e) {
-      const auto r = agent->run_episode(*env, level, rng);
+      const auto r = mario::run_episode(*env, level, *agent);
       c.scores.push_back(r.score);
       c.wins.push_back(r.status == mario::Status::win ? 1.0 : 0.0);
       c.ticks.push_back(r.ticks);
@@ -148,7 +148,7 @@ int learn_with(const mario::Level& level, std::int64_t episodes, std::int64_t tr
                 "\"block\": %lld, %s, \"table_entries\": %zu, \"table_bytes\": %zu, \"alpha\": %s, \"epsilon\": %s, "
                 "\"gamma\": %s, \"ties\": \"%s\",\n",
                 static_cast<long long>(episodes), static_cast<long long>(trials), static_cast<unsigned long long>(seed),
-                static_cast<long long>(block), level_text.c_str(), Memory, Run::Agent::RAM_BYTES,
+                static_cast<long long>(block), level_text.c_str(), Memory, mario::RAM_BYTES<Q16_16, Memory>,
                 json_number(alpha).c_str(), json_number(epsilon).c_str(), json_number(gamma).c_str(),
                 ties == mario::TieBreak::random ? "random" : "lowest");
     std::printf(" \"mean_score_last_block\": %s, \"std_score_last_block\": %s, \"block_mean_score\": %s, "
@@ -162,7 +162,7 @@ int learn_with(const mario::Level& level, std::int64_t episodes, std::int64_t tr
   }
   std::printf("Mario, no-prior Q-learning (alpha %.4g, epsilon %.3g, gamma %.3g, %zu-entry table = %zu KiB), %s\n"
               "mean score per block of %lld episodes over %lld trials\n\n| episodes | mean score | win rate |\n|---|---|---|\n",
-              alpha, epsilon, gamma, Memory, Run::Agent::RAM_BYTES / 1024, level_text.c_str(),
+              alpha, epsilon, gamma, Memory, mario::RAM_BYTES<Q16_16, Memory> / 1024, level_text.c_str(),
               static_cast<long long>(block), static_cast<long long>(trials));
   for (std::size_t b = 0; b < nb; ++b)
     std::printf("| %lld-%lld | %.1f | %.3f |\n", static_cast<long long>(b) * block + 1,
@@ -201,13 +201,16 @@ int mario_eval(const Args& args) {
   Pcg32 rng(seed, AGENT_STREAM);
   mario::ScriptedPlayer player(seed);  // the paper's human demonstrator, scripted (demonstrators.hpp)
   // chat-train record's learned demonstrator: --train-episodes of Q-learning on the first level, then greedy.
-  auto learned = policy == "learned-policy" ? std::make_unique<mario::Agent<Q16_16, std::size_t{1} << 16>>() : nullptr;
+  using Learned = mario::Agent<Q16_16, std::size_t{1} << 16>;
+  Pcg32 train_rng(seed ^ 0x747261696e696e67ULL, AGENT_STREAM);
+  auto learned = policy == "learned-policy" ? std::make_unique<Learned>(mario::default_params<Q16_16>(),
+                                                                        mario::default_selector<Q16_16>(), train_rng)
+                                            : nullptr;
   if (learned) {
     mario::generate_level(*level, {fixed_level ? level_seed : seed, difficulty, mario::MAX_LENGTH_TILES, true});
-    Pcg32 train_rng(seed ^ 0x747261696e696e67ULL, AGENT_STREAM);
     Progress tp("mario eval: training learned-policy episodes", static_cast<std::size_t>(train_episodes));
     for (std::int64_t e = 0; e < train_episodes; ++e) {
-      learned->run_episode(*env, *level, train_rng);
+      mario::run_episode(*env, *level, *learned);
       tp.tick(static_cast<std::size_t>(e + 1));
     }
   }
@@ -219,7 +222,7 @@ int mario_eval(const Args& args) {
     if (e == 0 || !fixed_level) mario::generate_level(*level, {ls, difficulty, mario::MAX_LENGTH_TILES, true});
     const auto t0 = std::chrono::steady_clock::now();
     const auto r = policy == "player"  ? mario::run_scripted_episode(*env, *level, player)
-                   : learned != nullptr ? learned->run_greedy_episode(*env, *level)
+                   : learned != nullptr ? mario::run_greedy_episode(*env, *level, *learned)
                                         : mario::run_policy_episode(*env, *level, parse_policy(policy), rng);
     busy += seconds_since(t0);
     scores.push_back(r.score);

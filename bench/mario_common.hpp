@@ -1,11 +1,12 @@
 // SPDX-License-Identifier: MIT
-// mario_common.hpp: what the Mario experiment (Figure 1) and the Mario figures (2-4) share (host only): the
-// learner's type, demonstration recording, fitting a method's confidence model in process, one learning
-// episode with PPR, and greedy evaluation episodes with or without the prior.
+// mario_common.hpp: what the Mario experiment (Figure 1) and the Mario figures (2-4) share (host only): Mario as a
+// task of the one runner (MarioTask: level, learner, scripted player, score), demonstration recording, fitting a
+// method's confidence model in process, and greedy evaluation episodes with or without the prior.
 #pragma once
 
 #include "experiment.hpp"
 #include "models.hpp"
+#include "runner.hpp"
 
 #include "chatrl/confidence/ensemble.hpp"
 #include "chatrl/domains/mario/agent.hpp"
@@ -21,9 +22,8 @@ namespace chatrl::bench::mario_common {
 namespace mario = chatrl::domains::mario;
 
 constexpr std::size_t MEMORY = std::size_t{1} << 16;
-using Agent = mario::Agent<Q16_16, MEMORY>;
 using Env = mario::Env<mario::Px>;
-using P = Probability;
+using P = runner::P;
 using Ref = ModelRef<P, mario::NUM_FEATURES, mario::NUM_ACTIONS>;
 
 inline Demonstration empty_demo() {
@@ -66,66 +66,98 @@ inline Demonstration record(const mario::Level& level, std::uint64_t seed, std::
       mean_score);
 }
 
-struct Fitted {
-  std::unique_ptr<HostModel> model;  // nullptr for no-prior
-  double threshold = 0, accuracy = std::nan(""), depth = std::nan(""), clusters = std::nan("");
-};
+using runner::Fitted;
 
-/// The method's model and PPR threshold: hat1 (J48, always followed), dthat (leaf accuracy >= t_dt), gphat and
-/// ensemble (all 12 actions' diagonal Gaussians, posterior >= t_gp; the ensemble votes over 0.5..0.9),
-/// nnhat (2x50 softmax >= t_nn).
+/// The method's model (runner::fit_method over the 27 features, diagonal Gaussians): hat1, dthat, gphat, ensemble,
+/// nnhat.
 inline Fitted fit_method(const std::string& name, const chat_train::FitData& f, double t_gp, double t_nn,
                          double t_dt) {
-  const experiment::MethodSpec spec = experiment::split_method(name);  // gphat@T: its own threshold
-  if (spec.threshold >= 0) {
-    if (spec.base == "gphat") t_gp = spec.threshold;
-    if (spec.base == "nnhat") t_nn = spec.threshold;
-    if (spec.base == "dthat") t_dt = spec.threshold;
-  }
-  const std::string& method = spec.base;
-  Fitted out;
-  if (method == "hat1" || method == "dthat") {
-    auto t = std::make_unique<TreeModel>(f, -1, mario::NUM_FEATURES);
-    out.depth = static_cast<double>(t->depth());
-    out.accuracy = t->accuracy();
-    out.threshold = method == "dthat" ? t_dt : 0.0;
-    out.model = std::move(t);
-  } else if (method == "gphat" || method == "ensemble") {
-    chat_train::GaussianFitOptions go;
-    go.full_covariance = false;  // Weka EM's own diagonal Gaussians: rare actions have fewer rows than 27 + 1
-    go.skip_sparse_actions = true;  // an action seen once in a recorded demonstration gets no classifier
-    auto g = std::make_unique<GaussianHostModel>(f, go);
-    double k = 0, n = 0;
-    for (auto c : g->fit().clusters_per_action)
-      if (c > 0) k += static_cast<double>(c), n += 1;
-    out.clusters = n > 0 ? k / n : 0;
-    out.accuracy = g->fit().training_accuracy;
-    out.threshold = method == "gphat" ? t_gp : 0.0;
-    out.model = std::move(g);
-  } else if (method == "nnhat") {
-    out.model = std::make_unique<MlpHostModel>(f, chat_train::MlpFitOptions{});
-    out.threshold = t_nn;
-  }
-  return out;
+  return runner::fit_method(name, f, mario::NUM_FEATURES, t_gp, t_nn, t_dt);
 }
+
+/// Mario as an episodic task of the one runner (runner.hpp): CHAT section 5's level, learner, scripted player
+/// and measure (the episode's score).
+struct MarioTask {
+  static constexpr const char* NAME = "mario";
+  static constexpr const char* PERF = "score";
+  static constexpr const char* UNIT = "points";
+  static constexpr const char* DEFAULT_METHODS = "no-prior,hat1,gphat,nnhat,dthat";
+  static constexpr std::int64_t DEFAULT_EPISODES = 3000;
+  static constexpr std::int64_t DEFAULT_DEMO_EPISODES = 20;
+  static constexpr std::int64_t DEFAULT_JUMPSTART = 20;
+  static constexpr double DEFAULT_PHI_DECAY = 0.9999;
+  static constexpr double DEFAULT_T_GP = 0.8, DEFAULT_T_NN = 0.6, DEFAULT_T_DT = 0.85;
+  static constexpr const char* HELP =
+      "usage: chat-bench experiment --domain mario [--methods LIST=no-prior,hat1,gphat,nnhat,dthat]\n"
+      "         [--trials K=10] [--episodes N=3000] [--block B=100] [--seed S=1] [--level-seed L=0]\n"
+      "         [--threads T=2] [--trial-range A:B] [--demo-episodes 20] [--jumpstart-episodes 20]\n"
+      "         [--phi-decay 0.9999] [--threshold-gp 0.8] [--threshold-nn 0.6] [--threshold-dt 0.85]\n"
+      "         [--json F] [--csv F] [--svg F] [--md F]\n"
+      "Jumpstart: mean score of the first --jumpstart-episodes episodes minus no-prior's; total reward: area\n"
+      "under score vs episodes (block means x block width).\n";
+
+  static constexpr std::size_t NUM_FEATURES = mario::NUM_FEATURES;
+  static constexpr std::size_t NUM_ACTIONS = mario::NUM_ACTIONS;
+  static constexpr std::size_t DEFAULT_ACTION = mario::ACTION_NONE;  // a0 = no keys
+  static constexpr LowConfidence LOW_CONFIDENCE = LowConfidence::default_action;
+  using Unit = unit_t<Q16_16>;
+  using NoPrior = EpsilonGreedy<Unit>;
+  template <class Sel>
+  using Agent = mario::Agent<Q16_16, MEMORY, Sel>;
+  using Env = mario_common::Env;
+
+  struct Extra {
+    std::uint64_t level_seed = 0;
+  };
+  static void parse_extra(const Args& args, Extra& e) {
+    e.level_seed = static_cast<std::uint64_t>(args.integer("level-seed", 0, 0, INT64_MAX));
+  }
+  static std::vector<std::pair<std::string, std::string>> extra_settings(const Extra& e) {
+    return {{"level-seed", std::to_string(e.level_seed)}};
+  }
+  static std::string extra_json(const Extra& e) { return ", \"level_seed\": " + std::to_string(e.level_seed); }
+  static std::unique_ptr<const mario::Level> context(const Extra& e) {
+    auto level = std::make_unique<mario::Level>();
+    mario::generate_level(*level, {e.level_seed, 0, mario::MAX_LENGTH_TILES, true});
+    return level;
+  }
+
+  static LearnerParams<Unit> default_params() { return mario::default_params<Q16_16>(); }
+  static NoPrior default_selector() { return mario::default_selector<Q16_16>(); }
+  static P ppr_epsilon() { return P::from_ratio(1, 10); }
+
+  static Demonstration record(const mario::Level& level, std::uint64_t seed, std::int64_t episodes,
+                              double& mean_score) {
+    return mario_common::record(level, seed, episodes, mean_score);
+  }
+  static chat_train::FitData fit_data(const Demonstration& d) { return bench::fit_data(d); }
+  template <class A>
+  static mario::EpisodeResult episode(Env& env, const mario::Level& level, A& agent, Pcg32&) {
+    return mario::run_episode(env, level, agent);
+  }
+  static double performance(const mario::EpisodeResult& r) { return r.score; }
+
+  static std::string plot_title(std::int64_t trials) {
+    return "Mario: CHAT methods (scripted player demonstration, " + std::to_string(trials) + " trials, 95 % CI)";
+  }
+  static std::string head(const Extra& e, std::int64_t demo_episodes, double demo_mean, std::int64_t trials,
+                          std::int64_t episodes, double wall) {
+    char b[1024];
+    std::snprintf(b, sizeof b,
+                  "Mario, CHAT (scripted player, %lld demonstration episodes, mean %.0f points), level seed %llu, "
+                  "%lld trials x %lld episodes, %.1f s wall\n\n",
+                  static_cast<long long>(demo_episodes), demo_mean, static_cast<unsigned long long>(e.level_seed),
+                  static_cast<long long>(trials), static_cast<long long>(episodes), wall);
+    return b;
+  }
+};
+
+/// The learner of one method (runner::MethodAgent): no-prior, PPR over the model, or over its ensemble.
+using MethodAgent = runner::MethodAgent<MarioTask>;
 
 /// PPR as section 5 runs it: phi0 = PhiD = phi_decay per tick, threshold, default action a0 = no keys, epsilon 0.1.
-inline Ppr<P, P> make_ppr(double phi_decay, double threshold) {
-  return Ppr<P, P>(PprParams<P, P>{P::from_double(phi_decay), P::from_double(phi_decay), P::from_double(threshold),
-                                   mario::ACTION_NONE, P::from_ratio(1, 10)});
-}
-
-/// One learning episode of `method` (no-prior: plain epsilon-greedy Q-learning).
-inline mario::EpisodeResult learn_episode(Agent& agent, Env& env, const mario::Level& level, Pcg32& rng, Ppr<P, P>& ppr,
-                                          const std::string& method, const HostModel* model) {
-  if (model == nullptr) return agent.run_episode(env, level, rng);
-  if (method == "ensemble") {
-    const std::array<P, 5> ts = {P::from_ratio(5, 10), P::from_ratio(6, 10), P::from_ratio(7, 10),
-                                 P::from_ratio(8, 10), P::from_ratio(9, 10)};
-    const confidence::ThresholdEnsemble<Ref, 5> ens(Ref(model), ts, mario::ACTION_NONE);
-    return agent.run_episode_ppr(env, level, rng, ppr, ens);
-  }
-  return agent.run_episode_ppr(env, level, rng, ppr, Ref(model));
+inline PprParams<P, P> make_ppr(double phi_decay, double threshold) {
+  return runner::Episodic<MarioTask>::ppr_params(phi_decay, threshold);
 }
 
 /// The model's action and Q1.30 confidence for the current features (the device's integer kernels).
@@ -138,10 +170,14 @@ inline void predict(const HostModel& model, const Env& env, std::size_t& action,
 
 /// A greedy evaluation episode that learns nothing: with a model, its action wherever its confidence is at
 /// least `threshold` and the greedy action on Q elsewhere (the prior always consulted, phi = 1); without one,
-/// the greedy action on Q (Agent::run_greedy_episode). Counts the ticks the prior decided.
-inline mario::EpisodeResult eval_episode(const Agent& agent, Env& env, const mario::Level& level, const HostModel* model,
-                                         double threshold, std::int64_t& prior_ticks) {
-  if (model == nullptr) return agent.run_greedy_episode(env, level);
+/// the greedy action on Q (mario::run_greedy_episode). Counts the ticks the prior decided.
+inline mario::EpisodeResult eval_episode(const MethodAgent& agent, Env& env, const mario::Level& level,
+                                         const HostModel* model, double threshold, std::int64_t& prior_ticks) {
+  if (model == nullptr) {
+    env.reset(level);
+    for (std::int32_t t = 0; t < mario::TIME_LIMIT_TICKS + 1 && !env.done(); ++t) env.step(agent.greedy_action(env.state()));
+    return mario::episode_result(env);
+  }
   const std::int32_t t_raw = P::from_double(threshold).raw();
   env.reset(level);
   for (std::int32_t t = 0; t < mario::TIME_LIMIT_TICKS + 1 && !env.done(); ++t) {

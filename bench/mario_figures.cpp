@@ -91,10 +91,9 @@ void run_validation(const Options& o, const mario::Level& level, ValidationJob& 
   double demo_score = 0;
   const Demonstration demo = record(level, seed, o.demo_episodes, demo_score);
   const Fitted fit = fit_method(o.method, fit_data(demo), o.t_gp, o.t_nn, o.t_dt);
-  auto agent = std::make_unique<Agent>();
   auto env = std::make_unique<Env>();
   Pcg32 rng(seed, 0x61676e74ULL);
-  Ppr<P, P> ppr = make_ppr(o.phi_decay, fit.threshold);
+  MethodAgent agent(rng, make_ppr(o.phi_decay, fit.threshold), o.method, fit.model.get());
   double online = std::nan(""), online_sum = 0;
   std::int64_t online_n = 0;
   for (std::int64_t e = 0;; ++e) {
@@ -102,11 +101,11 @@ void run_validation(const Options& o, const mario::Level& level, ValidationJob& 
       double w = 0, wo = 0;
       std::int64_t prior_ticks = 0, ticks = 0;
       for (std::int64_t k = 0; k < o.eval_episodes; ++k) {
-        const auto rw = eval_episode(*agent, *env, level, fit.model.get(), fit.threshold, prior_ticks);
+        const auto rw = eval_episode(agent, *env, level, fit.model.get(), fit.threshold, prior_ticks);
         ticks += rw.ticks;
         w += rw.score;
         std::int64_t unused = 0;
-        wo += eval_episode(*agent, *env, level, nullptr, 0, unused).score;
+        wo += eval_episode(agent, *env, level, nullptr, 0, unused).score;
       }
       const double n = static_cast<double>(o.eval_episodes);
       job.with_prior.push_back(w / n);
@@ -118,7 +117,7 @@ void run_validation(const Options& o, const mario::Level& level, ValidationJob& 
       online_n = 0;
     }
     if (e == o.episodes) break;
-    online_sum += learn_episode(*agent, *env, level, rng, ppr, o.method, fit.model.get()).score;
+    online_sum += agent.episode(*env, level, rng).score;
     ++online_n;
   }
 }
@@ -200,14 +199,13 @@ void run_sweep(const Options& o, const mario::Level& level, SweepJob& job) {
   const Demonstration demo = record(level, seed, o.demo_episodes, demo_score);
   const Fitted fit = fit_method(o.method, fit_data(demo), o.t_gp, o.t_nn, o.t_dt);
   for (double phi : o.phi_values) {
-    auto agent = std::make_unique<Agent>();
     auto env = std::make_unique<Env>();
     Pcg32 rng(seed, 0x61676e74ULL);
-    Ppr<P, P> ppr = make_ppr(phi, fit.threshold);
+    MethodAgent agent(rng, make_ppr(phi, fit.threshold), o.method, fit.model.get());
     ex::Curve c;
     for (std::int64_t e = 0; e < o.episodes; ++e) {
       c.t.push_back(static_cast<double>(e));
-      c.y.push_back(learn_episode(*agent, *env, level, rng, ppr, o.method, fit.model.get()).score);
+      c.y.push_back(agent.episode(*env, level, rng).score);
     }
     job.curves.push_back(std::move(c));
   }
@@ -286,10 +284,11 @@ struct ConsistencyJob {
 
 void run_consistency(const Options& o, const mario::Level& level, ConsistencyJob& job) {
   const std::uint64_t seed = trial_seed(o, job.trial);
-  auto agent = std::make_unique<Agent>();
   auto env = std::make_unique<Env>();
   Pcg32 rng(seed, 0x61676e74ULL);
-  for (std::int64_t e = 0; e < o.train_episodes; ++e) agent->run_episode(*env, level, rng);
+  using Plain = MethodAgent::Plain;
+  auto agent = std::make_unique<Plain>(mario::default_params<Q16_16>(), mario::default_selector<Q16_16>(), rng);
+  for (std::int64_t e = 0; e < o.train_episodes; ++e) mario::run_episode(*env, level, *agent);
   const Demonstration demo = record_with(
       level, o.demo_episodes, [] {}, [&](const Env& en) { return agent->greedy_action(en.state()); },
       job.agent_score);

@@ -119,5 +119,6 @@ std::vector<Row> merged_rows(const std::vector<MergeSlice>& slices, const Option
 
 int keepaway_merge(const std::vector<MergeSlice>& slices, const MergeOutputs& out);  // keepaway_experiment.cpp
 int mario_merge(const std::vector<MergeSlice>& slices, const MergeOutputs& out);     // mario_experiment.cpp
+int cartpole_merge(const std::vector<MergeSlice>& slices, const MergeOutputs& out);  // cartpole_experiment.cpp
 
 }  // namespace chatrl::bench

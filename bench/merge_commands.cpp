@@ -20,7 +20,7 @@ int merge(const Args& args) {
   if (args.flag("help")) {
     std::printf(
         "usage: chat-bench merge --json OUT.json [--csv F] [--svg F] [--md F] SLICE.json...\n"
-        "Combines the --json files of `chat-bench experiment --domain keepaway|mario ... --trial-range A:B` runs\n"
+        "Combines the --json files of `chat-bench experiment --domain keepaway|mario|cartpole ... --trial-range A:B` runs\n"
         "into the outputs one run over all trials writes (same statistics, curves and p-values; wall_s is the\n"
         "slices' sum). The slices must share domain and settings and cover trials 0..K-1 exactly once.\n");
     return 0;
@@ -45,7 +45,7 @@ int merge(const Args& args) {
     const json::Reader r(sl.root, path);
     if (!sl.root.is(json::Value::Kind::object)) r.fail("not a chat-bench experiment JSON object");
     const std::string d = r.string(sl.root, "domain");
-    if (d != "keepaway" && d != "mario") r.fail("domain \"" + d + "\" has no merge (keepaway, mario)");
+    if (d != "keepaway" && d != "mario" && d != "cartpole") r.fail("domain \"" + d + "\" has no merge (keepaway, mario, cartpole)");
     if (sl.root.find("raw") == nullptr || sl.root.find("settings") == nullptr)
       r.fail("no \"settings\"/\"raw\" members: written by a chat-bench without merge support; rerun the slice");
     const std::string s = json::dump(r.at(sl.root, "settings"));
@@ -97,7 +97,9 @@ int merge(const Args& args) {
   if (next != total)
     throw UsageError(slices.back().path + ": error: trials [" + std::to_string(next) + ", " + std::to_string(total) +
                      ") of " + std::to_string(total) + " are in no slice");
-  return domain == "keepaway" ? keepaway_merge(slices, paths) : mario_merge(slices, paths);
+  if (domain == "keepaway") return keepaway_merge(slices, paths);
+  if (domain == "cartpole") return cartpole_merge(slices, paths);
+  return mario_merge(slices, paths);
 }
 
 }  // namespace chatrl::bench

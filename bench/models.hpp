@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // models.hpp: chat-bench's in-process confidence models (host only). A demonstration recorded in memory is
-// fitted with chat-train's own trainers (tools/chat-train: J48, Weka EM + Gaussians, the 2x50 MLP), and the
+// fitted with chat-train's own trainers (chatrl::train, tools/train: J48, Weka EM + Gaussians, the 2x50 MLP), and the
 // result is evaluated through the same integer kernels the exported headers run on the device (tree walk,
 // gaussian_score_raw / gaussian_decide_raw, the int8 MLP), so an experiment's "fixed" numbers are the MCU's.
 // The float reference evaluates the trainer's double models instead. ModelRef gives PPR one static model type
@@ -12,11 +12,10 @@
 #include "chatrl/confidence/tree.hpp"
 #include "chatrl/fixed.hpp"
 #include "chatrl/ppr.hpp"
-
-#include "chat-train/fit_common.hpp"
-#include "chat-train/gaussian_fit.hpp"
-#include "chat-train/mlp_fit.hpp"
-#include "chat-train/tree_fit.hpp"
+#include "chatrl/train/fit_common.hpp"
+#include "chatrl/train/gaussian_fit.hpp"
+#include "chatrl/train/mlp_fit.hpp"
+#include "chatrl/train/tree_fit.hpp"
 
 #include <array>
 #include <cstdint>

@@ -8,7 +8,7 @@
 #include "stats.hpp"
 #include "svg.hpp"
 
-#include "chatrl/domains/mountain_car/agent.hpp"
+#include "chatrl/domains/mountain_car/spec.hpp"
 #include "chatrl/host/real.hpp"
 
 #include <algorithm>
@@ -34,18 +34,19 @@ struct Options {
 /// One trial: steps per episode. Trial t draws from Pcg32(seed, t), so trials are independent streams.
 template <class S, class W>
 std::vector<double> run_trial(const Options& o, std::int64_t trial) {
-  using Agent = mc::Agent<S, W>;
+  using Agent = mc::Agent<W>;
   using Unit = typename Agent::Unit;
-  auto params = Agent::default_params();
+  auto params = mc::default_params<W>();
   params.alpha = Unit::from_double(o.alpha);
   params.lambda = Unit::from_double(o.lambda);
-  auto agent = std::make_unique<Agent>(params, Unit::from_double(o.epsilon));  // 70 KB: not on a thread's stack
-  mc::MountainCar<S> car;
   Pcg32 rng(o.seed, static_cast<std::uint64_t>(trial));
+  // 70 KB: not on a thread's stack
+  auto agent = std::make_unique<Agent>(params, EpsilonGreedy<Unit>(Unit::from_double(o.epsilon)), rng);
+  mc::MountainCar<S> car;
   std::vector<double> steps;
   for (std::int64_t e = 0; e < o.episodes; ++e) {
     car.reset(rng);
-    steps.push_back(agent->run_episode(car, rng));
+    steps.push_back(run_episode(car, *agent, mc::MAX_EPISODE_STEPS).decisions);
   }
   return steps;
 }

@@ -96,10 +96,11 @@ int perf(const Args& args) {
   t0 = std::chrono::steady_clock::now();
   for (int e = 0; e < 200; ++e) ticks += mario::run_scripted_episode(*env, *level, player).ticks;
   const double mario_tps = ticks / seconds_since(t0);
-  auto magent = std::make_unique<mario::Agent<Q16_16, std::size_t{1} << 16>>();
+  auto magent = std::make_unique<mario::Agent<Q16_16, std::size_t{1} << 16>>(
+      mario::default_params<Q16_16>(), mario::default_selector<Q16_16>(), rng);
   ticks = 0;
   t0 = std::chrono::steady_clock::now();
-  for (int e = 0; e < 200; ++e) ticks += magent->run_episode(*env, *level, rng).ticks;
+  for (int e = 0; e < 200; ++e) ticks += mario::run_episode(*env, *level, *magent).ticks;
   const double mario_learn_tps = ticks / seconds_since(t0);
 
   // Models, fitted on a 20-episode simple-response demonstration (13 features, 3 actions).

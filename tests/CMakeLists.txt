@@ -14,7 +14,11 @@ list(REMOVE_DUPLICATES CHATRL_TEST_SOURCES)
 add_executable(chatrl-tests ${CHATRL_TEST_SOURCES})
 target_include_directories(chatrl-tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/bench
                                                ${PROJECT_SOURCE_DIR}/tools)
-target_link_libraries(chatrl-tests PRIVATE chatrl::core chatrl::domains Catch2::Catch2WithMain chatrl_warnings)
+if(NOT TARGET chatrl_train)  # tests/ comes before tools/ and bench/, which share it
+  add_subdirectory(${PROJECT_SOURCE_DIR}/tools/train ${PROJECT_BINARY_DIR}/tools/train)
+endif()
+target_link_libraries(chatrl-tests PRIVATE chatrl::train chatrl::core chatrl::domains Catch2::Catch2WithMain
+                                           chatrl_warnings)
 catch_discover_tests(chatrl-tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
                      PROPERTIES TIMEOUT 300)
 
@@ -30,4 +34,23 @@ if(CHATRL_BUILD_TOOLS)  # chat-train is defined later (tools/), the generator ex
   add_test(NAME tools:faults COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/faults.sh $<TARGET_FILE:chat-train>
                                      ${CMAKE_CURRENT_BINARY_DIR}/faults)
   set_tests_properties(tools:faults PROPERTIES TIMEOUT 120 FAIL_REGULAR_EXPRESSION "FAIL:")
+endif()
+
+# `chat-bench experiment --demo` checks its file before any run: a malformed one (no features= on the chatrl-demo
+# line) and a well-formed one of the wrong shape each give exit 2, chat-train's located line, and no output.
+if(CHATRL_BUILD_BENCH)  # chat-bench is defined later (bench/), the generator expression resolves it
+  set(_chatrl_bad_demo_cases
+      "missing_features|bad/missing_features.csv|1:43: error: missing features=<n> on the chatrl-demo line"
+      "wrong_shape|good/iris.arff|1:1: error: a Keepaway demonstration has 13 features and 3 actions, got 4 and 3")
+  foreach(c IN LISTS _chatrl_bad_demo_cases)
+    string(REPLACE "|" ";" c "${c}")
+    list(GET c 0 name)
+    list(GET c 1 file)
+    list(GET c 2 message)
+    set(in ${CMAKE_CURRENT_SOURCE_DIR}/tools/data/${file})
+    add_test(NAME bench:bad-demo:${name}
+             COMMAND ${CMAKE_COMMAND} -DCHAT_BENCH=$<TARGET_FILE:chat-bench> -DIN=${in} "-DEXPECTED=${in}:${message}"
+                     -DSCRATCH=${CMAKE_CURRENT_BINARY_DIR}/bad_demo_${name} -P ${CMAKE_CURRENT_SOURCE_DIR}/bench/bad_demo.cmake)
+    set_tests_properties(bench:bad-demo:${name} PROPERTIES TIMEOUT 60 LABELS bench)
+  endforeach()
 endif()

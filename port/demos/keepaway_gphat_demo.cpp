@@ -42,9 +42,9 @@ using P = Keepers::P;
 static_assert(gm::NUM_FEATURES == ka::NUM_STATE_VARS && gm::NUM_ACTIONS == ka::NUM_ACTIONS,
               "a Keepaway model: 13 state variables, Hold / Pass1 / Pass2");
 
-Keepers keepers(Keepers::Base::params_of(ka::ParamSet::paper),
+Keepers keepers(Keepers::params_of(ka::ParamSet::paper),
                 Keepers::ppr_params(Model::Confidence::from_raw(gm::info.threshold_raw),
-                                    chatrl::convert<P>(Keepers::Base::params_of(ka::ParamSet::paper).epsilon)),
+                                    chatrl::convert<P>(Keepers::params_of(ka::ParamSet::paper).epsilon)),
                 gm::model, SEED);
 ka::Game<S> game(ka::Era::v19, SEED);
 

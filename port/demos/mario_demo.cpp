@@ -22,7 +22,9 @@ constexpr std::uint32_t NUM_EPISODES = 6;
 
 mario::Level level;
 mario::Env<mario::Px> env;
-mario::Agent<chatrl::Q16_16, std::size_t{1} << 10> agent;
+chatrl::Pcg32 rng(SEED);  // the agent's exploration stream
+mario::Agent<chatrl::Q16_16, std::size_t{1} << 10> agent(mario::default_params<chatrl::Q16_16>(),
+                                                         mario::default_selector<chatrl::Q16_16>(), rng);
 
 }  // namespace
 
@@ -31,10 +33,9 @@ int main() {
   config.seed = LEVEL_SEED;
   config.difficulty = 0;
   mario::generate_level(level, config);
-  chatrl::Pcg32 rng(SEED);
   std::int64_t total_score = 0;
   for (std::uint32_t episode = 1; episode <= NUM_EPISODES; ++episode) {
-    const auto r = agent.run_episode(env, level, rng);
+    const auto r = mario::run_episode(env, level, agent);
     total_score += r.score;
     chatrl::port::Line{}
         .text("episode ")
@@ -48,7 +49,7 @@ int main() {
         .text(" status ")
         .uint(static_cast<std::uint32_t>(r.status))
         .text(" q ")
-        .uint(chatrl::checksum(agent.learner.q().table()))
+        .uint(agent.checksum())
         .end();
   }
   chatrl::port::Line{}
@@ -57,7 +58,7 @@ int main() {
       .text(" total_score ")
       .sint(total_score)
       .text(" q ")
-      .uint(chatrl::checksum(agent.learner.q().table()))
+      .uint(agent.checksum())
       .text(" rng ")
       .uint(rng.state())
       .end();

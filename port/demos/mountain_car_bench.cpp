@@ -6,7 +6,7 @@
 // update. The printed lines are integers and labels only, so ctest also diffs host and MCU output.
 #include <chatrl/checksum.hpp>
 #include <chatrl/confidence/model.hpp>
-#include <chatrl/domains/mountain_car/agent.hpp>
+#include <chatrl/domains/mountain_car/spec.hpp>
 #include <chatrl/fixed.hpp>
 #include <chatrl/port/io.hpp>
 #include <chatrl/ppr.hpp>
@@ -28,7 +28,8 @@ constexpr std::uint32_t WARMUP_EPISODES = 20;
 constexpr std::uint32_t MEASURED_STEPS = 64;
 constexpr std::uint32_t CALIBRATION_WINDOWS = 4;
 
-Agent agent;  // static storage, as in the demo
+chatrl::Pcg32 rng(SEED);  // the starts and the agent's choices, as in the demo
+Agent agent(mc::default_params<Weight>(), chatrl::EpsilonGreedy<Unit>({}), rng);  // static storage, as in the demo
 
 /// Runs `call` inside one counting window, announced by a "bench <label>" line.
 template <class Call>
@@ -44,11 +45,10 @@ void measure(const char* label, Call&& call) noexcept {
 int main() {
   for (std::uint32_t i = 0; i < CALIBRATION_WINDOWS; ++i) measure("empty", [] {});
 
-  chatrl::Pcg32 rng(SEED);
   mc::MountainCar<State> car;
   for (std::uint32_t episode = 0; episode < WARMUP_EPISODES; ++episode) {
     car.reset(rng);
-    static_cast<void>(agent.run_episode(car, rng));
+    static_cast<void>(chatrl::run_episode(car, agent, mc::MAX_EPISODE_STEPS));
   }
 
   // Velocity below zero: reverse, else forward, 90 % confident; PPR asks it half the time.
@@ -73,11 +73,11 @@ int main() {
     chatrl::port::do_not_optimize(tiles);
   });
   measure("act_epsilon_greedy", [&] {
-    agent.learner.values(tiles, q);
+    agent.learner().values(tiles, q);
     action = chatrl::epsilon_greedy(q, Unit{}, rng, explored);
     chatrl::port::do_not_optimize(action);
   });
-  measure("update_sarsa_start", [&] { agent.learner.start(tiles, action); });
+  measure("update_sarsa_start", [&] { agent.learner().start(tiles, action); });
   std::uint32_t step = 0;
   for (; step < MEASURED_STEPS && !done; ++step) {
     measure("sim_step", [&] {
@@ -85,7 +85,7 @@ int main() {
       chatrl::port::do_not_optimize(done);
     });
     if (done) {
-      measure("update_sarsa_terminal", [&] { agent.learner.end(reward); });
+      measure("update_sarsa_terminal", [&] { agent.learner().end(reward); });
       break;
     }
     measure("tile_coding", [&] {
@@ -93,17 +93,17 @@ int main() {
       chatrl::port::do_not_optimize(tiles);
     });
     measure("act_epsilon_greedy", [&] {
-      agent.learner.values(tiles, q);
+      agent.learner().values(tiles, q);
       action = chatrl::epsilon_greedy(q, Unit{}, rng, explored);
       chatrl::port::do_not_optimize(action);
     });
     measure("act_ppr_stump", [&] {
       chatrl::PprBranch branch{};
-      agent.learner.values(tiles, q);
+      agent.learner().values(tiles, q);
       ppr_action = ppr.select(model, car.observation(), q, ppr_rng, branch);
       chatrl::port::do_not_optimize(ppr_action);
     });
-    measure("update_sarsa", [&] { agent.learner.step(reward, Unit::one(), tiles, action); });
+    measure("update_sarsa", [&] { agent.learner().step(reward, Unit::one(), tiles, action); });
   }
 
   const chatrl::PprCounts& counts = ppr.counts();
@@ -111,7 +111,7 @@ int main() {
       .text("measured_steps ")
       .uint(step)
       .text(" weights ")
-      .uint(chatrl::checksum(agent.learner.q().table()))
+      .uint(chatrl::checksum(agent.learner().q().table()))
       .text(" ppr_model ")
       .uint(counts.model)
       .text(" ppr_exploit ")

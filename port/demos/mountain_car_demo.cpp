@@ -1,12 +1,12 @@
 // SPDX-License-Identifier: MIT
 // mountain_car_demo.cpp: the Mountain Car MCU demo (issue 3). The fixed-point agent of
-// chatrl/domains/mountain_car/agent.hpp (8x8x8 CMAC, SARSA, Q16.16 weights, Q8.24 state) learns NUM_EPISODES
+// chatrl/domains/mountain_car/spec.hpp (8x8x8 CMAC, SARSA, Q16.16 weights, Q8.24 state) learns NUM_EPISODES
 // episodes from seed SEED, and each episode prints one line of integers: episode, steps, and the FNV-1a
 // checksum of the raw weight table; then a final line. The host build prints the same bytes, which the
 // mcu:<cpu>:mountain-car-demo tests require. RAM: the agent (48 KiB of weights plus traces) is a static object;
 // nothing allocates. Cost: 0.25 s of QEMU wall time per run on either CPU (200 episodes, about 34500 steps).
 #include <chatrl/checksum.hpp>
-#include <chatrl/domains/mountain_car/agent.hpp>
+#include <chatrl/domains/mountain_car/spec.hpp>
 #include <chatrl/port/io.hpp>
 #include <chatrl/rng.hpp>
 
@@ -19,17 +19,18 @@ namespace mc = chatrl::domains::mountain_car;
 constexpr std::uint64_t SEED = 20170519;  // any fixed value; the output is compared, not judged
 constexpr std::uint32_t NUM_EPISODES = 200;
 
-mc::FixedAgent agent;  // static storage: 48 KiB would not fit on a small MCU stack
+chatrl::Pcg32 rng(SEED);  // drives the starts and the agent's choices
+// Static storage: 48 KiB would not fit on a small MCU stack.
+mc::FixedAgent agent(mc::default_params<chatrl::Q16_16>(), chatrl::EpsilonGreedy<mc::FixedAgent::Unit>({}), rng);
 
 }  // namespace
 
 int main() {
-  chatrl::Pcg32 rng(SEED);
-  mc::MountainCar<chatrl::Fixed<std::int32_t, 24>> car;
+  mc::MountainCar<mc::FixedState> car;
   std::uint64_t total_steps = 0;
   for (std::uint32_t episode = 1; episode <= NUM_EPISODES; ++episode) {
     car.reset(rng);
-    const std::uint32_t steps = agent.run_episode(car, rng);
+    const std::uint32_t steps = chatrl::run_episode(car, agent, mc::MAX_EPISODE_STEPS).decisions;
     total_steps += steps;
     chatrl::port::Line{}
         .text("episode ")
@@ -37,7 +38,7 @@ int main() {
         .text(" steps ")
         .uint(steps)
         .text(" weights ")
-        .uint(chatrl::checksum(agent.learner.q().table()))
+        .uint(agent.checksum())
         .end();
   }
   chatrl::port::Line{}
@@ -46,7 +47,7 @@ int main() {
       .text(" total_steps ")
       .uint(total_steps)
       .text(" weights ")
-      .uint(chatrl::checksum(agent.learner.q().table()))
+      .uint(agent.checksum())
       .text(" rng ")
       .uint(rng.state())
       .end();

@@ -18,7 +18,7 @@
 #include "chatrl/domains/keepaway/agent.hpp"
 #include "chatrl/domains/keepaway/players.hpp"
 #include "chatrl/domains/mario/agent.hpp"
-#include "chatrl/domains/mountain_car/agent.hpp"
+#include "chatrl/domains/mountain_car/spec.hpp"
 #include "chatrl/ppr.hpp"
 
 namespace {
@@ -48,43 +48,28 @@ void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
 namespace mc = chatrl::domains::mountain_car;
 
 TEST_CASE("no_heap: 10^5 agent steps with PPR and SARSA allocate nothing", "[no_heap]") {
-  using Agent = mc::FixedAgent;
-  using Coder = Agent::Coder;
   using P = chatrl::Probability;
-  auto agent = std::make_unique<Agent>();  // the agent itself may live anywhere; the steps must not allocate
-  const chatrl::confidence::StumpModel<P, 2, 3, 1> model(chatrl::Q16_16{}, 0, P::from_double(0.95), 2,
-                                                          P::from_double(0.95));
-  chatrl::Ppr<P, P> ppr({P::from_double(0.9999), P::from_double(0.9999), P::from_double(0.9), 1,
-                         P::from_double(0.1)});
-  mc::MountainCar<chatrl::Fixed<std::int32_t, 24>> car;
+  using Model = chatrl::confidence::StumpModel<P, 2, 3, 1>;
+  using Agent = chatrl::Agent<mc::AgentSpec<chatrl::Q16_16>, chatrl::PprSelector<Model>>;
+  const Model model(chatrl::Q16_16{}, 0, P::from_double(0.95), 2, P::from_double(0.95));
   chatrl::Pcg32 rng(5, 5);
+  // The agent itself may live anywhere; the steps must not allocate.
+  auto agent = std::make_unique<Agent>(
+      mc::default_params<chatrl::Q16_16>(),
+      chatrl::PprSelector<Model>({P::from_double(0.9999), P::from_double(0.9999), P::from_double(0.9), 1,
+                                  P::from_double(0.1)},
+                                 model),
+      rng);
+  mc::MountainCar<mc::FixedState> car;
 
 #if defined(__GLIBC__)
   const auto bytes_before = mallinfo2().uordblks;
 #endif
   const auto news_before = g_news.load();
   std::uint64_t steps = 0, episodes = 0;
-  Coder::Tiles tiles{};
-  Agent::Learner::Values q{};
-  chatrl::PprBranch branch{};
   while (steps < 100000) {
     car.reset(rng);
-    Coder::active_tiles(car.observation(), tiles);
-    agent->learner.values(tiles, q);
-    auto a = ppr.select(model, car.observation(), q, rng, branch);
-    agent->learner.start(tiles, a);
-    for (;;) {
-      ++steps;
-      if (car.step(a)) {
-        agent->learner.end(chatrl::Q16_16::from_int(-1));
-        break;
-      }
-      Coder::active_tiles(car.observation(), tiles);
-      agent->learner.values(tiles, q);
-      a = ppr.select(model, car.observation(), q, rng, branch);
-      agent->learner.step(chatrl::Q16_16::from_int(-1), Agent::Unit::one(), tiles, a);
-      if (car.steps() >= 5000) break;
-    }
+    steps += chatrl::run_episode(car, *agent, 5000).decisions;
     ++episodes;
   }
   const auto news = g_news.load() - news_before;
@@ -92,10 +77,13 @@ TEST_CASE("no_heap: 10^5 agent steps with PPR and SARSA allocate nothing", "[no_
   const auto bytes_after = mallinfo2().uordblks;  // read before CAPTURE, which allocates
   CHECK(bytes_after == bytes_before);
 #endif
-  CAPTURE(steps, episodes, ppr.counts().model, ppr.counts().exploit);
+  const chatrl::PprCounts counts = agent->counts();
+  CAPTURE(steps, episodes, counts.model, counts.exploit);
   CHECK(news == 0);
-  CHECK(ppr.counts().total() >= steps);  // one decision per step, plus one at each start
-  CHECK(ppr.counts().total() <= steps + episodes);
+  CHECK(counts.total() >= steps);  // one decision per transition, plus one after the last of a cut episode
+  CHECK(counts.total() <= steps + episodes);
+  CHECK(counts.model > 0);
+  CHECK(counts.exploit > 0);
 }
 
 TEST_CASE("no_heap: learning Keepaway cycles and Mario episodes allocate nothing", "[no_heap]") {
@@ -107,11 +95,12 @@ TEST_CASE("no_heap: learning Keepaway cycles and Mario episodes allocate nothing
   static ka::Game<chatrl::Q16_16> game(ka::Era::v19, 11);
   static mario::Level level;
   static mario::Env<mario::Px> env;
-  static mario::Agent<chatrl::Q16_16, std::size_t{1} << 10> agent;
+  static chatrl::Pcg32 rng(11);
+  static mario::Agent<chatrl::Q16_16, std::size_t{1} << 10> agent(mario::default_params<chatrl::Q16_16>(),
+                                                                   mario::default_selector<chatrl::Q16_16>(), rng);
   mario::LevelConfig config;
   config.seed = 1;
   mario::generate_level(level, config);
-  chatrl::Pcg32 rng(11);
 
 #if defined(__GLIBC__)
   const auto bytes_before = mallinfo2().uordblks;
@@ -126,7 +115,7 @@ TEST_CASE("no_heap: learning Keepaway cycles and Mario episodes allocate nothing
     if (game.cycle(keepers) != ka::EndCause::none) ++ends;
   }
   std::int64_t ticks = 0;
-  for (int e = 0; e < 2; ++e) ticks += agent.run_episode(env, level, rng).ticks;
+  for (int e = 0; e < 2; ++e) ticks += mario::run_episode(env, level, agent).ticks;
   const auto news = g_news.load() - news_before;
 #if defined(__GLIBC__)
   const auto bytes_after = mallinfo2().uordblks;

@@ -8,7 +8,7 @@ function(chatrl_fuzz_target name)
   target_compile_options(fuzz_${name} PRIVATE -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all -g)
   target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer,address,undefined)
   target_include_directories(fuzz_${name} PRIVATE ${PROJECT_SOURCE_DIR}/bench ${PROJECT_SOURCE_DIR}/tools)
-  target_link_libraries(fuzz_${name} PRIVATE chatrl::core chatrl::domains chatrl_warnings)
+  target_link_libraries(fuzz_${name} PRIVATE chatrl::train chatrl::core chatrl::domains chatrl_warnings)
   set(corpus ${CMAKE_CURRENT_BINARY_DIR}/corpus-${name})
   add_test(NAME fuzz:${name}
            COMMAND ${CMAKE_COMMAND} -E env ASAN_OPTIONS=detect_leaks=1

@@ -3,7 +3,7 @@
 // rewards fed to the tile coder, the SARSA learner, the PPR step with a confidence model and the threshold
 // ensemble. Invariants: tile indices < MEMORY, actions < NUM_ACTIONS, confidences in [0, 1], no UB.
 #include "chatrl/confidence/ensemble.hpp"
-#include "chatrl/domains/mountain_car/agent.hpp"
+#include "chatrl/domains/mountain_car/spec.hpp"
 #include "chatrl/ppr.hpp"
 
 #include <cstddef>
@@ -17,7 +17,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   using S = chatrl::Fixed<std::int32_t, 24>;
   using P = chatrl::Probability;
   using Agent = mc::FixedAgent;
-  static auto agent = std::make_unique<Agent>();  // one agent across inputs: weights accumulate, as in a soak
+  // One learner across inputs: weights accumulate, as in a soak. The fuzzer drives the learner and PPR itself
+  // (two models, arbitrary rewards and terminal flags), below the Agent that would choose for it.
+  static auto learner = std::make_unique<Agent::Learner>(mc::default_params<chatrl::Q16_16>());
   const chatrl::confidence::StumpModel<P, 2, 3, 0> stump(chatrl::Q16_16{}, 2, P::from_double(0.9), 0,
                                                           P::from_double(0.4));
   const chatrl::confidence::ThresholdEnsemble<decltype(stump), 5> ensemble(
@@ -38,7 +40,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     Agent::Coder::active_tiles(state, tiles);
     for (auto t : tiles)
       if (t >= Agent::Coder::MEMORY) __builtin_trap();
-    agent->learner.values(tiles, q);
+    learner->values(tiles, q);
     chatrl::PprBranch branch{};
     const std::size_t a = (reward & 1) ? ppr.select(ensemble, state, q, rng, branch) : ppr.select(stump, state, q, rng, branch);
     if (a >= mc::NUM_ACTIONS) __builtin_trap();
@@ -46,13 +48,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (pred.action >= mc::NUM_ACTIONS || pred.confidence < P{} || pred.confidence > P::one()) __builtin_trap();
     const auto r = chatrl::Q16_16::from_raw(reward);
     if (!started) {
-      agent->learner.start(tiles, a);
+      learner->start(tiles, a);
       started = true;
     } else if ((reward & 6) == 6) {
-      agent->learner.end(r);
+      learner->end(r);
       started = false;
     } else {
-      agent->learner.step(r, Agent::Unit::one(), tiles, a, (reward & 8) != 0);
+      learner->step(r, Agent::Unit::one(), tiles, a, (reward & 8) != 0);
     }
   }
   return 0;

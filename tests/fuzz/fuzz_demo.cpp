@@ -3,8 +3,8 @@
 // `play --keys` file (2: Keepaway keys, 3: Mario keys). Every input either reads (demonstrations: rows x
 // features values all finite and actions in range; keys: every key valid) or raises chat_train::Error with a
 // "file:line:col: error:" message; nothing else may escape or crash.
-#include "chat-train/demo.hpp"
 #include "chat-train/play_cmd.hpp"
+#include "chatrl/train/demo.hpp"
 
 #include <cmath>
 #include <cstddef>

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: MIT
-# faults.sh: fault tests for chat-train's outputs (tools/chat-train/atomic_file.hpp). For every way a write can
+# faults.sh: fault tests for chat-train's outputs (tools/train/include/chatrl/train/atomic_file.hpp). For every way a write can
 # fail or be cut short, the user's existing output file must survive byte for byte and the tool must say what
 # happened:
 #   1. the output's directory is a file (ENOTDIR)             -> located error, exit 2, old file intact

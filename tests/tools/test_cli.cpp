@@ -8,6 +8,7 @@
 
 #include <filesystem>
 #include <string>
+#include <utility>
 
 using tools_test::data;
 using tools_test::run;
@@ -26,6 +27,7 @@ const BadCase BAD_INPUTS[] = {
     {"no_meta.csv", "1:1", "the first line must be '# chatrl-demo v1 domain=<name> features=<n> actions=<m>'"},
     {"bad_version.csv", "1:15", "unsupported demonstration format 'v2' (this chat-train reads v1)"},
     {"missing_actions.csv", "1:39", "missing actions=<m> on the chatrl-demo line"},
+    {"missing_features.csv", "1:43", "missing features=<n> on the chatrl-demo line"},
     {"missing_header.csv", "3:1", "missing header row (feature names, then 'action')"},
     {"duplicate_header.csv", "2:3", "duplicate column name 'x' (first at column 1)"},
     {"action_not_last.csv", "2:3", "'action' must be the last column"},
@@ -125,6 +127,35 @@ TEST_CASE("cli: bad options are one-line errors with exit 2", "[tools][cli]") {
                  "chat-train: error: unknown option '--bogus' (see --help)");
   check_rejected(run({"frobnicate"}), "chat-train: error: unknown command 'frobnicate' (commands: convert, fit, report, record, play)");
   CHECK_FALSE(std::filesystem::exists(out));
+}
+
+TEST_CASE("cli: fit names the model after --out's file name when --name is not given", "[tools][cli]") {
+  tools_test::Scratch s("cli-fit-name");
+  const std::string in = data("good/iris.arff");
+  for (const auto& c : {std::pair<std::string, std::string>{"iris.hpp", "iris"}, {"keepaway-gphat.hpp", "keepaway_gphat"},
+                        {"my model.v2.hpp", "my_model_v2"}, {"a--b", "a_b"}, {"Tree_1.h", "Tree_1"}}) {
+    CAPTURE(c.first);
+    const std::string out = s.path(c.first);
+    const auto r = run({"fit", "--model", "tree", "--in", in, "--out", out});
+    CHECK(r.status == 0);
+    CHECK(r.err.empty());
+    CHECK(r.out.rfind("tree " + c.second + ": ", 0) == 0);
+    CHECK(tools_test::slurp(out).find("namespace chatrl::models::" + c.second + " {") != std::string::npos);
+  }
+  // A stem that is no name even so is an error that asks for --name; an explicit --name wins over the stem.
+  for (const auto& c : {std::pair<std::string, std::string>{"3d.hpp", "'3d', is not a C++ identifier (letters, "
+                                                                      "digits, '_'; starting with a letter)"},
+                        {"class.hpp", "'class', is a C++ keyword"},
+                        {"-x.hpp", "'_x', is not a C++ identifier (letters, digits, '_'; starting with a letter)"}}) {
+    CAPTURE(c.first);
+    const std::string out = s.path(c.first);
+    check_rejected(run({"fit", "--model", "tree", "--in", in, "--out", out}),
+                   "chat-train: error: no --name, and --out '" + out + "' does not give one: its stem as a name, " +
+                       c.second + "; pass --name NAME");
+    CHECK_FALSE(std::filesystem::exists(out));
+    CHECK(run({"fit", "--model", "tree", "--in", in, "--out", out, "--name", "named"}).status == 0);
+    CHECK(tools_test::slurp(out).find("namespace chatrl::models::named {") != std::string::npos);
+  }
 }
 
 TEST_CASE("cli: every subcommand has --help", "[tools][cli]") {

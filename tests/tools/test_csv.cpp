@@ -5,7 +5,7 @@
 
 #include "tools/tools_test_util.hpp"
 
-#include "chat-train/demo.hpp"
+#include "chatrl/train/demo.hpp"
 
 #include <cstdint>
 #include <cstring>

@@ -6,8 +6,8 @@
 
 #include "tools/tools_test_util.hpp"
 
-#include "chat-train/demo.hpp"
-#include "chat-train/em.hpp"
+#include "chatrl/train/demo.hpp"
+#include "chatrl/train/em.hpp"
 
 #include <cmath>
 #include <string>

@@ -7,8 +7,9 @@
 
 #include "tools/tools_test_util.hpp"
 
-#include "chat-train/gaussian_fit.hpp"
+#include "chatrl/train/gaussian_fit.hpp"
 
+#include <filesystem>
 #include <fstream>
 #include <string>
 
@@ -139,4 +140,68 @@ TEST_CASE("gaussian fit: no selectable action with rows is refused, or never con
   absent.full_covariance = false;
   const ct::FitData f2 = ct::prepare_fit_data(write_sparse_demo(s, 0));  // actions 0 and 1 only
   CHECK_THROWS_WITH(ct::fit_gaussian(f2, absent, h, 0), Catch::Contains("--actions: no selected action has rows"));
+}
+
+namespace {
+/// The header without its "Regenerate:" line (line 3), which is the command line itself.
+std::string without_command(const std::string& header) {
+  const auto a = header.find("// Regenerate: ");
+  return a == std::string::npos ? header : header.substr(0, a) + header.substr(header.find('\n', a) + 1);
+}
+}  // namespace
+
+TEST_CASE("gaussian fit: chat-train fit's default fits a demonstration with an action seen once", "[tools][gaussian]") {
+  tools_test::Scratch s("gaussian-cli-sparse");
+  const std::string in = write_sparse_demo(s), out = s.path("sparse_model.hpp");
+  // --covariance auto (the default): diagonal for every action, no classifier for action 2; one warning line.
+  const auto r = tools_test::run({"fit", "--model", "gaussian", "--in", in, "--out", out});
+  CHECK(r.status == 0);
+  CHECK(r.err == in + ":43:1: warning: too few rows for a full covariance of 2 features (3): action 2 has 1; fitted "
+                      "diagonal covariances for every action, no classifier for action 2 (a variance needs 2 rows); "
+                      "--covariance full refuses instead\n");
+  const std::string header = tools_test::slurp(out);
+  CHECK(header.find("namespace chatrl::models::sparse_model {") != std::string::npos);  // --name from --out
+  CHECK(header.find("// action 2 has 1 rows, too few for a full covariance of 2 features: diagonal covariance for "
+                    "every action\n") != std::string::npos);
+  CHECK(header.find("// action 2 has 1 rows, too few for a covariance: no classifier\n") != std::string::npos);
+  CHECK(header.find("\"--covariance diagonal --confidence posterior_cluster") != std::string::npos);
+  CHECK(header.find("diagonal covariance, ridge") != std::string::npos);
+  // --covariance full still refuses it: the located error, exit 2, nothing written.
+  const std::string full_out = s.path("full.hpp");
+  const auto f = tools_test::run({"fit", "--model", "gaussian", "--in", in, "--out", full_out, "--covariance", "full"});
+  CHECK(f.status == chat_train::EXIT_BAD_INPUT);
+  CHECK(f.err == in + ":43:1: error: too few rows for a covariance: action 2 has 1 rows, a full covariance of 2 "
+                      "features needs 3 (or use --covariance diagonal)\n");
+  CHECK(f.out.empty());
+  CHECK_FALSE(std::filesystem::exists(full_out));
+  const auto bad = tools_test::run({"fit", "--model", "gaussian", "--in", in, "--out", full_out, "--covariance", "x"});
+  CHECK(bad.status == chat_train::EXIT_BAD_INPUT);
+  CHECK(bad.err == "chat-train: error: --covariance must be auto, full or diagonal\n");
+}
+
+TEST_CASE("gaussian fit: --covariance auto with two rows of an action keeps its classifier, diagonal",
+          "[tools][gaussian]") {
+  tools_test::Scratch s("gaussian-cli-two");
+  const std::string in = write_sparse_demo(s, 2), out = s.path("m.hpp");
+  const auto r = tools_test::run({"fit", "--model", "gaussian", "--in", in, "--out", out, "--name", "two"});
+  CHECK(r.status == 0);
+  CHECK(r.err == in + ":43:1: warning: too few rows for a full covariance of 2 features (3): action 2 has 2; fitted "
+                      "diagonal covariances for every action; --covariance full refuses instead\n");
+  CHECK(r.out.find("clusters per action [") != std::string::npos);
+  CHECK(r.out.find(", 0]") == std::string::npos);  // action 2 has its clusters
+}
+
+TEST_CASE("gaussian fit: --covariance auto is full, byte for byte, when every action has the rows",
+          "[tools][gaussian]") {
+  tools_test::Scratch s("gaussian-cli-auto");
+  const std::string in = tools_test::data("good/iris.arff");
+  const std::string a = s.path("a.hpp"), f = s.path("f.hpp");
+  const auto ra = tools_test::run({"fit", "--model", "gaussian", "--in", in, "--out", a, "--name", "iris"});
+  const auto rf =
+      tools_test::run({"fit", "--model", "gaussian", "--in", in, "--out", f, "--name", "iris", "--covariance", "full"});
+  REQUIRE(ra.status == 0);
+  REQUIRE(rf.status == 0);
+  CHECK(ra.err.empty());  // no warning
+  CHECK(ra.out == rf.out);
+  CHECK(without_command(tools_test::slurp(a)) == without_command(tools_test::slurp(f)));
 }

@@ -7,9 +7,9 @@
 
 #include "tools/tools_test_util.hpp"
 
-#include "chat-train/j48.hpp"
 #include "chat-train/report_cmd.hpp"
-#include "chat-train/tree_fit.hpp"
+#include "chatrl/train/j48.hpp"
+#include "chatrl/train/tree_fit.hpp"
 
 #include <chatrl/confidence/tree.hpp>
 #include <chatrl/ppr.hpp>

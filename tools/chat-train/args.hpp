@@ -3,7 +3,7 @@
 // of a command is declared, so a typo is an error, never silently ignored. Host-only.
 #pragma once
 
-#include "error.hpp"
+#include "chatrl/train/error.hpp"
 
 #include <cstddef>
 #include <map>

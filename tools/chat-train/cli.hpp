@@ -5,12 +5,13 @@
 #pragma once
 
 #include "args.hpp"
-#include "demo.hpp"
-#include "error.hpp"
 #include "fit_cmd.hpp"
 #include "play_cmd.hpp"
 #include "record_cmd.hpp"
 #include "report_cmd.hpp"
+
+#include "chatrl/train/demo.hpp"
+#include "chatrl/train/error.hpp"
 
 #include <exception>
 #include <ostream>

@@ -17,11 +17,11 @@
 #pragma once
 
 #include "args.hpp"
-#include "demo.hpp"
-#include "error.hpp"
 #include "record_cmd.hpp"
 #include "terminal.hpp"
 
+#include "chatrl/train/demo.hpp"
+#include "chatrl/train/error.hpp"
 #include "chatrl/domains/keepaway/features.hpp"
 #include "chatrl/domains/keepaway/players.hpp"
 #include "chatrl/domains/mario/features.hpp"

@@ -14,8 +14,8 @@
 #pragma once
 
 #include "args.hpp"
-#include "demo.hpp"
-#include "error.hpp"
+#include "chatrl/train/demo.hpp"
+#include "chatrl/train/error.hpp"
 
 #include "chatrl/domains/keepaway/agent.hpp"
 #include "chatrl/domains/keepaway/demonstrators.hpp"
@@ -291,10 +291,11 @@ inline Demo record_mario(const MarioOptions& o, std::vector<double>& scores, std
     }
     return d;
   }
-  auto agent = std::make_unique<MarioLearner>();
   chatrl::Pcg32 rng(training_seed(o.seed), MARIO_AGENT_STREAM);
+  auto agent = std::make_unique<MarioLearner>(mario::default_params<chatrl::Q16_16>(),
+                                              mario::default_selector<chatrl::Q16_16>(), rng);
   for (long long e = 0; e < o.train_episodes; ++e) {
-    agent->run_episode(*env, *level, rng);
+    mario::run_episode(*env, *level, *agent);
     progress(err, "training learned-policy, episode", e + 1, o.train_episodes);
   }
   chatrl::Pcg32 play(o.seed, MARIO_AGENT_STREAM);

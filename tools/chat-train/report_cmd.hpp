@@ -7,9 +7,10 @@
 #pragma once
 
 #include "args.hpp"
-#include "fit_common.hpp"
-#include "gaussian_fit.hpp"
-#include "tree_fit.hpp"
+
+#include "chatrl/train/fit_common.hpp"
+#include "chatrl/train/gaussian_fit.hpp"
+#include "chatrl/train/tree_fit.hpp"
 
 #include <chrono>
 #include <cstdio>

@@ -35,11 +35,11 @@ struct HandModel {
   }
 };
 
-using Keepers = ChatKeepers<Q16_16, HandModel, std::size_t{1} << 10>;
-using P = Keepers::P;
+using ChatK = ChatKeepers<Q16_16, HandModel, std::size_t{1} << 10>;
+using P = ChatK::P;
 
 PprParams<P, Conf> reuse(P phi0, P decay, Conf threshold) {
-  auto pp = Keepers::ppr_params(threshold, convert<P>(Keepers::Base::params_of(ParamSet::paper).epsilon));
+  auto pp = ChatK::ppr_params(threshold, convert<P>(ChatK::params_of(ParamSet::paper).epsilon));
   pp.phi0 = phi0;
   pp.phi_decay = decay;
   return pp;
@@ -59,7 +59,7 @@ TEST_CASE("chat keepers: phi held at 1 and a confident model play the model's po
   constexpr std::uint64_t seed = 11;
   constexpr int episodes = 60;
   const HandModel model{Conf::one(), 0};
-  auto keepers = std::make_unique<Keepers>(Keepers::Base::params_of(ParamSet::paper),
+  auto keepers = std::make_unique<ChatK>(ChatK::params_of(ParamSet::paper),
                                            reuse(P::one(), P::one(), Conf::from_ratio(9, 10)), model, seed);
   const auto chat = durations(*keepers, seed, episodes);
   BenchmarkPolicy<Q16_16> hand(PolicyKind::hand, seed);
@@ -75,7 +75,7 @@ TEST_CASE("chat keepers: phi held at 1 and a confident model play the model's po
 TEST_CASE("chat keepers: below the threshold the default action (Hold) is taken", "[keepaway][chat]") {
   constexpr std::uint64_t seed = 12;
   const HandModel model{Conf::from_ratio(1, 2), 0};
-  auto keepers = std::make_unique<Keepers>(Keepers::Base::params_of(ParamSet::paper),
+  auto keepers = std::make_unique<ChatK>(ChatK::params_of(ParamSet::paper),
                                            reuse(P::one(), P::one(), Conf::from_ratio(9, 10)), model, seed);
   const auto chat = durations(*keepers, seed, 60);
   BenchmarkPolicy<Q16_16> hold(PolicyKind::hold, seed);
@@ -85,7 +85,7 @@ TEST_CASE("chat keepers: below the threshold the default action (Hold) is taken"
   CHECK(c.model == 0);
   // at the threshold exactly the model is followed (Algorithm 1: confidence >= T)
   const HandModel at{Conf::from_ratio(9, 10), 0};
-  Keepers k2(Keepers::Base::params_of(ParamSet::paper), reuse(P::one(), P::one(), Conf::from_ratio(9, 10)), at,
+  ChatK k2(ChatK::params_of(ParamSet::paper), reuse(P::one(), P::one(), Conf::from_ratio(9, 10)), at,
              seed);
   durations(k2, seed, 5);
   CHECK(k2.counts().model == k2.counts().total());
@@ -94,7 +94,7 @@ TEST_CASE("chat keepers: below the threshold the default action (Hold) is taken"
 TEST_CASE("chat keepers: with phi0 = 0 the model is never asked; phi decays per decision", "[keepaway][chat]") {
   constexpr std::uint64_t seed = 13;
   const HandModel model{Conf::one(), 0};
-  Keepers none(Keepers::Base::params_of(ParamSet::paper), reuse(P{}, P::from_ratio(999, 1000), Conf::one()), model,
+  ChatK none(ChatK::params_of(ParamSet::paper), reuse(P{}, P::from_ratio(999, 1000), Conf::one()), model,
                seed);
   durations(none, seed, 40);
   CHECK(model.asked == 0);
@@ -103,8 +103,8 @@ TEST_CASE("chat keepers: with phi0 = 0 the model is never asked; phi decays per 
   CHECK(none.counts().exploit > none.counts().explore);
 
   const HandModel m2{Conf::one(), 0};
-  Keepers decaying(Keepers::Base::params_of(ParamSet::paper),
-                   Keepers::ppr_params(Conf::from_ratio(9, 10), P::from_ratio(1, 10)), m2, seed);
+  ChatK decaying(ChatK::params_of(ParamSet::paper),
+                   ChatK::ppr_params(Conf::from_ratio(9, 10), P::from_ratio(1, 10)), m2, seed);
   durations(decaying, seed, 40);
   // each keeper's phi is 0.999^(its decisions + 1) (phi0 = PhiD), multiplied in the same arithmetic here
   std::uint64_t decisions = 0;
@@ -130,8 +130,8 @@ TEST_CASE("chat keepers: with phi0 = 0 the model is never asked; phi decays per 
 }
 
 TEST_CASE("chat keepers: the model is held by reference, so a temporary is refused", "[keepaway][chat]") {
-  using Params = Keepers::Params;
+  using Params = ChatK::Params;
   using Reuse = PprParams<P, Conf>;
-  STATIC_REQUIRE(std::is_constructible_v<Keepers, Params, Reuse, const HandModel&, std::uint64_t>);
-  STATIC_REQUIRE_FALSE(std::is_constructible_v<Keepers, Params, Reuse, HandModel, std::uint64_t>);
+  STATIC_REQUIRE(std::is_constructible_v<ChatK, Params, Reuse, const HandModel&, std::uint64_t>);
+  STATIC_REQUIRE_FALSE(std::is_constructible_v<ChatK, Params, Reuse, HandModel, std::uint64_t>);
 }

@@ -18,22 +18,24 @@ TEST_CASE("mario agent: same seeds give identical episodes, the learner changes 
   auto lv = std::make_unique<mario::Level>();
   mario::generate_level(*lv, {0, 0, 256, true});
   using A = mario::Agent<chatrl::Q16_16, 1024>;
-  auto a = std::make_unique<A>(), b = std::make_unique<A>();
-  auto env = std::make_unique<mario::Env<Px>>();
   chatrl::Pcg32 ra(3, 1), rb(3, 1);
+  const auto p = mario::default_params<chatrl::Q16_16>();
+  auto a = std::make_unique<A>(p, mario::default_selector<chatrl::Q16_16>(), ra);
+  auto b = std::make_unique<A>(p, mario::default_selector<chatrl::Q16_16>(), rb);
+  auto env = std::make_unique<mario::Env<Px>>();
   for (int e = 0; e < 3; ++e) {
-    const auto x = a->run_episode(*env, *lv, ra);
-    const auto y = b->run_episode(*env, *lv, rb);
+    const auto x = mario::run_episode(*env, *lv, *a);
+    const auto y = mario::run_episode(*env, *lv, *b);
     CHECK(x.score == y.score);
     CHECK(x.ticks == y.ticks);
     CHECK(x.distance_px == y.distance_px);
   }
-  CHECK(a->learner.q().table() == b->learner.q().table());
+  CHECK(a->learner().q().table() == b->learner().q().table());
   bool nonzero = false;
-  for (const auto& row : a->learner.q().table())
+  for (const auto& row : a->learner().q().table())
     for (auto w : row) nonzero = nonzero || w.raw() != 0;
   CHECK(nonzero);
-  static_assert(A::RAM_BYTES == 12 * 1024 * 4, "12 actions x 1024 entries x Q16.16");
+  static_assert(mario::RAM_BYTES<chatrl::Q16_16, 1024> == 12 * 1024 * 4, "12 actions x 1024 entries x Q16.16");
 }
 
 TEST_CASE("mario policies: the forward jumper is deterministic and clears a flat level", "[mario]") {

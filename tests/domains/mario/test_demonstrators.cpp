@@ -58,13 +58,15 @@ TEST_CASE("mario agent: PPR with phi = 1 and a confident model replays the model
   // A model that always says RIGHT+SPEED with confidence 1: on a flat level that wins at tick 382.
   const chatrl::confidence::StumpModel<P, mario::NUM_FEATURES, mario::NUM_ACTIONS, 0> model(
       chatrl::Q16_16::from_int(100), mario::ACTION_RIGHT_SPEED, P::one(), mario::ACTION_RIGHT_SPEED, P::one());
-  chatrl::Ppr<P, P> ppr({P::one(), P::one(), P::from_ratio(9, 10), 0, P::from_ratio(1, 10)});
-  auto agent = std::make_unique<mario::Agent<chatrl::Q16_16, 1024>>();
+  using Sel = chatrl::PprSelector<decltype(model), P>;
   chatrl::Pcg32 rng(1, 1);
-  const auto r = agent->run_episode_ppr(*env, *level, rng, ppr, model);
+  auto agent = std::make_unique<mario::Agent<chatrl::Q16_16, 1024, Sel>>(
+      mario::default_params<chatrl::Q16_16>(), Sel({P::one(), P::one(), P::from_ratio(9, 10), 0, P::from_ratio(1, 10)}, model),
+      rng);
+  const auto r = mario::run_episode(*env, *level, *agent);
   CHECK(r.status == mario::Status::win);
   CHECK(r.ticks == 382);
-  CHECK(ppr.counts().model == ppr.counts().total());
-  const auto g = agent->run_greedy_episode(*env, *level);  // Q learned from 382 ticks of positive rewards
+  CHECK(agent->counts().model == agent->counts().total());
+  const auto g = mario::run_greedy_episode(*env, *level, *agent);  // Q learned from 382 ticks of positive rewards
   CHECK(g.distance_px > 0);
 }

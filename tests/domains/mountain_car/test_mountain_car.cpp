@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // Tests for domains/include/chatrl/domains/mountain_car: the physics facts of Sutton & Barto's Example 10.1
 // and the learning result of their Figure 10.2 (SARSA, 8 tilings of 8x8, alpha 0.5/8), fixed against float.
-#include "chatrl/domains/mountain_car/agent.hpp"
+#include "chatrl/domains/mountain_car/spec.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -55,13 +55,13 @@ TEST_CASE("mountain_car: the left wall stops the car and the valley floor is an 
 namespace {
 template <class S, class W>
 std::vector<std::uint32_t> learning_curve(std::uint64_t seed, int episodes) {
-  auto agent = std::make_unique<mc::Agent<S, W>>();
-  mc::MountainCar<S> car;
   chatrl::Pcg32 rng(seed, 0);
+  auto agent = std::make_unique<mc::Agent<W>>(mc::default_params<W>(), chatrl::EpsilonGreedy<chatrl::unit_t<W>>({}), rng);
+  mc::MountainCar<S> car;
   std::vector<std::uint32_t> steps;
   for (int e = 0; e < episodes; ++e) {
     car.reset(rng);
-    steps.push_back(agent->run_episode(car, rng));
+    steps.push_back(chatrl::run_episode(car, *agent, mc::MAX_EPISODE_STEPS).decisions);
   }
   return steps;
 }

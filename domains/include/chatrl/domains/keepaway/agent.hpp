@@ -1,19 +1,21 @@
 // SPDX-License-Identifier: MIT
-// keepaway/agent.hpp: the learning keepers, the framework's LinearSarsaAgent (KA; research notes 5.2-5.3) on
-// chatrl's core: each keeper owns one SMDP SARSA(lambda) learner over the 13 state variables x 32 tilings
-// (416 active tiles, the framework's widths), epsilon-greedy with random ties; reward = cycles since the
-// keeper's last decision, gamma = 1. It is a Brain for Players::decide (start / step / end).
+// keepaway/agent.hpp: the learning keepers, the framework's LinearSarsaAgent (KA; research notes 5.2-5.3), as
+// three chatrl::Agent instances: each keeper is one agent (SMDP SARSA(lambda) over the 13 state variables x 32
+// tilings, 416 active tiles, the framework's widths), reward = cycles since the keeper's last decision,
+// gamma = 1, all three drawing from one generator (seed, AGENT_STREAM). Keepers<W, Memory, Tables, Selector> is a
+// Brain for Players::decide (start / step / end by keeper index); the selector is epsilon-greedy with random ties
+// (LearningKeepers: no prior) or PPR over a model (ChatKeepers, chat_agent.hpp).
 // RAM: NUM_KEEPERS x (3 x Memory x sizeof(W) weights + 3 x Memory x 2 B trace index + TRACE_CAPACITY x 8 B
-// + 416 x 4 B last tiles + Memory / 8 B); for Memory = 2^14 and Q16.16 weights, 3 x 300 KB. With one table
-// shared by the three learners (KeeperTables::shared, the framework's hive mind) two tables fewer: 529 KB. Cost per decision:
-// 416 hashes, 3 Q sums (shared by action selection and the update), at most 416 weight updates (lambda = 0).
+// + 2 x 416 x 4 B tiles + Memory / 8 B); for Memory = 2^14 and Q16.16 weights, 3 x 300 KB. With one table
+// shared by the three learners (KeeperTables::shared, the framework's hive mind) two tables fewer: 529 KB. Cost per
+// decision: 416 hashes, 3 Q sums (shared by action selection and the update), at most 416 weight updates.
 #pragma once
 
+#include "chatrl/agent.hpp"
 #include "chatrl/domains/keepaway/features.hpp"
 #include "chatrl/domains/keepaway/policies.hpp"
 #include "chatrl/domains/keepaway/spec.hpp"
 #include "chatrl/fixed.hpp"
-#include "chatrl/ppr.hpp"
 #include "chatrl/q_function.hpp"
 #include "chatrl/rng.hpp"
 #include "chatrl/sarsa.hpp"
@@ -45,19 +47,6 @@ constexpr const char* to_string(KeeperTables t) noexcept {
   return "invalid tables";
 }
 
-namespace detail {
-/// LearningKeepers' shared table, a base so that per-keeper tables cost no byte (empty base).
-template <class Table, KeeperTables Mode>
-struct HiveTable {};
-template <class Table>
-struct HiveTable<Table, KeeperTables::shared> {
-  HiveTable() = default;
-  HiveTable(const HiveTable&) = delete;  // the learners point at this table: a copy would share the original's
-  HiveTable& operator=(const HiveTable&) = delete;
-  Table hive{};
-};
-}  // namespace detail
-
 constexpr const char* to_string(ParamSet p) noexcept {
   switch (p) {
     case ParamSet::paper: return "paper";
@@ -66,91 +55,133 @@ constexpr const char* to_string(ParamSet p) noexcept {
   return "invalid params";
 }
 
-/// W: weight and Q format (Q16.16 on the MCU path, Real<double> as reference); Tables: per keeper or shared.
-template <class W, std::size_t Memory = DEFAULT_MEMORY, KeeperTables Tables = KeeperTables::per_keeper>
-class LearningKeepers : private detail::HiveTable<QFunction<W, NUM_ACTIONS, Memory>, Tables> {
+/// A keeper's agent spec: SARSA on the Keepaway CMAC, weights in W.
+template <class W, std::size_t Memory>
+struct KeeperSpec {
+  using Weight = W;
+  using Coder = TileCoder<KeepawayCmac<Memory>>;
+  static constexpr std::size_t NUM_ACTIONS = keepaway::NUM_ACTIONS;
+  static constexpr LearnerKind LEARNER = LearnerKind::sarsa;
+  static constexpr std::size_t TRACE_CAPACITY = keepaway::TRACE_CAPACITY;
+};
+
+/// Learning parameters and exploration of a keeper.
+template <class Unit>
+struct KeeperParams {
+  LearnerParams<Unit> learner;
+  Unit epsilon;
+};
+
+/// CHAT section 4.3: alpha 0.05, epsilon 0.1, gamma 1 (lambda not given: 0, as the framework).
+/// KA LinearSarsaAgent: alpha 0.125, epsilon 0.01, gamma 1, lambda 0, min trace 0.01.
+template <class Unit>
+constexpr KeeperParams<Unit> keeper_params(ParamSet p) noexcept {
+  if (p == ParamSet::framework)
+    return {{Unit::from_ratio(1, 8), Unit::one(), Unit{}, Unit::from_ratio(1, 100)}, Unit::from_ratio(1, 100)};
+  return {{Unit::from_ratio(1, 20), Unit::one(), Unit{}, Unit::from_ratio(1, 100)}, Unit::from_ratio(1, 10)};
+}
+
+namespace detail {
+/// Keepers' shared table, a base so that per-keeper tables cost no byte (empty base).
+template <class Table, KeeperTables Mode>
+struct HiveTable {};
+template <class Table>
+struct HiveTable<Table, KeeperTables::shared> {
+  Table hive{};
+};
+template <class W, std::size_t Memory, KeeperTables Tables>
+using keeper_table_t = std::conditional_t<Tables == KeeperTables::shared, SharedQ<QFunction<W, NUM_ACTIONS, Memory>>,
+                                          QFunction<W, NUM_ACTIONS, Memory>>;
+}  // namespace detail
+
+/// The three keepers as a Brain: keeper k's decisions go to agent k. When learning is off, each decision is the
+/// agent's greedy action (random ties) and nothing is learned (the framework's "learned" policy).
+template <class W, std::size_t Memory, KeeperTables Tables, class Selector>
+class Keepers : private detail::HiveTable<QFunction<W, NUM_ACTIONS, Memory>, Tables> {
  public:
-  using Cmac = KeepawayCmac<Memory>;
-  using Coder = TileCoder<Cmac>;
+  using Spec = KeeperSpec<W, Memory>;
   using Table = QFunction<W, NUM_ACTIONS, Memory>;
+  using Agent = chatrl::Agent<Spec, Selector, detail::keeper_table_t<W, Memory, Tables>>;
+  using Cmac = KeepawayCmac<Memory>;
+  using Coder = typename Agent::Coder;
+  using Learner = typename Agent::Learner;
+  using Unit = typename Agent::Unit;
+  using Tiles = typename Agent::Tiles;
   static constexpr KeeperTables TABLES = Tables;
-  using Learner = LinearLearner<W, NUM_ACTIONS, Memory, Coder::NUM_ACTIVE, TRACE_CAPACITY, LearnerKind::sarsa,
-                                std::conditional_t<Tables == KeeperTables::shared, SharedQ<Table>, Table>>;
-  using Unit = typename Learner::Unit;
-  using Tiles = typename Coder::Tiles;
 
-  struct Params {
-    LearnerParams<Unit> learner;
-    Unit epsilon;
-  };
+  /// Every keeper starts with the same parameters and selector; all draw from Pcg32(seed, AGENT_STREAM).
+  Keepers(const LearnerParams<Unit>& lp, const Selector& selector, std::uint64_t seed) noexcept
+      : rng_(seed, AGENT_STREAM), agents_{make_agent(lp, selector), make_agent(lp, selector), make_agent(lp, selector)} {}
+  // The agents point at this object's generator (and hive table): a copy would share the original's.
+  Keepers(const Keepers&) = delete;
+  Keepers& operator=(const Keepers&) = delete;
 
-  /// CHAT section 4.3: alpha 0.05, epsilon 0.1, gamma 1 (lambda not given: 0, as the framework).
-  /// KA LinearSarsaAgent: alpha 0.125, epsilon 0.01, gamma 1, lambda 0, min trace 0.01.
-  static constexpr Params params_of(ParamSet p) noexcept {
-    if (p == ParamSet::framework)
-      return {{Unit::from_ratio(1, 8), Unit::one(), Unit{}, Unit::from_ratio(1, 100)}, Unit::from_ratio(1, 100)};
-    return {{Unit::from_ratio(1, 20), Unit::one(), Unit{}, Unit::from_ratio(1, 100)}, Unit::from_ratio(1, 10)};
-  }
-
-  LearningKeepers(Params p, std::uint64_t seed) noexcept
-      : learners_{make_learner(p.learner), make_learner(p.learner), make_learner(p.learner)}, epsilon_(p.epsilon),
-        rng_(seed, AGENT_STREAM) {}
-
-  /// When false, actions are greedy and nothing is learned (the framework's "learned" policy).
+  /// When false, actions are greedy and nothing is learned.
   void set_learning(bool on) noexcept { learning_ = on; }
 
   template <class S>
   std::size_t start(int keeper, const Features<S>& f) noexcept {
-    Learner& l = learner(keeper);
-    const std::size_t a = choose(l, f);
-    if (learning_) l.start(tiles_, a, q_);
     ++decisions_;
-    return a;
+    return learning_ ? agent(keeper).start(f) : agent(keeper).act(f);
   }
   template <class S>
   std::size_t step(int keeper, std::int32_t reward_cycles, const Features<S>& f) noexcept {
-    Learner& l = learner(keeper);
-    const std::size_t a = choose(l, f);
-    if (learning_) l.step(W::from_int(reward_cycles), Unit::one(), tiles_, a, q_);
     ++decisions_;
-    return a;
+    if (!learning_) return agent(keeper).act(f);
+    const auto cycles = static_cast<std::uint32_t>(reward_cycles > 0 ? reward_cycles : 0);
+    return agent(keeper).step(W::from_int(reward_cycles), cycles, f);
   }
   void end(int keeper, std::int32_t reward_cycles) noexcept {
-    if (learning_) learner(keeper).end(W::from_int(reward_cycles));
+    if (learning_) agent(keeper).end(W::from_int(reward_cycles));
   }
 
-  const Learner& learner_of(int keeper) const noexcept { return learners_[index(keeper)]; }
+  const Agent& agent_of(int keeper) const noexcept { return agents_[index(keeper)]; }
+  const Learner& learner_of(int keeper) const noexcept { return agents_[index(keeper)].learner(); }
   std::uint64_t decisions() const noexcept { return decisions_; }
 
+  /// PPR (or explore / exploit) branch counts summed over the keepers.
+  PprCounts counts() const noexcept {
+    PprCounts c{};
+    for (const auto& a : agents_) {
+      c.model += a.counts().model;
+      c.default_action += a.counts().default_action;
+      c.explore += a.counts().explore;
+      c.exploit += a.counts().exploit;
+    }
+    return c;
+  }
+
  private:
-  Learner make_learner(const LearnerParams<Unit>& lp) noexcept {
+  Agent make_agent(const LearnerParams<Unit>& lp, const Selector& selector) noexcept {
     if constexpr (Tables == KeeperTables::shared) {
-      return Learner(lp, SharedQ<Table>(this->hive));  // the base, constructed before learners_
+      return Agent(lp, selector, rng_, SharedQ<Table>(this->hive));  // the base, constructed before agents_
     } else {
-      return Learner(lp);
+      return Agent(lp, selector, rng_);
     }
   }
   static constexpr std::size_t index(int k) noexcept {
     return k >= 0 && k < NUM_KEEPERS ? static_cast<std::size_t>(k) : 0;
   }
-  Learner& learner(int k) noexcept { return learners_[index(k)]; }
+  Agent& agent(int k) noexcept { return agents_[index(k)]; }
 
-  template <class S>
-  std::size_t choose(const Learner& l, const Features<S>& f) noexcept {
-    Coder::active_tiles(f, tiles_);
-    l.values(tiles_, q_);
-    bool explored = false;
-    if (!learning_) return greedy(q_, rng_);
-    return epsilon_greedy(q_, epsilon_, rng_, explored);
-  }
-
-  std::array<Learner, NUM_KEEPERS> learners_;
-  Unit epsilon_;
-  Pcg32 rng_;
-  Tiles tiles_{};
-  typename Learner::Values q_{};
+  Pcg32 rng_;  // before agents_: they hold its address
+  std::array<Agent, NUM_KEEPERS> agents_;
   bool learning_ = true;
   std::uint64_t decisions_ = 0;
+};
+
+/// Learning with no prior: epsilon-greedy keepers. W: weight and Q format (Q16.16 on the MCU path, Real<double>
+/// as reference); Tables: per keeper or shared.
+template <class W, std::size_t Memory = DEFAULT_MEMORY, KeeperTables Tables = KeeperTables::per_keeper>
+class LearningKeepers : public Keepers<W, Memory, Tables, EpsilonGreedy<unit_t<W>>> {
+  using Base = Keepers<W, Memory, Tables, EpsilonGreedy<unit_t<W>>>;
+
+ public:
+  using Unit = typename Base::Unit;
+  using Params = KeeperParams<Unit>;
+  static constexpr Params params_of(ParamSet p) noexcept { return keeper_params<Unit>(p); }
+
+  LearningKeepers(Params p, std::uint64_t seed) noexcept : Base(p.learner, EpsilonGreedy<Unit>(p.epsilon), seed) {}
 };
 
 }  // namespace chatrl::domains::keepaway

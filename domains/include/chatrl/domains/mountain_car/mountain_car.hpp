@@ -6,6 +6,7 @@
 // the 1e-3 thrust), Real<double> as the reference. State: 2 scalars; cost per step: one cosine.
 #pragma once
 
+#include "chatrl/episode.hpp"
 #include "chatrl/fixed.hpp"
 #include "chatrl/fixed_math.hpp"
 #include "chatrl/rng.hpp"
@@ -64,6 +65,9 @@ class MountainCar {
     ++steps_;
     return done();
   }
+
+  /// One step as chatrl::run_episode reads it: reward -1, terminal at the goal.
+  constexpr Transition<std::int32_t> transition(std::size_t action) noexcept { return {-1, step(action)}; }
 
   constexpr bool done() const noexcept { return !(position_ < C::MAX_POSITION); }
   constexpr Observation observation() const noexcept { return {position_, velocity_}; }

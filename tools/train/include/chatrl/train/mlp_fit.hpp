@@ -6,8 +6,8 @@
 // int8 answers the report states come from the core kernels themselves. Host-only.
 #pragma once
 
-#include "em.hpp"
-#include "fit_common.hpp"
+#include "chatrl/train/em.hpp"
+#include "chatrl/train/fit_common.hpp"
 
 #include <chatrl/confidence/mlp.hpp>
 

@@ -7,8 +7,8 @@
 // paper's "double DT" HAT, which PPR then thresholds like any other model. Host-only.
 #pragma once
 
-#include "fit_common.hpp"
-#include "j48.hpp"
+#include "chatrl/train/fit_common.hpp"
+#include "chatrl/train/j48.hpp"
 
 #include <chatrl/confidence/tree.hpp>
 

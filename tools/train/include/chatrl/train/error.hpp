@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
-// error.hpp: chat-train's one error type. Every bad input becomes one compiler-style line,
+// error.hpp: the one error type of chat-train and chatrl::train. Every bad input becomes one compiler-style line,
 // `file:line:col: error: message`, printed by main, which exits with status 2 (STYLE.md section 4).
-// Host-only: exceptions stop in cli.hpp's run().
+// Host-only: exceptions stop in the program (chat-train's cli.hpp run(), chat-bench's main).
 #pragma once
 
 #include <cstddef>

@@ -8,8 +8,8 @@
 // Every malformed input throws chat_train::Error naming file, line and column. Host-only.
 #pragma once
 
-#include "atomic_file.hpp"
-#include "error.hpp"
+#include "chatrl/train/atomic_file.hpp"
+#include "chatrl/train/error.hpp"
 
 #include <algorithm>
 #include <array>

@@ -9,8 +9,8 @@
 // denominator as background (one-vs-all), unless `--background off`. Host-only.
 #pragma once
 
-#include "em.hpp"
-#include "fit_common.hpp"
+#include "chatrl/train/em.hpp"
+#include "chatrl/train/fit_common.hpp"
 
 #include <chatrl/confidence/gaussian.hpp>
 
@@ -40,6 +40,10 @@ struct GaussianFitOptions {
   /// features + 1, the whole model uses EM's own diagonal Gaussians instead (a note says so); false (chat-train
   /// fit) keeps full_covariance as asked, and such an action then meets skip_sparse_actions' rule.
   bool diagonal_if_sparse = false;
+  /// With skip_sparse_actions, when no selectable action is left with a classifier: true (chat-bench) keeps a
+  /// model that is never confident; false (chat-train fit --covariance auto) refuses the demonstration, since
+  /// such a header fails the model's validation.
+  bool allow_never_confident = true;
 };
 
 /// One exported cluster in double (the trainer's reference model).
@@ -122,6 +126,7 @@ struct GaussianFitResult {
   std::vector<std::size_t> clusters_per_action;   ///< EM's k per action (0: no classifier, no background)
   std::vector<std::vector<double>> cv_scores;      ///< per action: EM's CV log-likelihood per k tried
   std::vector<std::string> notes;                  ///< regularised features, etc.
+  std::vector<int> skipped_actions;                ///< actions with rows but no classifier (skip_sparse_actions)
   double agreement = 0;                            ///< fixed vs double action agreement over all rows
   double max_confidence_error = 0;                 ///< max |fixed - double| confidence over all rows
   double training_accuracy = 0;                    ///< double model's action == demonstrated (rows of selectable actions)
@@ -131,6 +136,22 @@ struct GaussianFitResult {
 
 inline std::string action_label(const Demo& d, int a) {
   return std::to_string(a) + (static_cast<std::size_t>(a) < d.action_names.size() ? " (" + d.action_names[static_cast<std::size_t>(a)] + ")" : "");
+}
+
+/// The actions that take part in a fit (selectable, or background) and have rows, but fewer than the
+/// features + 1 a full covariance needs, in action order. An id outside the demonstration's actions is
+/// ignored here (fit_gaussian rejects it).
+inline std::vector<int> too_sparse_for_full_covariance(const Demo& d, const GaussianFitOptions& o) {
+  const std::size_t na = d.num_actions, nf = d.num_features();
+  std::vector<bool> selectable(na, o.actions.empty());
+  for (int a : o.actions)
+    if (a >= 0 && static_cast<std::size_t>(a) < na) selectable[static_cast<std::size_t>(a)] = true;
+  std::vector<std::size_t> count(na, 0);
+  for (int a : d.action) ++count[static_cast<std::size_t>(a)];
+  std::vector<int> out;
+  for (std::size_t a = 0; a < na; ++a)
+    if ((selectable[a] || o.background) && count[a] > 0 && count[a] < nf + 1) out.push_back(static_cast<int>(a));
+  return out;
 }
 
 inline GaussianFitResult fit_gaussian(const FitData& f, const GaussianFitOptions& o, const HeaderContext& h,
@@ -171,14 +192,13 @@ inline GaussianFitResult fit_gaussian(const FitData& f, const GaussianFitOptions
     if (selectable[a] || o.background) total_rows += rows_of[a].size();
   bool full = o.full_covariance;
   if (full && o.diagonal_if_sparse) {
-    for (std::size_t a = 0; a < na && full; ++a) {
-      const std::size_t k = rows_of[a].size();
-      if ((selectable[a] || o.background) && k > 0 && k < nf + 1) {
-        full = false;
-        res.notes.push_back("action " + action_label(d, static_cast<int>(a)) + " has " + std::to_string(k) +
-                            " rows, too few for a full covariance of " + std::to_string(nf) +
-                            " features: diagonal covariance for every action");
-      }
+    const std::vector<int> sparse = too_sparse_for_full_covariance(d, o);
+    if (!sparse.empty()) {  // the first such action's note: one is enough to turn every action diagonal
+      full = false;
+      const auto a = static_cast<std::size_t>(sparse.front());
+      res.notes.push_back("action " + action_label(d, sparse.front()) + " has " + std::to_string(rows_of[a].size()) +
+                          " rows, too few for a full covariance of " + std::to_string(nf) +
+                          " features: diagonal covariance for every action");
     }
   }
   res.full_covariance = full;
@@ -194,6 +214,7 @@ inline GaussianFitResult fit_gaussian(const FitData& f, const GaussianFitOptions
     if (rows.size() < need && o.skip_sparse_actions) {
       res.notes.push_back("action " + action_label(d, static_cast<int>(a)) + " has " + std::to_string(rows.size()) +
                           " rows, too few for a covariance: no classifier");
+      res.skipped_actions.push_back(static_cast<int>(a));
       continue;
     }
     if (rows.size() < need)
@@ -289,10 +310,12 @@ inline GaussianFitResult fit_gaussian(const FitData& f, const GaussianFitOptions
   for (const auto& cl : m.clusters) any_selectable = any_selectable || cl.selectable;
   if (!any_selectable) {
     // No action to propose. chat-train refuses the demonstration (a header without a selectable cluster fails
-    // the model's validation); chat-bench (skip_sparse_actions) keeps a model that is never confident, which
+    // the model's validation); chat-bench (skip_sparse_actions, allow_never_confident) keeps a model that is never confident, which
     // PPR then never follows, as the device kernel decides it (action 0, confidence 0).
     if (!o.skip_sparse_actions)
       throw Error("--actions: no selected action has rows for a classifier in " + d.source);
+    if (!o.allow_never_confident)
+      throw Error("--actions: no selected action has the 2 rows a classifier needs in " + d.source);
     res.notes.push_back("no selectable action has a classifier: the model is never confident");
   }
 

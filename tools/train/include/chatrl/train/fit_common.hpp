@@ -4,12 +4,13 @@
 // check-vector selection and the generated header's preamble (STYLE.md section 7). Host-only.
 #pragma once
 
-#include "demo.hpp"
-#include "error.hpp"
-#include "sha256.hpp"
+#include "chatrl/train/demo.hpp"
+#include "chatrl/train/error.hpp"
+#include "chatrl/train/sha256.hpp"
 
 #include <chatrl/model_format.hpp>
 
+#include <cctype>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -82,13 +83,20 @@ inline bool is_cpp_keyword(const std::string& s) {
   return k.count(s) != 0;
 }
 
-/// A model name must be a C++ identifier, not a keyword, and not reserved (leading underscore, "__").
-inline void check_model_name(const std::string& name) {
+/// What keeps `name` from naming a model ("" when nothing does): a model name must be a C++ identifier, not a
+/// keyword, and not reserved (leading underscore, "__").
+inline std::string model_name_problem(const std::string& name) {
   bool ok = !name.empty() && (std::isalpha(static_cast<unsigned char>(name[0])) != 0);
   for (char c : name) ok = ok && (std::isalnum(static_cast<unsigned char>(c)) != 0 || c == '_');
   if (!ok || name.find("__") != std::string::npos)
-    throw Error("--name '" + name + "' is not a C++ identifier (letters, digits, '_'; starting with a letter)");
-  if (is_cpp_keyword(name)) throw Error("--name '" + name + "' is a C++ keyword");
+    return "is not a C++ identifier (letters, digits, '_'; starting with a letter)";
+  if (is_cpp_keyword(name)) return "is a C++ keyword";
+  return "";
+}
+
+inline void check_model_name(const std::string& name) {
+  const std::string problem = model_name_problem(name);
+  if (!problem.empty()) throw Error("--name '" + name + "' " + problem);
 }
 
 /// Rows used as check vectors: all rows, or `limit` evenly spaced ones (first and last included).
