@@ -7,9 +7,6 @@ if(NOT TARGET chatrl_train)  # the demo preset builds the bench without tools/ (
   add_subdirectory(${PROJECT_SOURCE_DIR}/tools/train ${PROJECT_BINARY_DIR}/tools/train)
 endif()
 target_link_libraries(chat-bench PRIVATE chatrl::train chatrl::core chatrl::domains chatrl_warnings)
-# TODO(#18): only keepaway_commands.cpp's `--policy learned-policy` still includes a chat-train header
-# (chat-train/record_cmd.hpp, train_keepers); the fitting code is chatrl::train above.
-target_include_directories(chat-bench PRIVATE ${PROJECT_SOURCE_DIR}/tools)
 find_package(Threads REQUIRED)
 target_link_libraries(chat-bench PRIVATE Threads::Threads)
 install(TARGETS chat-bench)

@@ -10,7 +10,7 @@
 #include "stats.hpp"
 #include "svg.hpp"
 
-#include "chat-train/record_cmd.hpp"
+#include "chatrl/train/learned_policy.hpp"
 #include "chatrl/domains/keepaway/demonstrators.hpp"
 #include "chatrl/domains/keepaway/agent.hpp"
 #include "chatrl/domains/keepaway/kwy.hpp"

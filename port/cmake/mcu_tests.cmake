@@ -8,6 +8,7 @@
 #   mcu:size-report                flash/RAM per program and per component (bench/mcu/size-report.sh)
 #   mcu:insn-count                 instruction counts per agent call (bench/mcu/insn-count.sh); never fails on numbers
 #   mcu:insn-count:model-bench     the same for the confidence models (port/demos/model_bench.cpp)
+#   mcu:insn-count:cartpole-bench  the same for one Cartpole agent step (port/demos/cartpole_bench.cpp)
 # Option CHATRL_MCU_TESTS (default ON when arm-none-eabi-g++ and qemu-system-arm are found).
 include_guard(GLOBAL)
 
@@ -103,4 +104,12 @@ if(model-bench IN_LIST _chatrl_programs)  # the confidence models (port/demos/mo
             --work-dir ${PROJECT_BINARY_DIR}/mcu/insn-count-model-bench
             --json ${PROJECT_BINARY_DIR}/mcu/insn-count-model-bench.json ${_chatrl_mcu_dirs})
   set_tests_properties(mcu:insn-count:model-bench PROPERTIES TIMEOUT 300 LABELS "mcu;bench")
+endif()
+if(cartpole-bench IN_LIST _chatrl_programs)  # one Cartpole agent step and its parts (port/demos/cartpole_bench.cpp)
+  add_test(NAME mcu:insn-count:cartpole-bench
+    COMMAND ${CHATRL_BASH} ${_chatrl_root}/bench/mcu/insn-count.sh --program cartpole-bench
+            --plugin $<TARGET_FILE:chatrl-insncount> --qemu ${CHATRL_QEMU_ARM} --nm ${CHATRL_ARM_NM}
+            --work-dir ${PROJECT_BINARY_DIR}/mcu/insn-count-cartpole-bench
+            --json ${PROJECT_BINARY_DIR}/mcu/insn-count-cartpole-bench.json ${_chatrl_mcu_dirs})
+  set_tests_properties(mcu:insn-count:cartpole-bench PROPERTIES TIMEOUT 300 LABELS "mcu;bench")
 endif()

@@ -4,7 +4,8 @@
 # chatrl-hello the port smoke test; mountain-car-sim the simulator alone; mountain-car-demo learns and prints one
 # line per episode; mountain-car-bench is the instruction-count harness (bench/mcu/insn-count.sh); mario-demo
 # learns a generated Mario level with Q-learning; model-bench is the instruction-count harness of the confidence
-# models (GPHAT, PPR with GPHAT, J48 tree, int8 MLP; bench/mcu/insn-count.sh --program model-bench).
+# models (GPHAT, PPR with GPHAT, J48 tree, int8 MLP; bench/mcu/insn-count.sh --program model-bench);
+# cartpole-demo, cartpole-chat-demo and cartpole-bench are the same three for Cartpole.
 chatrl_add_program(chatrl-empty SOURCES empty.cpp)
 chatrl_add_program(chatrl-hello SOURCES hello.cpp)
 chatrl_add_program(mountain-car-sim SOURCES mountain_car_sim.cpp)
@@ -14,6 +15,11 @@ chatrl_add_program(mario-demo SOURCES mario_demo.cpp)
 chatrl_add_program(keepaway-gphat-demo SOURCES keepaway_gphat_demo.cpp)
 chatrl_add_program(keepaway-demo SOURCES keepaway_demo.cpp)
 chatrl_add_program(model-bench SOURCES model_bench.cpp)
+# Cartpole (domains/cartpole/README.md "On a Cortex-M"): no-prior learning, CHAT (PPR over the committed GPHAT
+# header models/cartpole_gphat.hpp) and the instruction-count harness of one agent step.
+chatrl_add_program(cartpole-demo SOURCES cartpole_demo.cpp)
+chatrl_add_program(cartpole-chat-demo SOURCES cartpole_chat_demo.cpp)
+chatrl_add_program(cartpole-bench SOURCES cartpole_bench.cpp)
 
 if(CMAKE_CROSSCOMPILING)
   # Must fail to link (see heap_canary.cpp); only the heap-link-fails test builds it.

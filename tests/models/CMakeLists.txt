@@ -40,10 +40,12 @@ chatrl_fit_model(iris_mlp mlp ${TOOLS_DATA}/good/iris.arff)
 
 add_custom_target(chatrl-model-headers DEPENDS ${CHATRL_MODEL_HEADERS})
 add_executable(chatrl-model-tests golden_tree.cpp golden_gaussian.cpp golden_mlp.cpp
-                                  ${CHATRL_MODEL_HEADERS})
+                                  golden_cartpole.cpp ${CHATRL_MODEL_HEADERS})
 add_dependencies(chatrl-model-tests chatrl-model-headers)
-target_include_directories(chatrl-model-tests PRIVATE ${CHATRL_MODELS_GEN} ${PROJECT_SOURCE_DIR}/tests)
-target_link_libraries(chatrl-model-tests PRIVATE chatrl::core Catch2::Catch2WithMain chatrl_warnings)
+# port/demos: golden_cartpole.cpp runs the committed Cartpole headers (models/cartpole_*.hpp) in closed loop.
+target_include_directories(chatrl-model-tests PRIVATE ${CHATRL_MODELS_GEN} ${PROJECT_SOURCE_DIR}/tests
+                                                      ${PROJECT_SOURCE_DIR}/port/demos)
+target_link_libraries(chatrl-model-tests PRIVATE chatrl::core chatrl::domains Catch2::Catch2WithMain chatrl_warnings)
 catch_discover_tests(chatrl-model-tests TEST_PREFIX "models:" PROPERTIES TIMEOUT 300)
 
 # The binary itself follows the bad-input rules (the in-process tests cover the messages).
@@ -77,6 +79,19 @@ add_test(NAME chat-train.committed.mario_player_csv
           "-DRECORD=--domain;mario;--source;player;--episodes;2;--seed;1"
           -P ${CMAKE_CURRENT_SOURCE_DIR}/committed_recording.cmake)
 set_tests_properties(chat-train.committed.mario_player_csv PROPERTIES TIMEOUT 120)
+# Cartpole (domains/cartpole/README.md "Recording and fitting"): the PD demonstration
+# (tests/models/data/cartpole_pd.csv: `chat-train record --domain cartpole --source pd --episodes 2 --seed 1`, 1,000
+# rows, 86 KiB) and the two headers of port/demos/cartpole_chat_demo.cpp and cartpole_bench.cpp fitted on it: the
+# int8 MLP, and GPHAT with a 2^-10 ridge floor (near balance the velocities vary by mm/s; the default 2^-8 floor
+# regularises 23 of its 68 standard deviations and fits 90.9 % of the rows; 2^-10: 10, 94.3 %).
+chatrl_committed_header(cartpole_gphat gaussian tests/models/data/cartpole_pd.csv "--min-std 0.0009765625 --checks 32")
+chatrl_committed_header(cartpole_mlp mlp tests/models/data/cartpole_pd.csv "--checks 32")
+add_test(NAME chat-train.committed.cartpole_pd_csv
+  COMMAND ${CMAKE_COMMAND} -DCHAT_TRAIN=$<TARGET_FILE:chat-train> -DEXPECTED=${MODELS_DATA}/cartpole_pd.csv
+          -DSCRATCH=${CMAKE_CURRENT_BINARY_DIR}/committed_cartpole_pd.csv
+          "-DRECORD=--domain;cartpole;--source;pd;--episodes;2;--seed;1"
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/committed_recording.cmake)
+set_tests_properties(chat-train.committed.cartpole_pd_csv PROPERTIES TIMEOUT 120)
 
 # The whole path as a test: record -> fit -> the small firmware (tests/models/device) for Cortex-M4 and the host
 # -> QEMU and host runs, byte-identical. Needs arm-none-eabi-g++ and qemu-system-arm; default follows

@@ -6,11 +6,14 @@
 
 #include "tools/tools_test_util.hpp"
 
+#include "chatrl/domains/cartpole/cartpole.hpp"
+#include "chatrl/domains/cartpole/demonstrators.hpp"
 #include "chatrl/domains/keepaway/demonstrators.hpp"
 #include "chatrl/domains/keepaway/players.hpp"
 #include "chatrl/domains/mario/demonstrators.hpp"
 #include "chatrl/domains/mario/level.hpp"
 
+#include <cmath>
 #include <filesystem>
 #include <memory>
 #include <string>
@@ -22,7 +25,13 @@ namespace {
 
 namespace ka = chatrl::domains::keepaway;
 namespace mario = chatrl::domains::mario;
+namespace cp = chatrl::domains::cartpole;
 using chatrl::Q16_16;
+
+/// A recorded Cartpole value back in Q8.24: the recording writes raw / 2^24, which a double holds exactly.
+cp::State cartpole_state(double v) {
+  return cp::State::from_raw(static_cast<std::int32_t>(std::ldexp(v, cp::State::FRAC_BITS)));
+}
 
 /// A Keepaway Brain that wraps a demonstrator and keeps every decision (features, action) it made.
 struct Witness {
@@ -112,6 +121,104 @@ TEST_CASE("record: a mario row is each tick of the scripted player", "[tools][re
   CHECK(r.out.find("score (points): mean " + chat_train::record::fmt(st.mean, 1)) != std::string::npos);
 }
 
+TEST_CASE("record: a cartpole row is each step of the demonstrator, from run_controller_episode's draws",
+          "[tools][record][cartpole]") {
+  tools_test::Scratch s("record-cartpole");
+  for (const cp::Demonstrator who : {cp::Demonstrator::pd, cp::Demonstrator::mediocre}) {
+    const std::string source = cp::to_string(who);
+    const std::string out = s.path(source + ".csv");
+    constexpr long long EPISODES = 3;
+    constexpr std::uint64_t SEED = 7;
+    CAPTURE(source, SEED);
+    const auto r = run({"record", "--domain", "cartpole", "--source", source, "--episodes", std::to_string(EPISODES),
+                        "--seed", std::to_string(SEED), "--out", out});
+    REQUIRE(r.status == 0);
+    const chat_train::Demo d = chat_train::read_csv(out);
+    CHECK(d.domain == "cartpole");
+    CHECK(d.num_actions == cp::NUM_ACTIONS);
+    CHECK(d.action_names == std::vector<std::string>{"left", "right"});
+    CHECK(d.feature_names == std::vector<std::string>{"x", "x_dot", "theta", "theta_dot"});
+    CHECK(d.extra_meta[0] == std::pair<std::string, std::string>{"source", source});
+
+    // Row count: the episode lengths run_controller_episode gives for the same seed (what `chat-bench eval` runs).
+    const cp::LinearController<cp::State> controller(who);
+    chatrl::Pcg32 bench_rng(SEED, cp::STREAM);
+    cp::CartPole<cp::State> bench_env;
+    std::vector<double> steps;
+    std::size_t total = 0;
+    for (long long e = 0; e < EPISODES; ++e) {
+      steps.push_back(cp::run_controller_episode(bench_env, controller, bench_rng));
+      total += static_cast<std::size_t>(steps.back());
+    }
+    REQUIRE(d.rows() == total);
+    if (who == cp::Demonstrator::pd) CHECK(total == 3 * cp::MAX_EPISODE_STEPS);
+
+    // The same controller and draws, run here: every row is the state before a step, bit for bit, and the action
+    // the demonstrator took there; the generator ends where the benchmark's did (same number of draws).
+    chatrl::Pcg32 rng(SEED, cp::STREAM);
+    cp::CartPole<cp::State> env;
+    std::size_t row = 0;
+    for (long long e = 0; e < EPISODES; ++e) {
+      env.reset(rng);
+      while (env.steps() < cp::MAX_EPISODE_STEPS) {
+        const auto obs = env.observation();
+        const std::size_t a = controller.act(obs, rng);
+        REQUIRE(row < d.rows());
+        for (std::size_t j = 0; j < cp::NUM_FEATURES; ++j) REQUIRE(cartpole_state(d.at(row, j)) == obs[j]);
+        REQUIRE(d.action[row] == static_cast<int>(a));
+        REQUIRE(d.episode[row] == e);
+        ++row;
+        if (env.step(a)) break;
+      }
+    }
+    CHECK(row == d.rows());
+    CHECK(rng.state() == bench_rng.state());
+    const chat_train::record::Stats st = chat_train::record::stats_of(steps);
+    CHECK(r.out.find("cartpole " + source + ": 3 episodes, " + std::to_string(total) + " rows") != std::string::npos);
+    CHECK(r.out.find("episode steps: mean " + chat_train::record::fmt(st.mean, 1) + ", std " +
+                     chat_train::record::fmt(st.std, 1)) != std::string::npos);
+  }
+}
+
+TEST_CASE("record: replaying a cartpole recording's actions reproduces its states, and its rows follow the control law",
+          "[tools][record][cartpole]") {
+  tools_test::Scratch s("record-cartpole-replay");
+  for (const cp::Demonstrator who : {cp::Demonstrator::pd, cp::Demonstrator::mediocre}) {
+    const std::string source = cp::to_string(who);
+    const std::string out = s.path(source + ".csv");
+    CAPTURE(source);
+    REQUIRE(run({"record", "--domain", "cartpole", "--source", source, "--episodes", "4", "--seed", "3", "--out", out})
+                .status == 0);
+    const chat_train::Demo d = chat_train::read_csv(out);
+    const cp::LinearController<cp::State> controller(who);
+    // From each episode's first row, the recorded actions alone drive the simulator through every later row (no
+    // generator: the recording holds the slips), and the episode ends where the recording does: a failure, or 500.
+    cp::CartPole<cp::State> env;
+    std::size_t noiseless = 0;
+    for (std::size_t row = 0; row < d.rows(); ++row) {
+      CAPTURE(row);
+      cp::CartPole<cp::State>::Observation obs{};
+      for (std::size_t j = 0; j < cp::NUM_FEATURES; ++j) obs[j] = cartpole_state(d.at(row, j));
+      const bool first = row == 0 || d.episode[row] != d.episode[row - 1];
+      if (first) {
+        env.place(obs);
+      } else {
+        REQUIRE(env.observation() == obs);
+      }
+      if (controller.decide(obs) == static_cast<std::size_t>(d.action[row])) ++noiseless;
+      const bool failed = env.step(static_cast<std::size_t>(d.action[row]));
+      const bool last = row + 1 == d.rows() || d.episode[row + 1] != d.episode[row];
+      REQUIRE(last == (failed || env.steps() == cp::MAX_EPISODE_STEPS));
+    }
+    // 5 % of the steps are a coin flip, so about 2.5 % disagree with the noiseless law: 4 % bounds it with
+    // margin (at least 2,000 pd rows; the mediocre demonstrator's 4 episodes are about 340).
+    const double agree = static_cast<double>(noiseless) / static_cast<double>(d.rows());
+    CAPTURE(noiseless, d.rows());
+    CHECK(agree > 0.96);
+    if (who == cp::Demonstrator::pd) CHECK(d.rows() == 4 * cp::MAX_EPISODE_STEPS);
+  }
+}
+
 TEST_CASE("record: the same options give the same bytes, another seed other bytes", "[tools][record]") {
   tools_test::Scratch s("record-determinism");
   struct Case {
@@ -124,6 +231,8 @@ TEST_CASE("record: the same options give the same bytes, another seed other byte
       {{"--domain", "mario", "--source", "player", "--episodes", "1"}},
       {{"--domain", "mario", "--source", "learned-policy", "--episodes", "1", "--train-episodes", "3",
         "--play-epsilon", "0.1"}},
+      {{"--domain", "cartpole", "--source", "pd", "--episodes", "2"}},
+      {{"--domain", "cartpole", "--source", "mediocre", "--episodes", "5"}},
   };
   for (const auto& c : cases) {
     std::vector<std::string> files;
@@ -161,6 +270,14 @@ TEST_CASE("record: the meta line names the source, seed and rules", "[tools][rec
   CHECK(tools_test::slurp(arff).rfind("% chatrl-demo v1 domain=mario features=27 actions=12 source=player seed=1 "
                                       "level_seed=0\n@relation mario\n",
                                       0) == 0);
+  const std::string cart = s.path("c.csv");
+  REQUIRE(run({"record", "--domain", "cartpole", "--source", "mediocre", "--episodes", "1", "--seed", "4", "--out",
+               cart})
+              .status == 0);
+  CHECK(tools_test::slurp(cart).rfind("# chatrl-demo v1 domain=cartpole features=4 actions=2 source=mediocre seed=4\n"
+                                      "# action 0 = left\n# action 1 = right\n"
+                                      "episode,x,x_dot,theta,theta_dot,action\n",
+                                      0) == 0);
 }
 
 TEST_CASE("record: bad options are one line, exit 2, nothing written, old output untouched", "[tools][record]") {
@@ -171,7 +288,16 @@ TEST_CASE("record: bad options are one line, exit 2, nothing written, old output
     std::string message;
   };
   const std::vector<Bad> bad = {
-      {{"--domain", "chess", "--source", "novice"}, "unknown domain 'chess' (domains: keepaway, mario)"},
+      {{"--domain", "chess", "--source", "novice"}, "unknown domain 'chess' (domains: keepaway, mario, cartpole)"},
+      {{"--domain", "cartpole", "--source", "novice"}, "unknown cartpole source 'novice' (sources: pd, mediocre)"},
+      {{"--domain", "cartpole", "--source", "pd", "--era", "v19"}, "option '--era' applies to --domain keepaway only"},
+      {{"--domain", "cartpole", "--source", "pd", "--train-hours", "1"},
+       "option '--train-hours' applies to --domain keepaway only"},
+      {{"--domain", "cartpole", "--source", "mediocre", "--level-seed", "1"},
+       "option '--level-seed' applies to --domain mario only"},
+      {{"--domain", "cartpole", "--source", "pd", "--play-epsilon", "0"},
+       "option '--play-epsilon' applies to --domain mario only"},
+      {{"--domain", "cartpole", "--source", "pd", "--episodes", "-3"}, "option '--episodes' must be in [1, 1000000]"},
       {{"--domain", "keepaway", "--source", "player"},
        "unknown keepaway source 'player' (sources: simple-response, complex-strategy, novice, learned-policy)"},
       {{"--domain", "mario", "--source", "novice"}, "unknown mario source 'novice' (sources: player, learned-policy)"},

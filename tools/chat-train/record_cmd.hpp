@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// record_cmd.hpp: `chat-train record --domain keepaway|mario --source NAME --episodes N --seed S --out F`.
+// record_cmd.hpp: `chat-train record --domain keepaway|mario|cartpole --source NAME --episodes N --seed S --out F`.
 // Plays N episodes of a scripted or learned demonstrator in chatrl's own simulators (Q16.16, the MCU path) and
 // writes every decision as one demonstration row (CHAT section 3 step 1; issue #6):
 //   Keepaway  one row per decision of the keeper with the ball (K1): the 13 state variables in the framework's
@@ -9,14 +9,20 @@
 //   Mario     one row per engine tick: the 27 features, the action (0..11, spec.hpp). Sources: player
 //             (ScriptedPlayer, the paper's human) and learned-policy (Q-learning for --train-episodes on the same
 //             level, then greedy, optionally epsilon-greedy with --play-epsilon).
-// The same options give the same bytes. Progress goes to stderr; a summary (per-episode durations in seconds or
-// scores in points: mean, sample std) to stdout. The output goes through F.tmp and a rename. Host-only.
+//   Cartpole  one row per step: x, x_dot, theta, theta_dot (Q8.24, exact as doubles) before the step, the action
+//             (0 left, 1 right). Sources: pd, mediocre (demonstrators.hpp, 5 % slips), drawing resets and slips
+//             from Pcg32(S, cartpole::STREAM) exactly as run_controller_episode and `chat-bench eval` do.
+// The same options give the same bytes. Progress goes to stderr; a summary (per-episode durations in seconds,
+// scores in points or steps: mean, sample std) to stdout. The output goes through F.tmp and a rename. Host-only.
 #pragma once
 
 #include "args.hpp"
 #include "chatrl/train/demo.hpp"
 #include "chatrl/train/error.hpp"
+#include "chatrl/train/learned_policy.hpp"
 
+#include "chatrl/domains/cartpole/cartpole.hpp"
+#include "chatrl/domains/cartpole/demonstrators.hpp"
 #include "chatrl/domains/keepaway/agent.hpp"
 #include "chatrl/domains/keepaway/demonstrators.hpp"
 #include "chatrl/domains/keepaway/features.hpp"
@@ -45,6 +51,7 @@ namespace chat_train {
 
 namespace ka = chatrl::domains::keepaway;
 namespace mario = chatrl::domains::mario;
+namespace cp = chatrl::domains::cartpole;
 
 /// Column names of the demonstration files, in the simulators' feature order.
 inline const std::vector<std::string>& keepaway_feature_names() {
@@ -77,6 +84,16 @@ inline const std::vector<std::string>& mario_action_names() {
   return n;
 }
 
+/// Cartpole's columns: CartPole<S>::observation() order, and its two actions (cartpole.hpp).
+inline const std::vector<std::string>& cartpole_feature_names() {
+  static const std::vector<std::string> n = {"x", "x_dot", "theta", "theta_dot"};
+  return n;
+}
+inline const std::vector<std::string>& cartpole_action_names() {
+  static const std::vector<std::string> n = {"left", "right"};
+  return n;
+}
+
 namespace record {
 
 using S = chatrl::Q16_16;  ///< the simulators' scalar: the MCU path
@@ -89,6 +106,9 @@ inline Demo empty_demo(const std::string& domain, const std::vector<std::pair<st
   if (domain == "keepaway") {
     d.feature_names = keepaway_feature_names();
     d.action_names = keepaway_action_names();
+  } else if (domain == "cartpole") {
+    d.feature_names = cartpole_feature_names();
+    d.action_names = cartpole_action_names();
   } else {
     d.feature_names = mario_feature_names();
     d.action_names = mario_action_names();
@@ -176,31 +196,6 @@ struct KeepawayOptions {
   ka::Era era = ka::Era::v19;
   double train_hours = 3.0;
 };
-
-/// Seed of the game a learned policy trains in (the recorded game uses the seed itself).
-inline std::uint64_t training_seed(std::uint64_t seed) { return seed ^ 0x747261696e696e67ULL; }  // "training"
-
-/// Trains LearningKeepers (framework parameters) for `hours` simulated hours; returns them greedy.
-inline std::unique_ptr<ka::LearningKeepers<S>> train_keepers(double hours, std::uint64_t seed, ka::Era era,
-                                                             std::ostream& err) {
-  using Keepers = ka::LearningKeepers<S>;
-  auto keepers = std::make_unique<Keepers>(Keepers::params_of(ka::ParamSet::framework), training_seed(seed));
-  auto game = std::make_unique<ka::Game<S>>(era, training_seed(seed));
-  const auto limit = static_cast<std::int64_t>(hours * static_cast<double>(ka::CYCLES_PER_HOUR));
-  std::int64_t elapsed = 0, next_report = ka::CYCLES_PER_HOUR / 2;
-  long long episodes = 0;
-  while (elapsed < limit) {
-    elapsed += game->episode(*keepers).duration();
-    ++episodes;
-    if (elapsed >= next_report || elapsed >= limit) {
-      err << "record: training learned-policy " << fmt(static_cast<double>(elapsed) / ka::CYCLES_PER_HOUR, 2) << "/"
-          << fmt(hours, 2) << " simulated h (" << episodes << " episodes)\n";
-      next_report += ka::CYCLES_PER_HOUR / 2;
-    }
-  }
-  keepers->set_learning(false);
-  return keepers;
-}
 
 template <class Brain>
 std::vector<double> play_keepaway(Brain& brain, Demo& d, long long episodes, std::uint64_t seed, ka::Era era,
@@ -311,12 +306,51 @@ inline Demo record_mario(const MarioOptions& o, std::vector<double>& scores, std
   return d;
 }
 
+struct CartpoleOptions {
+  std::string source;  ///< pd | mediocre
+  long long episodes = 20;
+  std::uint64_t seed = 1;
+};
+
+/// Appends one Cartpole row: the Q8.24 state as doubles (raw / 2^24: exact, and to_chars writes it back exactly).
+inline void add_cartpole_row(Demo& d, const cp::CartPole<cp::State>::Observation& s, std::size_t action,
+                             long long episode) {
+  for (const cp::State& v : s) d.x.push_back(std::ldexp(static_cast<double>(v.raw()), -cp::State::FRAC_BITS));
+  d.action.push_back(static_cast<int>(action));
+  d.episode.push_back(episode);
+  d.line.push_back(0);
+}
+
+/// Records a Cartpole demonstration in fixed point (the MCU path); `steps` receives each episode's steps (its
+/// return). The loop is run_controller_episode's, draw for draw, with a row before every step.
+inline Demo record_cartpole(const CartpoleOptions& o, std::vector<double>& steps, std::ostream& err) {
+  Demo d = empty_demo("cartpole", {{"source", o.source}, {"seed", std::to_string(o.seed)}});
+  const cp::Demonstrator who = o.source == "pd" ? cp::Demonstrator::pd : cp::Demonstrator::mediocre;
+  const cp::LinearController<cp::State> controller(who);
+  chatrl::Pcg32 rng(o.seed, cp::STREAM);
+  cp::CartPole<cp::State> env;
+  for (long long e = 0; e < o.episodes; ++e) {
+    env.reset(rng);
+    while (env.steps() < cp::MAX_EPISODE_STEPS) {
+      const auto s = env.observation();
+      const std::size_t a = controller.act(s, rng);
+      add_cartpole_row(d, s, a, e);
+      if (env.step(a)) break;
+    }
+    steps.push_back(static_cast<double>(env.steps()));
+    progress(err, "episode", e + 1, o.episodes);
+  }
+  return d;
+}
+
 }  // namespace record
 
 inline const std::vector<OptionSpec>& record_options() {
   static const std::vector<OptionSpec> o = {
-      {"domain", false, "keepaway | mario"},
-      {"source", false, "keepaway: simple-response | complex-strategy | novice | learned-policy; mario: player | learned-policy"},
+      {"domain", false, "keepaway | mario | cartpole"},
+      {"source", false,
+       "keepaway: simple-response | complex-strategy | novice | learned-policy; mario: player | learned-policy; "
+       "cartpole: pd | mediocre"},
       {"episodes", false, "episodes to record (default 20, the paper's demonstrations)"},
       {"seed", false, "run seed: simulator, demonstrator and learner streams (default 1)"},
       {"out", false, "output demonstration (.csv chatrl-demo v1, or .arff); written via OUT.tmp, then renamed"},
@@ -350,7 +384,7 @@ inline void check_writable(const std::string& path) {
 inline int cmd_record(const std::vector<std::string>& argv, std::ostream& out, std::ostream& err) {
   const Args args(argv, record_options());
   if (args.help()) {
-    out << usage_text("chat-train record --domain keepaway|mario --source NAME --episodes N --seed S --out F",
+    out << usage_text("chat-train record --domain keepaway|mario|cartpole --source NAME --episodes N --seed S --out F",
                       "Records a demonstration from a scripted or learned demonstrator (one row per decision).",
                       record_options());
     return 0;
@@ -405,12 +439,24 @@ inline int cmd_record(const std::vector<std::string>& argv, std::ostream& out, s
     check_writable(path);
     d = record::record_mario(o, per_episode, err);
     unit = "score (points)";
+  } else if (domain == "cartpole") {
+    if (source != "pd" && source != "mediocre")
+      throw Error("unknown cartpole source '" + source + "' (sources: pd, mediocre)");
+    for (const char* opt : {"era", "train-hours"}) only(opt, "--domain keepaway");
+    for (const char* opt : {"level-seed", "train-episodes", "play-epsilon"}) only(opt, "--domain mario");
+    record::CartpoleOptions o;
+    o.source = source;
+    o.episodes = episodes;
+    o.seed = seed;
+    check_writable(path);
+    d = record::record_cartpole(o, per_episode, err);
+    unit = "steps";
   } else {
-    throw Error("unknown domain '" + domain + "' (domains: keepaway, mario)");
+    throw Error("unknown domain '" + domain + "' (domains: keepaway, mario, cartpole)");
   }
   write_demo(d, path);
   const record::Stats s = record::stats_of(per_episode);
-  const int dec = domain == "keepaway" ? 2 : 1;
+  const int dec = domain == "keepaway" ? 2 : 1;  // cartpole's steps: one decimal, as Mario's points
   out << domain << " " << source << ": " << s.n << " episodes, " << d.rows() << " rows -> " << path << "\n"
       << "episode " << unit << ": mean " << record::fmt(s.mean, dec) << ", std " << record::fmt(s.std, dec) << ", min "
       << record::fmt(s.min, dec) << ", max " << record::fmt(s.max, dec) << "\n";

@@ -163,12 +163,14 @@ class Agent {
   using SelectorType = Selector;
   static_assert(NUM_ACTIONS >= 1, "an agent needs at least one action");
 
-  /// An agent with its own zeroed table; act_ties is the greedy policy's tie rule (act()).
-  constexpr Agent(Params p, Selector selector, Pcg32& rng, TieBreak act_ties = TieBreak::random) noexcept
-      : learner_(p), selector_(selector), rng_(&rng), act_ties_(act_ties) {}
+  /// An agent with its own zeroed table, drawing from `random`; act_ties is the greedy policy's tie rule (act()).
+  /// Not constexpr on purpose: an agent at namespace scope (an MCU program's) is then zero-initialised in .bss and
+  /// constructed at start-up; a constant-initialised one would put its whole image, weights included, in flash.
+  Agent(Params p, Selector selector, Pcg32& random, TieBreak act_ties = TieBreak::random) noexcept
+      : learner_(p), selector_(selector), rng_(&random), act_ties_(act_ties) {}
   /// An agent on `table` (a SharedQ: other agents learn the same weights).
-  constexpr Agent(Params p, Selector selector, Pcg32& rng, Table table, TieBreak act_ties = TieBreak::random) noexcept
-      : learner_(p, table), selector_(selector), rng_(&rng), act_ties_(act_ties) {}
+  Agent(Params p, Selector selector, Pcg32& random, Table table, TieBreak act_ties = TieBreak::random) noexcept
+      : learner_(p, table), selector_(selector), rng_(&random), act_ties_(act_ties) {}
 
   /// First decision of an episode.
   template <class Obs>

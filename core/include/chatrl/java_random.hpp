@@ -12,7 +12,7 @@ namespace chatrl {
 /// addend 0xB, the scrambled seed, nextInt(n) with its power-of-two and rejection branches, nextBoolean, and
 /// the integer part of nextGaussian (the polar method with its cached second value). Integers only (no
 /// floating point, so it runs on the MCU path): Mario's level generator uses it so that level seed s is MarioAI's
-/// level s, and chat-train's Weka EM port (tools/chat-train/em.hpp) adds nextDouble on top of it.
+/// level s, and chat-train's Weka EM port (tools/train/include/chatrl/train/em.hpp) adds nextDouble on top of it.
 class JavaRandom {
  public:
   constexpr explicit JavaRandom(std::uint64_t seed = 0) noexcept { set_seed(seed); }

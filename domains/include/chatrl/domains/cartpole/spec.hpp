@@ -62,9 +62,9 @@ constexpr unit_t<W> default_epsilon() noexcept {
 
 /// The no-prior learner on the caller's generator (which may drive the cart's resets too).
 template <class W>
-constexpr Agent<W> make_agent(Pcg32& rng, LearnerParams<unit_t<W>> p = default_params<W>(),
-                              unit_t<W> epsilon = default_epsilon<W>()) noexcept {
-  return Agent<W>(p, EpsilonGreedy<unit_t<W>>(epsilon), rng);
+inline Agent<W> make_agent(Pcg32& random, LearnerParams<unit_t<W>> p = default_params<W>(),
+                             unit_t<W> epsilon = default_epsilon<W>()) noexcept {
+  return Agent<W>(p, EpsilonGreedy<unit_t<W>>(epsilon), random);
 }
 
 /// The fixed-point agent of the MCU path: Q16.16 weights (the cart's state is Q8.24, State).

@@ -53,9 +53,9 @@ constexpr LearnerParams<unit_t<W>> default_params() noexcept {
 
 /// Sutton & Barto's agent on the caller's generator (epsilon 0 unless given).
 template <class W>
-constexpr Agent<W> make_agent(Pcg32& rng, LearnerParams<unit_t<W>> p = default_params<W>(),
-                              unit_t<W> epsilon = unit_t<W>{}) noexcept {
-  return Agent<W>(p, EpsilonGreedy<unit_t<W>>(epsilon), rng);
+inline Agent<W> make_agent(Pcg32& random, LearnerParams<unit_t<W>> p = default_params<W>(),
+                             unit_t<W> epsilon = unit_t<W>{}) noexcept {
+  return Agent<W>(p, EpsilonGreedy<unit_t<W>>(epsilon), random);
 }
 
 /// The fixed-point agent of the MCU demos: Q16.16 weights (the car's state is Q8.24).
