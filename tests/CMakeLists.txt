@@ -28,6 +28,11 @@ add_test(NAME install:find_package_and_add_subdirectory
                  -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install-check -P ${CMAKE_CURRENT_SOURCE_DIR}/install/check.cmake)
 set_tests_properties(install:find_package_and_add_subdirectory PROPERTIES TIMEOUT 300)
 
+# The README's "Your own task", compiled and run exactly as the README shows it (tests/readme/CMakeLists.txt).
+if(CHATRL_BUILD_TOOLS)
+  add_subdirectory(readme)
+endif()
+
 # Fault tests for chat-train's outputs: unwritable directory, file-size limit, full disk (a private tmpfs when
 # unshare -m works), killed inside the write, SIGTERM during the write and during a recording.
 if(CHATRL_BUILD_TOOLS)  # chat-train is defined later (tools/), the generator expression resolves it
