@@ -49,7 +49,9 @@ struct CartpoleTask {
 
   static constexpr std::size_t NUM_FEATURES = cp::NUM_FEATURES;
   static constexpr std::size_t NUM_ACTIONS = cp::NUM_ACTIONS;
-  static constexpr std::size_t DEFAULT_ACTION = 0;  // unused: LOW_CONFIDENCE is the agent's own action
+  /// PPR's a0, never taken: below the threshold Cartpole's PPR takes the agent's own action (LOW_CONFIDENCE), and
+  /// the threshold ensemble, which would vote for a0, is refused (Episodic::parse_options).
+  static constexpr std::size_t DEFAULT_ACTION = 0;
   static constexpr LowConfidence LOW_CONFIDENCE = LowConfidence::own_policy;
   using W = Q16_16;
   using Unit = unit_t<W>;

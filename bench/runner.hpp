@@ -152,6 +152,10 @@ class MethodAgent {
     }
   }
 
+  // The selectors point at ref_ and ens_: a copy or a move would point into the original.
+  MethodAgent(const MethodAgent&) = delete;
+  MethodAgent& operator=(const MethodAgent&) = delete;
+
   /// One learning episode (rng: the run's generator, for an environment that draws its start); the Task's result.
   template <class Env, class Ctx>
   auto episode(Env& env, const Ctx& ctx, Pcg32& rng) {
@@ -230,10 +234,14 @@ struct Episodic {
   static Options parse_options(const Args& args) {
     Options o;
     o.methods = ex::parse_methods(args.str("methods", Task::DEFAULT_METHODS));
-    for (const auto& m : o.methods)
+    for (const auto& m : o.methods) {
       if (m == "hat2")
         throw UsageError(std::string("--methods: hat2 (one-vs-all pass trees) is Keepaway's; ") + Task::NAME +
                          " has hat1");
+      if (m == "ensemble" && Task::LOW_CONFIDENCE == LowConfidence::own_policy)
+        throw UsageError(std::string("--methods: ensemble votes for the default action a0 where the model is unsure; ") +
+                         Task::NAME + " has no neutral a0 (below the threshold its PPR takes the agent's own action)");
+    }
     o.trials = args.integer("trials", 10, 1, 100000);
     o.episodes = args.integer("episodes", Task::DEFAULT_EPISODES, 1, 10000000);
     o.block = args.integer("block", 100, 1, 10000000);

@@ -54,11 +54,15 @@ foreach(variant IN LISTS _chatrl_mcu_variants)
     PREFIX ${PROJECT_BINARY_DIR}/mcu/ep-${cpu}
     CMAKE_ARGS -DCMAKE_TOOLCHAIN_FILE=${_chatrl_root}/port/mcu/toolchain-cortex-${cpu}.cmake
                -DCMAKE_BUILD_TYPE=MinSizeRel -DCHATRL_WERROR=${CHATRL_WERROR}
+               -DCHATRL_README_GEN_DIR=${CHATRL_README_GEN_DIR}
     BUILD_ALWAYS TRUE
     CONFIGURE_HANDLED_BY_BUILD TRUE
     INSTALL_COMMAND ""
     TEST_COMMAND "")
 
+  if(TARGET readme-learn)  # the README's program needs its generated sources before the device build
+    add_dependencies(chatrl-mcu-${cpu} readme-generated)
+  endif()
   foreach(program IN LISTS _chatrl_programs)
     set(elf ${dir}/programs/${program}.elf)
     get_property(no_run GLOBAL PROPERTY CHATRL_PROGRAM_NO_RUN_${program})

@@ -21,6 +21,25 @@ chatrl_add_program(cartpole-demo SOURCES cartpole_demo.cpp)
 chatrl_add_program(cartpole-chat-demo SOURCES cartpole_chat_demo.cpp)
 chatrl_add_program(cartpole-bench SOURCES cartpole_bench.cpp)
 
+# readme-learn: the README's "Your own task" learn.cpp, exactly as the README shows it (tests/readme extracts it,
+# records the demonstration and runs chat-train fit in the host build's tests/readme/gen). The host build passes
+# that directory to the Cortex-M sub-builds (CHATRL_README_GEN_DIR), so mcu:<cpu>:readme-learn diffs the README's
+# program on the device against the host, byte for byte.
+if(NOT CMAKE_CROSSCOMPILING AND CHATRL_BUILD_TESTS AND CHATRL_BUILD_TOOLS)
+  set(CHATRL_README_GEN_DIR ${PROJECT_BINARY_DIR}/tests/readme/gen)
+  set(CHATRL_README_GEN_DIR ${CHATRL_README_GEN_DIR} PARENT_SCOPE)  # port/cmake/mcu_tests.cmake passes it on
+endif()
+if(CHATRL_README_GEN_DIR)
+  set(_readme_sources ${CHATRL_README_GEN_DIR}/learn.cpp ${CHATRL_README_GEN_DIR}/balance.hpp
+                      ${CHATRL_README_GEN_DIR}/balance_tree.hpp)
+  set_source_files_properties(${_readme_sources} PROPERTIES GENERATED TRUE)
+  chatrl_add_program(readme-learn SOURCES ${_readme_sources})
+  target_include_directories(readme-learn PRIVATE ${CHATRL_README_GEN_DIR})
+  if(NOT CMAKE_CROSSCOMPILING)
+    add_dependencies(readme-learn readme-generated)  # tests/readme: extract, record, fit
+  endif()
+endif()
+
 if(CMAKE_CROSSCOMPILING)
   # Must fail to link (see heap_canary.cpp); only the heap-link-fails test builds it.
   add_executable(chatrl-heap-canary EXCLUDE_FROM_ALL heap_canary.cpp)

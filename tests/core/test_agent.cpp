@@ -62,7 +62,8 @@ std::uint32_t by_hand(std::uint64_t seed, int episodes, Unit epsilon, chatrl::Le
       Coder::active_tiles(car.observation(), tiles);
       learner->values(tiles, q);
       a = chatrl::epsilon_greedy(q, epsilon, rng, explored);
-      learner->step(Q16_16::from_int(-1), p.gamma, tiles, a, q, !explored);
+      // Watkins: the traces survive an action whose value is the maximum, explored or not.
+      learner->step(Q16_16::from_int(-1), p.gamma, tiles, a, q, !(q[a] < q[chatrl::lowest_argmax(q)]));
     }
     steps.push_back(car.steps());
   }
@@ -164,6 +165,60 @@ TEST_CASE("agent: agents on one SharedQ learn one table; alone, one equals an ag
   CHECK(a->checksum() != before);  // b's updates are a's too
 }
 
+TEST_CASE("agent: Q(lambda) keeps its traces after a model's action that is also greedy, cuts them otherwise",
+          "[agent]") {
+  using Stump = chatrl::confidence::StumpModel<P, 2, 3, 1>;
+  using Agent = chatrl::Agent<McSpec<chatrl::LearnerKind::q_learning>, chatrl::PprSelector<Stump>>;
+  const chatrl::LearnerParams<Unit> p{Unit::from_ratio(1, 2), Unit::one(), Unit::from_ratio(9, 10),
+                                      Unit::from_ratio(1, 100)};
+  const Stump reverse(Q16_16::from_int(100), 0, P::one(), 0, P::one());  // always action 0, always confident
+  const std::array<State, 2> a_state = {State::from_int(-1), State{}};
+  const std::array<State, 2> b_state = {State::from_ratio(2, 10), State::from_ratio(5, 100)};  // no tile shared
+  auto traces_after_b = [&](bool zero_worse_at_b) {
+    chatrl::Pcg32 rng(2, 2);
+    auto agent = std::make_unique<Agent>(
+        p, chatrl::PprSelector<Stump>({P::one(), P::one(), P::from_ratio(1, 2), 1, P{}}, reverse), rng);
+    if (zero_worse_at_b) {  // Q(b, 0) = -8 < Q(b, 1) = 0: the model's action is not greedy there
+      Agent::Tiles t{};
+      Agent::Coder::active_tiles(b_state, t);
+      for (auto i : t) agent->learner().q().set(0, i, Q16_16::from_int(-1));
+    }
+    CHECK(agent->start(a_state) == 0);
+    CHECK(agent->step(Q16_16{}, 1, b_state) == 0);  // reward 0 from Q 0: the update moves no weight
+    CHECK(agent->counts().model == 2);
+    return agent->learner().traces().size();
+  };
+  CHECK(traces_after_b(false) == 16);  // all Q equal: action 0 is an argmax, a's 8 traces decay and stay
+  CHECK(traces_after_b(true) == 8);    // not greedy: Watkins cuts a's, only b's 8 remain
+}
+
+TEST_CASE("agent: an SMDP step of tau primitive steps discounts by gamma^tau, as the learner given it", "[agent]") {
+  const chatrl::LearnerParams<Unit> p{Unit::from_ratio(1, 2), Unit::from_ratio(9, 10), Unit{}, Unit::from_ratio(1, 100)};
+  using Learner = mc::FixedAgent::Learner;
+  chatrl::Pcg32 rng(3, 3);
+  auto agent = std::make_unique<mc::FixedAgent>(p, chatrl::EpsilonGreedy<Unit>({}), rng);
+  auto learner = std::make_unique<Learner>(p);
+  mc::MountainCar<State> car;
+  car.place(State::from_ratio(-1, 2), State{});
+  mc::FixedAgent::Tiles tiles{};
+  Learner::Values q{};
+  const std::size_t a0 = agent->start(car.observation());
+  mc::FixedAgent::Coder::active_tiles(car.observation(), tiles);
+  learner->values(tiles, q);
+  learner->start(tiles, a0, q);
+  for (int i = 0; i < 3; ++i) car.step(a0);  // one decision lasting 3 steps, return 2.71 (any value will do)
+  const Q16_16 ret = Q16_16::from_ratio(271, 100);
+  const std::size_t a1 = agent->step(ret, 3, car.observation());
+  mc::FixedAgent::Coder::active_tiles(car.observation(), tiles);
+  learner->values(tiles, q);
+  learner->step(ret, chatrl::mul<Unit>(chatrl::mul<Unit>(p.gamma, p.gamma), p.gamma), tiles, a1, q);
+  car.step(a1);
+  agent->end(Q16_16::from_int(5));  // a terminal value makes Q(s', a') matter in the next update
+  learner->end(Q16_16::from_int(5));
+  CHECK(agent->checksum() == chatrl::checksum(learner->q().table()));
+  CHECK(agent->checksum() != chatrl::checksum(mc::FixedAgent::Learner(p).q().table()));
+}
+
 TEST_CASE("agent: act() and truncate() learn nothing; greedy_action breaks ties low", "[agent]") {
   chatrl::Pcg32 rng(4, 4);
   auto agent = std::make_unique<mc::FixedAgent>(mc::default_params<Q16_16>(), chatrl::EpsilonGreedy<Unit>({}), rng);
@@ -179,8 +234,12 @@ TEST_CASE("agent: act() and truncate() learn nothing; greedy_action breaks ties 
   static_cast<void>(agent->step(Q16_16::from_int(-1), 1, car.observation()));  // moves the first state's weights
   const std::uint32_t one = agent->checksum();
   CHECK(one != zero);
-  agent->truncate();  // a cut episode: no terminal update
+  // A cut episode gets no terminal update; end() would give one (-1 - Q(s, a) on the last state's weights).
+  auto twin = std::make_unique<mc::FixedAgent>(*agent);
+  agent->truncate();
+  twin->end(Q16_16::from_int(-1));
   CHECK(agent->checksum() == one);
+  CHECK(twin->checksum() != one);
 }
 
 TEST_CASE("agent: gamma^tau by squaring, exact at gamma = 1 and tau = 1", "[agent]") {

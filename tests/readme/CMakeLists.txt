@@ -1,7 +1,8 @@
 # SPDX-License-Identifier: MIT
 # tests/readme: the README's "Your own task", built and run exactly as shown. readme-extract copies the marked
 # blocks of README.md (balance.hpp, record.cpp, learn.cpp) into the build tree; the build then runs record.cpp
-# (demo.csv) and `chat-train fit` (balance_tree.hpp) as the README says, and compiles learn.cpp against the header.
+# (demo.csv) and `chat-train fit` (balance_tree.hpp) as the README says; port/demos compiles learn.cpp against the
+# header as the program readme-learn, for the host and for Cortex-M4/M3 (mcu:<cpu>:readme-learn: byte-identical).
 #   readme:balance-is-cartpole  the README's environment steps bit for bit like domains/cartpole (Q8.24, double)
 #   readme:learn                learn.cpp runs; its three lines are checked (readme_learn.cmake)
 set(_gen ${CMAKE_CURRENT_BINARY_DIR}/gen)
@@ -23,9 +24,9 @@ add_custom_command(OUTPUT ${_gen}/balance_tree.hpp
   DEPENDS chat-train ${_gen}/demo.csv WORKING_DIRECTORY ${_gen}
   COMMENT "README step 3: chat-train fit")
 
-add_executable(readme-learn ${_gen}/learn.cpp ${_gen}/balance.hpp ${_gen}/balance_tree.hpp)
-target_include_directories(readme-learn PRIVATE ${_gen})
-target_link_libraries(readme-learn PRIVATE chatrl::core chatrl::port chatrl_warnings)
+# The generated sources, as one target: port/demos builds learn.cpp as the program readme-learn (chatrl_add_program:
+# host, and the Cortex-M sub-builds through CHATRL_README_GEN_DIR, with mcu:<cpu>:readme-learn comparing them).
+add_custom_target(readme-generated DEPENDS ${_gen}/balance.hpp ${_gen}/learn.cpp ${_gen}/balance_tree.hpp)
 
 add_executable(readme-balance-check check_balance.cpp ${_gen}/balance.hpp)
 target_include_directories(readme-balance-check PRIVATE ${_gen})

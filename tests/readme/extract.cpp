@@ -40,6 +40,10 @@ int main(int argc, char** argv) {
       body.clear();
     }
   }
+  if (inside) {
+    std::cerr << argv[1] << ": error: the block marked '" << marker << name << " -->' has no closing fence\n";
+    return 2;
+  }
   for (int i = 3; i < argc; ++i) {
     const auto it = blocks.find(argv[i]);
     if (it == blocks.end()) {
@@ -51,11 +55,15 @@ int main(int argc, char** argv) {
     std::stringstream was;
     was << old.rdbuf();
     if (old && was.str() == it->second) continue;  // unchanged: keep its time stamp, no rebuild
-    std::ofstream out(path);
-    out << it->second;
-    if (!out) {
-      std::cerr << path << ": error: cannot write\n";
-      return 2;
+    {  // through path.tmp and a rename: a half-written source never reaches the compiler
+      std::ofstream out(path + ".tmp");
+      out << it->second;
+      out.close();
+      if (!out || std::rename((path + ".tmp").c_str(), path.c_str()) != 0) {
+        std::cerr << path << ": error: cannot write\n";
+        std::remove((path + ".tmp").c_str());
+        return 2;
+      }
     }
   }
   return 0;

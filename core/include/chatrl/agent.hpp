@@ -20,7 +20,7 @@
 // agents). Several agents can learn one weight table: Table = SharedQ<QFunction<...>> (the keepaway
 // framework's hive mind). act(obs) is the greedy policy and learns nothing. A selector is any type with
 //   template <class Obs, class V, std::size_t N>
-//   std::size_t select(const Obs&, const std::array<V, N>& q, Pcg32&, bool& greedy) noexcept;
+//   std::size_t select(const Obs&, const std::array<V, N>& q, Pcg32&, bool& exploited) noexcept;
 //   void end_episode() noexcept;   const PprCounts& counts() const noexcept;
 // so a new way of reusing knowledge plugs in without touching the learner. Cost per decision: one coder call,
 // one pass over the tiles for Q(s, .), the selector, and the learner's update (sarsa.hpp).
@@ -179,8 +179,9 @@ class Agent {
     learner_.start(tiles_, a, q_);
     return a;
   }
-  /// A later decision: reward summed since the last decision, over duration primitive steps (the SMDP's
-  /// tau: the update discounts by gamma^tau), and the new observation.
+  /// A later decision: the return since the last decision over its `duration` primitive steps (the SMDP's tau:
+  /// r_1 + gamma r_2 + ... + gamma^(tau-1) r_tau, the plain sum when gamma = 1; the update discounts Q(s', a') by
+  /// gamma^tau), and the new observation.
   template <class Obs>
   constexpr std::size_t step(Weight reward, std::uint32_t duration, const Obs& obs) noexcept {
     const std::size_t a = choose(obs);
@@ -231,8 +232,13 @@ class Agent {
   constexpr std::size_t choose(const Obs& obs) noexcept {
     Coder::active_tiles(obs, tiles_);
     learner_.values(tiles_, q_);
-    const std::size_t a = selector_.select(obs, q_, *rng_, greedy_);
-    return a < NUM_ACTIONS ? a : NUM_ACTIONS - 1;
+    bool exploited = true;  // the selector's own account (its counts); Watkins' test is on the action itself
+    std::size_t a = selector_.select(obs, q_, *rng_, exploited);
+    a = a < NUM_ACTIONS ? a : NUM_ACTIONS - 1;
+    // Q(lambda) cuts the traces after an action that is not greedy: one whose value is below the maximum, whoever
+    // chose it (a model's action or an exploratory draw that is also an argmax keeps them; Sutton & Barto 12.10).
+    greedy_ = !(q_[a] < q_[lowest_argmax(q_)]);
+    return a;
   }
 
   Learner learner_;

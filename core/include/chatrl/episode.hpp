@@ -57,7 +57,8 @@ constexpr EpisodeOutcome run_episode(Env& env, Agent& agent, std::uint32_t max_d
   return out;
 }
 
-/// Plays one episode greedily (Agent::act), learning nothing; returns what run_episode would.
+/// Plays one episode greedily (Agent::act), learning nothing; returns what run_episode would. With the agent's
+/// random tie rule act() draws from the agent's generator on a tie (use TieBreak::lowest for a draw-free episode).
 template <class Env, class Agent>
 constexpr EpisodeOutcome run_greedy_episode(Env& env, Agent& agent, std::uint32_t max_decisions) noexcept {
   EpisodeOutcome out{};

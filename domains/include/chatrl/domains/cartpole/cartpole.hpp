@@ -22,7 +22,8 @@ namespace chatrl::domains::cartpole {
 inline constexpr std::size_t NUM_ACTIONS = 2;   // 0: push left (-10 N), 1: push right (+10 N), as CartPole-v1
 inline constexpr std::size_t NUM_FEATURES = 4;  // x (m), x_dot (m/s), theta (rad, 0 upright), theta_dot (rad/s)
 inline constexpr std::uint32_t MAX_EPISODE_STEPS = 500;  // CartPole-v1's max_episode_steps (TimeLimit)
-/// The Pcg32 stream of Cartpole runs: seed s draws from Pcg32(s, STREAM) (resets, exploration, slips).
+/// The Pcg32 stream of Cartpole's learn / eval / record runs: seed s draws from Pcg32(s, STREAM) (resets, exploration,
+/// slips); `chat-bench experiment` uses the runner's streams (runner.hpp).
 inline constexpr std::uint64_t STREAM = 0x63617274706f6c65ULL;  // "cartpole"
 
 /// The MCU path's state format, Q8.24: range +-128, resolution 6.0e-8. Range: before failure |thetaacc| < 18

@@ -7,7 +7,7 @@
 // (LearningKeepers: no prior) or PPR over a model (ChatKeepers, chat_agent.hpp).
 // RAM: NUM_KEEPERS x (3 x Memory x sizeof(W) weights + 3 x Memory x 2 B trace index + TRACE_CAPACITY x 8 B
 // + 2 x 416 x 4 B tiles + Memory / 8 B); for Memory = 2^14 and Q16.16 weights, 3 x 300 KB. With one table
-// shared by the three learners (KeeperTables::shared, the framework's hive mind) two tables fewer: 529 KB. Cost per
+// shared by the three learners (KeeperTables::shared, the framework's hive mind) two tables fewer. Cost per
 // decision: 416 hashes, 3 Q sums (shared by action selection and the update), at most 416 weight updates.
 #pragma once
 

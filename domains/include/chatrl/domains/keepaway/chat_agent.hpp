@@ -6,7 +6,7 @@
 // (Hold); otherwise epsilon-greedy on Q. Each keeper is its own agent, as in the framework's three processes,
 // so each has its own phi, decayed per decision (PhiD = 0.999, section 4.3). With phi0 = 0 this is learning
 // with no prior. It is a Brain for Players::decide. RAM: LearningKeepers' plus 3 x sizeof(PprSelector); the model is
-// held by reference (a header model stays in flash), so it must outlive the keepers.
+// held by pointer (a header model stays in flash), so it must outlive the keepers.
 #pragma once
 
 #include "chatrl/agent.hpp"
@@ -39,7 +39,7 @@ struct NoModel {
   }
 };
 
-/// CHAT keepers: W the weight format, Model the confidence model (held by reference: it must outlive them).
+/// CHAT keepers: W the weight format, Model the confidence model (held by pointer: it must outlive them).
 template <class W, class Model, std::size_t Memory = DEFAULT_MEMORY>
 class ChatKeepers : public Keepers<W, Memory, KeeperTables::per_keeper, PprSelector<Model, probability_t<W>>> {
   using P_ = probability_t<W>;

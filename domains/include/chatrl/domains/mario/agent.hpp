@@ -4,8 +4,9 @@
 // The learner and the model read two views of one state (Observation): the 27-feature state id (< 9.06e8),
 // hashed into a table of Memory entries per action (StateCoder: one active "tile", so the linear learner is
 // exactly a hashed Q-table), and the 27 features as Q16.16 integers for a confidence model (model_input).
-// Learning is the environment (Episode) plus the agent: chatrl::run_episode. RAM: 12 x Memory x 4 B
-// (Memory = 2^14: 768 KiB; 2^12: 192 KiB); no heap.
+// Learning is the environment (Episode) plus the agent: chatrl::run_episode. RAM: the Q-table, 12 x Memory x 4 B
+// (RAM_BYTES; Memory = 2^14: 768 KiB; 2^12: 192 KiB), plus the learner's trace index of 12 x Memory x 2 B (unused on
+// this one-step path, kept by sarsa.hpp's layout); no heap.
 #pragma once
 
 #include "chatrl/agent.hpp"
@@ -72,6 +73,7 @@ struct AgentSpec {
 template <class W, std::size_t Memory, class Sel = EpsilonGreedy<unit_t<W>>>
 using Agent = chatrl::Agent<AgentSpec<W, Memory>, Sel>;
 
+/// The Q-table's bytes (the learner's trace index and scratch come on top: sizeof(Agent)).
 template <class W, std::size_t Memory>
 inline constexpr std::size_t RAM_BYTES = NUM_ACTIONS * Memory * sizeof(W);
 
