@@ -278,7 +278,11 @@ TEST_CASE("cartpole: the agent's table and RAM are what the spec says", "[cartpo
   using Agent = cp::FixedAgent;
   STATIC_REQUIRE(Agent::NUM_ACTIVE == 16);
   STATIC_REQUIRE(Agent::MEMORY == 4096);
-  STATIC_REQUIRE(sizeof(Agent::Learner::Q) >= 2 * 4096 * 4);  // 32 KiB of Q16.16 weights
-  // Weights 32 KiB + traces (512 x 8 B + 8192 x 2 B slots) 20 KiB + last tiles and dedup map: about 53 KB.
-  CHECK(sizeof(Agent) < 56 * 1024);
+  // q_function.hpp: NUM_ACTIONS x MEMORY x sizeof(Weight) + 8 B (the saturation bound): 32 KiB of Q16.16 weights.
+  STATIC_REQUIRE(sizeof(Agent::Learner::Q) == 2 * 4096 * 4 + 8);
+  // traces.hpp: Capacity x (4 + sizeof(Trace)) + NumKeys x 2 B slots (+ count and evictions): 4 KiB + 16 KiB.
+  STATIC_REQUIRE(sizeof(Agent::Learner::TraceList) >= 512 * 8 + 2 * 4096 * 2);
+  STATIC_REQUIRE(sizeof(Agent::Learner::TraceList) <= 512 * 8 + 2 * 4096 * 2 + 16);
+  // The rest (last tiles, dedup map, the agent's tiles and Q values, selector, parameters) is under 1 KiB.
+  CHECK(sizeof(Agent) - sizeof(Agent::Learner::Q) - sizeof(Agent::Learner::TraceList) < 1024);
 }
