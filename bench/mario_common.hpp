@@ -24,7 +24,6 @@ namespace mario = chatrl::domains::mario;
 constexpr std::size_t MEMORY = std::size_t{1} << 16;
 using Env = mario::Env<mario::Px>;
 using P = runner::P;
-using Ref = ModelRef<P, mario::NUM_FEATURES, mario::NUM_ACTIONS>;
 
 inline Demonstration empty_demo() {
   Demonstration d;
@@ -173,11 +172,7 @@ inline void predict(const HostModel& model, const Env& env, std::size_t& action,
 /// the greedy action on Q (mario::run_greedy_episode). Counts the ticks the prior decided.
 inline mario::EpisodeResult eval_episode(const MethodAgent& agent, Env& env, const mario::Level& level,
                                          const HostModel* model, double threshold, std::int64_t& prior_ticks) {
-  if (model == nullptr) {
-    env.reset(level);
-    for (std::int32_t t = 0; t < mario::TIME_LIMIT_TICKS + 1 && !env.done(); ++t) env.step(agent.greedy_action(env.state()));
-    return mario::episode_result(env);
-  }
+  if (model == nullptr) return mario::run_greedy_episode(env, level, agent);
   const std::int32_t t_raw = P::from_double(threshold).raw();
   env.reset(level);
   for (std::int32_t t = 0; t < mario::TIME_LIMIT_TICKS + 1 && !env.done(); ++t) {

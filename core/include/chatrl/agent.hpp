@@ -237,7 +237,8 @@ class Agent {
     a = a < NUM_ACTIONS ? a : NUM_ACTIONS - 1;
     // Q(lambda) cuts the traces after an action that is not greedy: one whose value is below the maximum, whoever
     // chose it (a model's action or an exploratory draw that is also an argmax keeps them; Sutton & Barto 12.10).
-    greedy_ = !(q_[a] < q_[lowest_argmax(q_)]);
+    // SARSA never reads the flag: no pass over Q for it.
+    if constexpr (LEARNER == LearnerKind::q_learning) greedy_ = !(q_[a] < q_[lowest_argmax(q_)]);
     return a;
   }
 
