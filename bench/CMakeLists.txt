@@ -15,7 +15,7 @@ install(TARGETS chat-bench)
 # run of the whole pipeline, not a check of the paper's numbers; skipped under the sanitizers (10x slower).
 if(CHATRL_BUILD_TESTS AND NOT CHATRL_SANITIZE)
   add_test(NAME bench:paper-quick
-           COMMAND ${CMAKE_COMMAND} -E env sh -c "rm -rf paper-quick && mkdir paper-quick && '$<TARGET_FILE:chat-bench>' paper --out paper-quick --quick && test -s paper-quick/mario.svg && test -s paper-quick/keepaway_simple-response.json && test -s paper-quick/mario_figure2.svg && test -s paper-quick/mario_figure3.json && test -s paper-quick/mario_figure4.csv"
+           COMMAND ${CMAKE_COMMAND} -E env sh -c "rm -rf paper-quick && mkdir paper-quick && '$<TARGET_FILE:chat-bench>' paper --out paper-quick --quick && test -s paper-quick/mario.svg && test -s paper-quick/keepaway_simple-response.json && test -s paper-quick/mario_figure2.svg && test -s paper-quick/mario_figure3.json && test -s paper-quick/mario_figure4.csv && test -s paper-quick/cartpole.json"
            WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(bench:paper-quick PROPERTIES TIMEOUT 900 LABELS bench)
 endif()

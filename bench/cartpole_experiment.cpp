@@ -8,7 +8,7 @@
 // the episode's steps (at most 500). Same seeds for every method of a trial.
 // This file is the whole of what a domain adds to the runner: its environment, agent, demonstrator and measure.
 #include "commands.hpp"
-#include "runner.hpp"
+#include "episodic.hpp"
 
 #include "chatrl/agent.hpp"
 #include "chatrl/domains/cartpole/cartpole.hpp"
@@ -133,6 +133,16 @@ using Experiment = runner::Episodic<CartpoleTask>;
 int cartpole_experiment(const Args& args) { return runner::experiment<Experiment>(args); }
 int cartpole_merge(const std::vector<MergeSlice>& slices, const MergeOutputs& paths) {
   return runner::merge<Experiment>(slices, paths);
+}
+
+/// Cartpole for `chat-bench paper`: the CHAT table with the default methods and PD demonstrator. Full: 10 trials x
+/// 1,000 episodes, 5 demonstration episodes; --quick: 2 trials x 200 episodes, 1 demonstration episode.
+std::vector<runner::PaperRun> cartpole_paper_runs(const runner::PaperScale& scale, const std::string& out) {
+  std::vector<std::string> words = {"chat-bench", "experiment", "--trials", scale.trials(), "--episodes",
+                                    scale.quick ? "200" : "1000", "--block", scale.quick ? "20" : "100",
+                                    "--demo-episodes", scale.quick ? "1" : "5", "--threads", scale.threads};
+  for (auto& w : runner::paper_outputs(out, "cartpole")) words.push_back(w);
+  return {{"cartpole", "cartpole", cartpole_experiment, words}};
 }
 
 }  // namespace chatrl::bench

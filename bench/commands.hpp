@@ -4,6 +4,10 @@
 #pragma once
 
 #include "cli.hpp"
+#include "runner.hpp"
+
+#include <string>
+#include <vector>
 
 namespace chatrl::bench {
 
@@ -21,5 +25,10 @@ int mario_figure(const Args& args);        // mario_figures.cpp
 int perf(const Args& args);                // perf_commands.cpp
 int keepaway_soak(const Args& args);       // soak_commands.cpp
 int merge(const Args& args);               // merge_commands.cpp
+
+/// Each domain's runs of `chat-bench paper` (OUT/<file>.md, .json, .csv, .svg), full or --quick.
+std::vector<runner::PaperRun> keepaway_paper_runs(const runner::PaperScale&, const std::string& out);  // keepaway_experiment.cpp
+std::vector<runner::PaperRun> mario_paper_runs(const runner::PaperScale&, const std::string& out);     // mario_experiment.cpp
+std::vector<runner::PaperRun> cartpole_paper_runs(const runner::PaperScale&, const std::string& out);  // cartpole_experiment.cpp
 
 }  // namespace chatrl::bench

@@ -7,6 +7,7 @@
 #include "commands.hpp"
 #include "io.hpp"
 #include "report.hpp"
+#include "runner.hpp"
 #include "stats.hpp"
 #include "svg.hpp"
 
@@ -19,7 +20,6 @@
 #include "chatrl/host/real.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <iostream>
 #include <type_traits>
@@ -28,7 +28,6 @@
 #include <cstdio>
 #include <memory>
 #include <string>
-#include <thread>
 #include <vector>
 
 namespace chatrl::bench {
@@ -135,6 +134,8 @@ struct LearnOptions {
   Perception perception;
   bool fixed;
   ka::KeeperTables tables;
+  std::string kwy_path, svg_path;
+  bool json;
 };
 
 struct Trial {
@@ -145,7 +146,7 @@ struct Trial {
 };
 
 template <class S, class Keepers>
-Trial run_learning_trial_with(const LearnOptions& o, std::int64_t trial, bool want_kwy, std::atomic<std::int64_t>& cycles) {
+Trial run_learning_trial_with(const LearnOptions& o, std::int64_t trial, bool want_kwy, runner::Counter& cycles) {
   const std::uint64_t seed = o.seed * 1000003ULL + static_cast<std::uint64_t>(trial);
   auto game = std::make_unique<ka::Game<S>>(o.era, seed);
   o.perception.apply(game->sim().rules_mut());
@@ -170,7 +171,7 @@ Trial run_learning_trial_with(const LearnOptions& o, std::int64_t trial, bool wa
 }
 
 template <class S, class W>
-Trial run_learning_trial(const LearnOptions& o, std::int64_t trial, bool want_kwy, std::atomic<std::int64_t>& cycles) {
+Trial run_learning_trial(const LearnOptions& o, std::int64_t trial, bool want_kwy, runner::Counter& cycles) {
   if (o.tables == ka::KeeperTables::shared)
     return run_learning_trial_with<S, ka::LearningKeepers<W, ka::DEFAULT_MEMORY, ka::KeeperTables::shared>>(
         o, trial, want_kwy, cycles);
@@ -211,234 +212,250 @@ std::vector<std::pair<double, double>> winsum_curve(const Trial& t, std::size_t 
   return out;
 }
 
-template <class S, class W>
-std::vector<Trial> run_learning(const LearnOptions& o, bool want_kwy) {
-  std::vector<Trial> trials(static_cast<std::size_t>(o.trials));
-  std::atomic<std::int64_t> next{0}, done{0}, cycles{0};
-  const auto t0 = std::chrono::steady_clock::now();
-  auto worker = [&] {
-    for (std::int64_t i = next++; i < o.trials; i = next++) {
-      trials[static_cast<std::size_t>(i)] = run_learning_trial<S, W>(o, i, want_kwy && i == 0, cycles);
-      ++done;
-      const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      std::fprintf(stderr, "keepaway learn: trial %lld done (%lld/%lld), %.1f simulated h/s overall\n",
-                   static_cast<long long>(i), static_cast<long long>(done.load()), static_cast<long long>(o.trials),
-                   static_cast<double>(cycles.load()) / static_cast<double>(ka::CYCLES_PER_HOUR) / wall);
-    }
-  };
-  std::vector<std::thread> pool;
-  const std::int64_t n = o.threads < o.trials ? o.threads : o.trials;
-  for (std::int64_t i = 0; i < n; ++i) pool.emplace_back(worker);
-  for (auto& th : pool) th.join();
-  return trials;
-}
-
 std::string fmt1(double v) {
   char b[32];
   std::snprintf(b, sizeof b, "%.2f", v);
   return b;
 }
 
-}  // namespace
-
-int keepaway_eval(const Args& args) {
-  if (args.flag("help")) {
-    std::printf(
-        "usage: chat-bench eval --domain keepaway --policy random|hold|hand|simple-response|complex-strategy|novice|\n"
-        "         learned-policy\n"
-        "         [--episodes N=2000] [--seed S=1]\n"
-        "         [--era v19|2003] [--vision quantised|exact|all] [--see cycle|150ms=150ms] [--scalar fixed|double] [--kwy FILE]\n"
-        "         [--json]\n"
-        "Runs the framework's benchmark keeper policy against the hand-coded takers; reports episode durations.\n");
-    return 0;
-  }
-  const std::string policy_name = args.choice(
-      "policy", "hand", {"random", "hold", "hand", "simple-response", "complex-strategy", "novice", "learned-policy"});
-  const std::string& policy = policy_name;
-  const std::int64_t episodes = args.integer("episodes", 2000, 1, 100000000);
-  const auto seed = static_cast<std::uint64_t>(args.integer("seed", 1, 0, INT64_MAX));
-  const ka::Era era = parse_era(args);
-  const Perception pc = parse_perception(args);
-  const bool fixed = args.choice("scalar", "fixed", {"fixed", "double"}) == "fixed";
-  const std::string kwy_path = args.str("kwy", "");
-  const bool json = args.flag("json");
-  args.reject_unused();
-
-  const EvalResult r = fixed ? run_eval<Q16_16>(policy, episodes, seed, era, pc, !kwy_path.empty())
-                             : run_eval<RealD>(policy, episodes, seed, era, pc, !kwy_path.empty());
-  if (!kwy_path.empty()) write_file_atomic(kwy_path, r.kwy);
-  const Summary s = summarize(r.durations_s);
-  const double se = s.n > 1 ? s.std / std::sqrt(static_cast<double>(s.n)) : std::nan("");
-  const double take = static_cast<double>(r.taken) / static_cast<double>(episodes);
-  double total_s = 0;
-  for (double d : r.durations_s) total_s += d;
-  const double sim_h_per_s = r.wall_s > 0 ? total_s / 3600.0 / r.wall_s : std::nan("");
-  std::fprintf(stderr, "keepaway eval: %lld episodes of %s in %.2f s wall (%.1f simulated h/s)\n",
-               static_cast<long long>(episodes), policy_name.c_str(), r.wall_s, sim_h_per_s);
-  if (json) {
-    std::printf("{\"domain\": \"keepaway\", \"policy\": \"%s\", \"era\": \"%s\", \"vision\": \"%s\", \"see\": \"%s\", \"scalar\": \"%s\", "
-                "\"seed\": %llu, \"episodes\": %lld, \"mean_duration_s\": %s, \"std_duration_s\": %s, "
-                "\"stderr_duration_s\": %s, \"median_duration_s\": %s, \"takeover_fraction\": %s, "
-                "\"simulated_hours_per_s\": %s}\n",
-                policy_name.c_str(), ka::to_string(era), pc.vision.c_str(), pc.see_150ms ? "150ms" : "cycle",
-                fixed ? "fixed" : "double",
-                static_cast<unsigned long long>(seed), static_cast<long long>(episodes), json_number(s.mean).c_str(),
-                json_number(s.std).c_str(), json_number(se).c_str(), json_number(median(r.durations_s)).c_str(),
-                json_number(take).c_str(), json_number(sim_h_per_s).c_str());
-  } else {
-    std::printf("keepaway %s (%s rules): %lld episodes, mean %.2f s (sd %.2f, se %.2f, median %.1f), takeover %.1f %%\n",
-                policy_name.c_str(), ka::to_string(era), static_cast<long long>(episodes), s.mean, s.std, se,
-                median(r.durations_s), 100 * take);
-  }
-  return 0;
-}
-
-int keepaway_learn(const Args& args) {
-  if (args.flag("help")) {
-    std::printf(
+/// `chat-bench learn --domain keepaway` for the runner: one job per trial (seed S * 1000003 + t); the first trial
+/// keeps the .kwy log when --kwy asks for it.
+struct KeepawayLearn {
+  using Options = LearnOptions;
+  using Trial = bench::Trial;
+  static const char* help() {
+    return
         "usage: chat-bench learn --domain keepaway --method no-prior [--hours H=20] [--trials K=5] [--seed S=1]\n"
         "         [--params paper|framework] [--era v19|2003] [--vision quantised|exact|all] [--see cycle|150ms=150ms]\n"
         "         [--scalar fixed|double] [--tables per-keeper|shared=per-keeper]\n"
         "         [--threads T=2] [--kwy FILE] [--svg FILE] [--json]\n"
         "SMDP SARSA keepers (13 variables x 32 tilings); paper: alpha 0.05, epsilon 0.1; framework: alpha 0.125,\n"
         "epsilon 0.01; gamma 1, lambda 0. --tables shared: one weight table for the three keepers (the framework's\n"
-        "hive mind). Curves: mean duration per simulated hour, and the winsum 1000 0.01 curve.\n");
-    return 0;
+        "hive mind). Curves: mean duration per simulated hour, and the winsum 1000 0.01 curve.\n";
   }
-  (void)args.choice("method", "no-prior", {"no-prior"});
-  LearnOptions o{};
-  o.hours = args.real("hours", 20.0, 0.01, 10000.0);
-  o.trials = args.integer("trials", 5, 1, 10000);
-  o.threads = args.integer("threads", 2, 1, 256);
-  o.seed = static_cast<std::uint64_t>(args.integer("seed", 1, 0, INT64_MAX / 2000000));
-  o.params = args.choice("params", "paper", {"paper", "framework"}) == "framework" ? ka::ParamSet::framework
-                                                                                  : ka::ParamSet::paper;
-  o.era = parse_era(args);
-  o.perception = parse_perception(args);
-  o.fixed = args.choice("scalar", "fixed", {"fixed", "double"}) == "fixed";
-  o.tables = args.choice("tables", "per-keeper", {"per-keeper", "shared"}) == "shared" ? ka::KeeperTables::shared
-                                                                                        : ka::KeeperTables::per_keeper;
-  const std::string kwy_path = args.str("kwy", ""), svg_path = args.str("svg", "");
-  const bool json = args.flag("json");
-  args.reject_unused();
+  static Options parse(const Args& args) {
+    (void)args.choice("method", "no-prior", {"no-prior"});
+    LearnOptions o{};
+    o.hours = args.real("hours", 20.0, 0.01, 10000.0);
+    o.trials = args.integer("trials", 5, 1, 10000);
+    o.threads = args.integer("threads", 2, 1, 256);
+    o.seed = static_cast<std::uint64_t>(args.integer("seed", 1, 0, INT64_MAX / 2000000));
+    o.params = args.choice("params", "paper", {"paper", "framework"}) == "framework" ? ka::ParamSet::framework
+                                                                                    : ka::ParamSet::paper;
+    o.era = parse_era(args);
+    o.perception = parse_perception(args);
+    o.fixed = args.choice("scalar", "fixed", {"fixed", "double"}) == "fixed";
+    o.tables = args.choice("tables", "per-keeper", {"per-keeper", "shared"}) == "shared" ? ka::KeeperTables::shared
+                                                                                          : ka::KeeperTables::per_keeper;
+    o.kwy_path = args.str("kwy", "");
+    o.svg_path = args.str("svg", "");
+    o.json = args.flag("json");
+    args.reject_unused();
+    return o;
+  }
+  static std::int64_t jobs(const Options& o) { return o.trials; }
+  static std::int64_t threads(const Options& o) { return o.threads; }
+  static std::string progress_label(const Options&) { return "keepaway learn simulated cycles"; }
+  static std::size_t units(const Options& o) {
+    return static_cast<std::size_t>(o.hours * static_cast<double>(ka::CYCLES_PER_HOUR)) *
+           static_cast<std::size_t>(o.trials);
+  }
+  static Trial run_trial(const Options& o, std::int64_t t, runner::Counter& cycles) {
+    const bool kwy = !o.kwy_path.empty() && t == 0;
+    return o.fixed ? run_learning_trial<Q16_16, Q16_16>(o, t, kwy, cycles)
+                   : run_learning_trial<RealD, RealD>(o, t, kwy, cycles);
+  }
 
-  const auto t0 = std::chrono::steady_clock::now();
-  const std::vector<Trial> trials = o.fixed ? run_learning<Q16_16, Q16_16>(o, !kwy_path.empty())
-                                            : run_learning<RealD, RealD>(o, !kwy_path.empty());
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  if (!kwy_path.empty()) write_file_atomic(kwy_path, trials[0].kwy);
+  static int report(const Options& o, const std::vector<Trial>& trials, double wall) {
+    if (!o.kwy_path.empty()) write_file_atomic(o.kwy_path, trials[0].kwy);
 
-  const int hours = static_cast<int>(std::ceil(o.hours - 1e-9));
-  std::vector<std::vector<double>> hourly;
-  std::vector<double> area, area5, final_hour, trial_speed;
-  double sim_h_total = 0, wall_total = 0;
-  for (const Trial& t : trials) {
-    hourly.push_back(hourly_means(t, hours));
-    double a = 0, a5 = 0;
-    for (int h = 0; h < hours; ++h) {
-      const double m = hourly.back()[static_cast<std::size_t>(h)];
-      const double width = std::min(1.0, o.hours - h);
-      if (std::isfinite(m)) {
-        a += m * width;
-        if (h < 5) a5 += m * width;
+    const int hours = static_cast<int>(std::ceil(o.hours - 1e-9));
+    std::vector<std::vector<double>> hourly;
+    std::vector<double> area, area5, final_hour, trial_speed;
+    double sim_h_total = 0, wall_total = 0;
+    for (const Trial& t : trials) {
+      hourly.push_back(hourly_means(t, hours));
+      double a = 0, a5 = 0;
+      for (int h = 0; h < hours; ++h) {
+        const double m = hourly.back()[static_cast<std::size_t>(h)];
+        const double width = std::min(1.0, o.hours - h);
+        if (std::isfinite(m)) {
+          a += m * width;
+          if (h < 5) a5 += m * width;
+        }
       }
+      area.push_back(a);
+      area5.push_back(a5);
+      final_hour.push_back(hourly.back().back());
+      sim_h_total += t.sim_h;
+      wall_total += t.wall_s;
+      trial_speed.push_back(t.wall_s > 0 ? t.sim_h / t.wall_s : std::nan(""));
     }
-    area.push_back(a);
-    area5.push_back(a5);
-    final_hour.push_back(hourly.back().back());
-    sim_h_total += t.sim_h;
-    wall_total += t.wall_s;
-    trial_speed.push_back(t.wall_s > 0 ? t.sim_h / t.wall_s : std::nan(""));
-  }
-  std::vector<double> mean_hourly(static_cast<std::size_t>(hours), 0.0);
-  for (int h = 0; h < hours; ++h) {
-    std::vector<double> v;
-    for (const auto& c : hourly) v.push_back(c[static_cast<std::size_t>(h)]);
-    mean_hourly[static_cast<std::size_t>(h)] = stats::mean(v);
-  }
-  const double speed = wall_total > 0 ? sim_h_total / wall_total : std::nan("");  // per core
-
-  if (!svg_path.empty()) {
-    Plot plot{std::string("Keepaway 3v2, SMDP SARSA (") + ka::to_string(o.params) + " parameters, " +
-                  ka::to_string(o.era) + " rules" +
-                  (o.tables == ka::KeeperTables::shared ? ", one shared table" : "") + "): mean of " +
-                  std::to_string(o.trials) + " trials, 95 % CI",
-              "training time (simulated hours)", "episode duration (s)", {}};
-    Series s{"chatrl", {}, {}, {}, {}};
+    std::vector<double> mean_hourly(static_cast<std::size_t>(hours), 0.0);
     for (int h = 0; h < hours; ++h) {
       std::vector<double> v;
       for (const auto& c : hourly) v.push_back(c[static_cast<std::size_t>(h)]);
-      const double m = stats::mean(v), hw = v.size() > 1 ? stats::ci95_halfwidth(v) : 0.0;
-      s.x.push_back(h + 0.5);
-      s.y.push_back(m);
-      s.lo.push_back(m - hw);
-      s.hi.push_back(m + hw);
+      mean_hourly[static_cast<std::size_t>(h)] = stats::mean(v);
     }
-    plot.series.push_back(s);
-    if (o.params == ka::ParamSet::framework && o.era == ka::Era::v19 && hours >= 20) {
-      // The real system's trial L2 (rcssserver 19 + the framework's learner, research notes 6.1), per bin of
-      // simulated hours (0, 1, 2, 3-4, 5-6, 7-9, 10-12, 13-15, 16-20) at the bins' centres.
-      plot.series.push_back(Series{"real system (L2)",
-                                   {0.5, 1.5, 2.5, 4.0, 6.0, 8.5, 11.5, 14.5, 18.5},
-                                   {4.6, 6.1, 6.6, 7.2, 7.8, 9.0, 10.3, 10.6, 10.5},
-                                   {},
-                                   {}});
-    }
-    write_file_atomic(svg_path, render_svg(plot));
-  }
+    const double speed = wall_total > 0 ? sim_h_total / wall_total : std::nan("");  // per core
 
-  const Summary sa = summarize(area), sf = summarize(final_hour), s5 = summarize(area5);
-  if (json) {
-    std::string curve = "[";
-    for (std::size_t i = 0; i < trials.size(); ++i) {
-      curve += i ? ", [" : "[";
-      for (int h = 0; h < hours; ++h)
-        curve += (h ? ", [" : "[") + json_number(h + 0.5) + ", " + json_number(hourly[i][static_cast<std::size_t>(h)]) + "]";
+    if (!o.svg_path.empty()) {
+      Plot plot{std::string("Keepaway 3v2, SMDP SARSA (") + ka::to_string(o.params) + " parameters, " +
+                    ka::to_string(o.era) + " rules" +
+                    (o.tables == ka::KeeperTables::shared ? ", one shared table" : "") + "): mean of " +
+                    std::to_string(o.trials) + " trials, 95 % CI",
+                "training time (simulated hours)", "episode duration (s)", {}};
+      Series s{"chatrl", {}, {}, {}, {}};
+      for (int h = 0; h < hours; ++h) {
+        std::vector<double> v;
+        for (const auto& c : hourly) v.push_back(c[static_cast<std::size_t>(h)]);
+        const double m = stats::mean(v), hw = v.size() > 1 ? stats::ci95_halfwidth(v) : 0.0;
+        s.x.push_back(h + 0.5);
+        s.y.push_back(m);
+        s.lo.push_back(m - hw);
+        s.hi.push_back(m + hw);
+      }
+      plot.series.push_back(s);
+      if (o.params == ka::ParamSet::framework && o.era == ka::Era::v19 && hours >= 20) {
+        // The real system's trial L2 (rcssserver 19 + the framework's learner, research notes 6.1), per bin of
+        // simulated hours (0, 1, 2, 3-4, 5-6, 7-9, 10-12, 13-15, 16-20) at the bins' centres.
+        plot.series.push_back(Series{"real system (L2)",
+                                     {0.5, 1.5, 2.5, 4.0, 6.0, 8.5, 11.5, 14.5, 18.5},
+                                     {4.6, 6.1, 6.6, 7.2, 7.8, 9.0, 10.3, 10.6, 10.5},
+                                     {},
+                                     {}});
+      }
+      write_file_atomic(o.svg_path, render_svg(plot));
+    }
+
+    const Summary sa = summarize(area), sf = summarize(final_hour), s5 = summarize(area5);
+    if (o.json) {
+      std::string curve = "[";
+      for (std::size_t i = 0; i < trials.size(); ++i) {
+        curve += i ? ", [" : "[";
+        for (int h = 0; h < hours; ++h)
+          curve += (h ? ", [" : "[") + json_number(h + 0.5) + ", " + json_number(hourly[i][static_cast<std::size_t>(h)]) + "]";
+        curve += "]";
+      }
       curve += "]";
-    }
-    curve += "]";
-    std::string winsum = "[";
-    for (std::size_t i = 0; i < trials.size(); ++i) {
-      const auto w = winsum_curve(trials[i], 1000, 0.01, 0.25);
-      winsum += i ? ", [" : "[";
-      for (std::size_t k = 0; k < w.size(); ++k)
-        winsum += (k ? ", [" : "[") + json_number(w[k].first) + ", " + json_number(w[k].second) + "]";
+      std::string winsum = "[";
+      for (std::size_t i = 0; i < trials.size(); ++i) {
+        const auto w = winsum_curve(trials[i], 1000, 0.01, 0.25);
+        winsum += i ? ", [" : "[";
+        for (std::size_t k = 0; k < w.size(); ++k)
+          winsum += (k ? ", [" : "[") + json_number(w[k].first) + ", " + json_number(w[k].second) + "]";
+        winsum += "]";
+      }
       winsum += "]";
+      std::vector<double> episodes, takeover;
+      for (const Trial& t : trials) {
+        episodes.push_back(static_cast<double>(t.duration_s.size()));
+        takeover.push_back(static_cast<double>(t.taken) / static_cast<double>(t.duration_s.size()));
+      }
+      std::printf("{\"domain\": \"keepaway\", \"method\": \"no-prior\", \"params\": \"%s\", \"era\": \"%s\", "
+                  "\"vision\": \"%s\", \"see\": \"%s\", \"scalar\": \"%s\", \"tables\": \"%s\", \"hours\": %s, \"trials\": %lld, "
+                  "\"seed\": %llu,\n",
+                  ka::to_string(o.params), ka::to_string(o.era), o.perception.vision.c_str(), o.perception.see_150ms ? "150ms" : "cycle",
+                  o.fixed ? "fixed" : "double", ka::to_string(o.tables), json_number(o.hours).c_str(), static_cast<long long>(o.trials),
+                  static_cast<unsigned long long>(o.seed));
+      std::printf(" \"curve\": %s,\n \"curve_winsum\": %s,\n", curve.c_str(), winsum.c_str());
+      std::printf(" \"mean_hourly_duration_s\": %s,\n", json_array(mean_hourly).c_str());
+      std::printf(" \"total_reward_sh\": {\"per_trial\": %s, \"mean\": %s, \"std\": %s},\n", json_array(area).c_str(),
+                  json_number(sa.mean).c_str(), json_number(sa.std).c_str());
+      std::printf(" \"total_reward_5h_sh\": {\"per_trial\": %s, \"mean\": %s},\n", json_array(area5).c_str(),
+                  json_number(s5.mean).c_str());
+      std::printf(" \"final_hour_mean_s\": %s, \"final_hour_per_trial_s\": %s,\n", json_number(sf.mean).c_str(),
+                  json_array(final_hour).c_str());
+      std::printf(" \"episodes_per_trial\": %s, \"takeover_fraction_per_trial\": %s,\n", json_array(episodes).c_str(),
+                  json_array(takeover).c_str());
+      std::printf(" \"simulated_hours_per_s_per_core\": %s, \"wall_s\": %s}\n", json_number(speed).c_str(),
+                  json_number(wall).c_str());
+    } else {
+      std::printf("Keepaway 3v2 SMDP SARSA, %s parameters, %s rules, %s tables, %lld trials of %.1f h\n\n",
+                  ka::to_string(o.params), ka::to_string(o.era), ka::to_string(o.tables), static_cast<long long>(o.trials),
+                  o.hours);
+      std::printf("| hour | mean duration (s) |\n|---|---|\n");
+      for (int h = 0; h < hours; ++h) std::printf("| %d | %s |\n", h, fmt1(mean_hourly[static_cast<std::size_t>(h)]).c_str());
+      std::printf("\narea %.1f s h (sd %.1f), first 5 h %.1f s h, final hour %.2f s; %.1f simulated h/s per core\n",
+                  sa.mean, sa.std, s5.mean, sf.mean, speed);
     }
-    winsum += "]";
-    std::vector<double> episodes, takeover;
-    for (const Trial& t : trials) {
-      episodes.push_back(static_cast<double>(t.duration_s.size()));
-      takeover.push_back(static_cast<double>(t.taken) / static_cast<double>(t.duration_s.size()));
-    }
-    std::printf("{\"domain\": \"keepaway\", \"method\": \"no-prior\", \"params\": \"%s\", \"era\": \"%s\", "
-                "\"vision\": \"%s\", \"see\": \"%s\", \"scalar\": \"%s\", \"tables\": \"%s\", \"hours\": %s, \"trials\": %lld, "
-                "\"seed\": %llu,\n",
-                ka::to_string(o.params), ka::to_string(o.era), o.perception.vision.c_str(), o.perception.see_150ms ? "150ms" : "cycle",
-                o.fixed ? "fixed" : "double", ka::to_string(o.tables), json_number(o.hours).c_str(), static_cast<long long>(o.trials),
-                static_cast<unsigned long long>(o.seed));
-    std::printf(" \"curve\": %s,\n \"curve_winsum\": %s,\n", curve.c_str(), winsum.c_str());
-    std::printf(" \"mean_hourly_duration_s\": %s,\n", json_array(mean_hourly).c_str());
-    std::printf(" \"total_reward_sh\": {\"per_trial\": %s, \"mean\": %s, \"std\": %s},\n", json_array(area).c_str(),
-                json_number(sa.mean).c_str(), json_number(sa.std).c_str());
-    std::printf(" \"total_reward_5h_sh\": {\"per_trial\": %s, \"mean\": %s},\n", json_array(area5).c_str(),
-                json_number(s5.mean).c_str());
-    std::printf(" \"final_hour_mean_s\": %s, \"final_hour_per_trial_s\": %s,\n", json_number(sf.mean).c_str(),
-                json_array(final_hour).c_str());
-    std::printf(" \"episodes_per_trial\": %s, \"takeover_fraction_per_trial\": %s,\n", json_array(episodes).c_str(),
-                json_array(takeover).c_str());
-    std::printf(" \"simulated_hours_per_s_per_core\": %s, \"wall_s\": %s}\n", json_number(speed).c_str(),
-                json_number(wall).c_str());
-  } else {
-    std::printf("Keepaway 3v2 SMDP SARSA, %s parameters, %s rules, %s tables, %lld trials of %.1f h\n\n",
-                ka::to_string(o.params), ka::to_string(o.era), ka::to_string(o.tables), static_cast<long long>(o.trials),
-                o.hours);
-    std::printf("| hour | mean duration (s) |\n|---|---|\n");
-    for (int h = 0; h < hours; ++h) std::printf("| %d | %s |\n", h, fmt1(mean_hourly[static_cast<std::size_t>(h)]).c_str());
-    std::printf("\narea %.1f s h (sd %.1f), first 5 h %.1f s h, final hour %.2f s; %.1f simulated h/s per core\n",
-                sa.mean, sa.std, s5.mean, sf.mean, speed);
+    return 0;
   }
-  return 0;
-}
+};
+
+/// `chat-bench eval --domain keepaway`: a keeper policy's episodes against the hand-coded takers.
+struct KeepawayEval {
+  struct Options {
+    std::string policy;
+    std::int64_t episodes;
+    std::uint64_t seed;
+    ka::Era era;
+    Perception perception;
+    bool fixed, json;
+    std::string kwy_path;
+  };
+  using Result = EvalResult;
+  static const char* help() {
+    return
+        "usage: chat-bench eval --domain keepaway --policy random|hold|hand|simple-response|complex-strategy|novice|\n"
+        "         learned-policy\n"
+        "         [--episodes N=2000] [--seed S=1]\n"
+        "         [--era v19|2003] [--vision quantised|exact|all] [--see cycle|150ms=150ms] [--scalar fixed|double] [--kwy FILE]\n"
+        "         [--json]\n"
+        "Runs the framework's benchmark keeper policy against the hand-coded takers; reports episode durations.\n";
+  }
+  static Options parse(const Args& args) {
+    Options o;
+    o.policy = args.choice(
+        "policy", "hand", {"random", "hold", "hand", "simple-response", "complex-strategy", "novice", "learned-policy"});
+    o.episodes = args.integer("episodes", 2000, 1, 100000000);
+    o.seed = static_cast<std::uint64_t>(args.integer("seed", 1, 0, INT64_MAX));
+    o.era = parse_era(args);
+    o.perception = parse_perception(args);
+    o.fixed = args.choice("scalar", "fixed", {"fixed", "double"}) == "fixed";
+    o.kwy_path = args.str("kwy", "");
+    o.json = args.flag("json");
+    args.reject_unused();
+    return o;
+  }
+  static Result run(const Options& o) {
+    const bool kwy = !o.kwy_path.empty();
+    return o.fixed ? run_eval<Q16_16>(o.policy, o.episodes, o.seed, o.era, o.perception, kwy)
+                   : run_eval<RealD>(o.policy, o.episodes, o.seed, o.era, o.perception, kwy);
+  }
+  static int report(const Options& o, const Result& r, double) {
+    if (!o.kwy_path.empty()) write_file_atomic(o.kwy_path, r.kwy);
+    const Summary s = summarize(r.durations_s);
+    const double se = s.n > 1 ? s.std / std::sqrt(static_cast<double>(s.n)) : std::nan("");
+    const double take = static_cast<double>(r.taken) / static_cast<double>(o.episodes);
+    double total_s = 0;
+    for (double d : r.durations_s) total_s += d;
+    const double sim_h_per_s = r.wall_s > 0 ? total_s / 3600.0 / r.wall_s : std::nan("");
+    std::fprintf(stderr, "keepaway eval: %lld episodes of %s in %.2f s wall (%.1f simulated h/s)\n",
+                 static_cast<long long>(o.episodes), o.policy.c_str(), r.wall_s, sim_h_per_s);
+    if (o.json) {
+      std::printf("{\"domain\": \"keepaway\", \"policy\": \"%s\", \"era\": \"%s\", \"vision\": \"%s\", \"see\": \"%s\", \"scalar\": \"%s\", "
+                  "\"seed\": %llu, \"episodes\": %lld, \"mean_duration_s\": %s, \"std_duration_s\": %s, "
+                  "\"stderr_duration_s\": %s, \"median_duration_s\": %s, \"takeover_fraction\": %s, "
+                  "\"simulated_hours_per_s\": %s}\n",
+                  o.policy.c_str(), ka::to_string(o.era), o.perception.vision.c_str(), o.perception.see_150ms ? "150ms" : "cycle",
+                  o.fixed ? "fixed" : "double",
+                  static_cast<unsigned long long>(o.seed), static_cast<long long>(o.episodes), json_number(s.mean).c_str(),
+                  json_number(s.std).c_str(), json_number(se).c_str(), json_number(median(r.durations_s)).c_str(),
+                  json_number(take).c_str(), json_number(sim_h_per_s).c_str());
+    } else {
+      std::printf("keepaway %s (%s rules): %lld episodes, mean %.2f s (sd %.2f, se %.2f, median %.1f), takeover %.1f %%\n",
+                  o.policy.c_str(), ka::to_string(o.era), static_cast<long long>(o.episodes), s.mean, s.std, se,
+                  median(r.durations_s), 100 * take);
+    }
+    return 0;
+  }
+};
+
+}  // namespace
+
+int keepaway_eval(const Args& args) { return runner::eval<KeepawayEval>(args); }
+
+int keepaway_learn(const Args& args) { return runner::learn<KeepawayLearn>(args); }
 
 }  // namespace chatrl::bench

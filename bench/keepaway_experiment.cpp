@@ -25,7 +25,10 @@
 #include <cstdio>
 #include <memory>
 #include <mutex>
+#include <string>
 #include <thread>
+#include <tuple>
+#include <vector>
 
 namespace chatrl::bench {
 namespace {
@@ -515,6 +518,27 @@ int keepaway_experiment(const Args& args) { return runner::experiment<KeepawayEx
 
 int keepaway_merge(const std::vector<MergeSlice>& slices, const MergeOutputs& paths) {
   return runner::merge<KeepawayExperiment>(slices, paths);
+}
+
+/// Section 6 for `chat-bench paper`: the four Table 1 demonstrations (Tables 2, 3, Figure 5), then Figure 6 (the
+/// threshold ensemble against each of its single GPHAT thresholds, simple-response). Full: 10 trials x 20 h;
+/// --quick: 2 trials x 1 h.
+std::vector<runner::PaperRun> keepaway_paper_runs(const runner::PaperScale& scale, const std::string& out) {
+  const std::vector<std::tuple<std::string, std::string, std::string>> runs = {
+      {"keepaway_simple-response", "simple-response", "no-prior,hat1,hat2,gphat,dthat,nnhat,ensemble"},
+      {"keepaway_complex-strategy", "complex-strategy", "no-prior,hat1,hat2,gphat"},
+      {"keepaway_novice", "novice", "no-prior,hat1,hat2,gphat"},
+      {"keepaway_learned-policy", "learned-policy", "no-prior,hat1,hat2,gphat"},
+      {"keepaway_figure6", "simple-response", "no-prior,gphat@0.5,gphat@0.6,gphat@0.7,gphat@0.8,gphat@0.9,ensemble"}};
+  std::vector<runner::PaperRun> out_runs;
+  for (const auto& [file, source, methods] : runs) {
+    std::vector<std::string> words = {"chat-bench", "experiment", "--methods", methods,        "--source",
+                                      source,       "--trials",   scale.trials(), "--hours", scale.quick ? "1" : "20",
+                                      "--threads",  scale.threads};
+    for (auto& w : runner::paper_outputs(out, file)) words.push_back(w);
+    out_runs.push_back({"keepaway " + source, file, keepaway_experiment, words});
+  }
+  return out_runs;
 }
 
 }  // namespace chatrl::bench

@@ -3,6 +3,7 @@
 //   chat-bench learn --domain mountain-car|keepaway|mario  learning curves (JSON with --json)
 //   chat-bench eval  --domain keepaway|mario ...           benchmark policies
 //   chat-bench demo                                        the README's main job (CHAT on Keepaway)
+//   chat-bench experiment|merge|paper ...                  CHAT's experiments through the one runner (runner.hpp)
 // Errors in arguments print one line and exit with 2.
 #include "commands.hpp"
 
@@ -10,7 +11,6 @@
 #include <cstring>
 #include <exception>
 #include <string>
-#include <tuple>
 #include <vector>
 
 namespace {
@@ -40,92 +40,40 @@ int demo(const Args& args) {
   const std::string hours = args.str("hours", "5");
   const std::string svg = args.str("svg", "chatrl-demo.svg");
   args.reject_unused();
-  std::vector<std::string> words = {"chat-bench", "experiment", "--methods", "no-prior,hat2,gphat", "--source",
-                                    "simple-response", "--trials", trials, "--hours", hours, "--svg", svg};
-  std::vector<char*> argv;
-  for (auto& w : words) argv.push_back(w.data());
-  const Args inner(static_cast<int>(argv.size()), argv.data(), 2, {"help"});
-  const int rc = chatrl::bench::keepaway_experiment(inner);
+  const int rc = chatrl::bench::runner::run_words(
+      chatrl::bench::keepaway_experiment, {"chat-bench", "experiment", "--methods", "no-prior,hat2,gphat", "--source",
+                                           "simple-response", "--trials", trials, "--hours", hours, "--svg", svg});
   if (rc == 0) std::printf("\nlearning curves: %s\n", svg.c_str());
   return rc;
 }
 
-/// Runs one chat-bench command line (the words after "chat-bench <verb>").
-int run_words(int (*fn)(const Args&), std::vector<std::string> words) {
-  std::vector<char*> argv;
-  for (auto& w : words) argv.push_back(w.data());
-  const Args inner(static_cast<int>(argv.size()), argv.data(), 2, {"help"});
-  return fn(inner);
-}
-
 /// `chat-bench paper --out DIR [--quick]`: every experiment of the paper's sections 5 and 6 that chat-bench
-/// runs, each writing DIR/<name>.md (its table), .json, .csv and .svg.
+/// runs, and the same CHAT table on Cartpole, each writing DIR/<name>.md (its table), .json, .csv and .svg. Each
+/// domain lists its runs (commands.hpp); the runner runs them in order.
 int paper(const Args& args) {
   if (args.flag("help")) {
     std::printf("usage: chat-bench paper --out DIR [--quick] [--threads T=2]\n"
                 "Keepaway (section 6): the four Table 1 demonstrations x {no-prior, hat1, hat2, gphat} (Tables 2, 3,\n"
                 "Figure 5), simple-response with dthat, nnhat and the threshold ensemble, and the ensemble against\n"
                 "gphat@0.5 ... gphat@0.9 (Figure 6); Mario (section 5, Figure 1): no-prior, hat1, dthat, gphat,\n"
-                "nnhat, ensemble; Mario Figures 2-4 (chat-bench figure).\n"
-                "Full: 10 trials x 20 h / 3000 episodes; --quick: 2 trials x 1 h / 200 episodes, 5 Mario demonstration\n"
-                "episodes, figures at 100 episodes (under a minute on 2 cores).\n");
+                "nnhat, ensemble; Mario Figures 2-4 (chat-bench figure); Cartpole: no-prior, hat1, gphat, nnhat, dthat.\n"
+                "Full: 10 trials x 20 h / 3000 episodes / 1000 episodes; --quick: 2 trials x 1 h / 200 episodes, 5\n"
+                "Mario and 1 Cartpole demonstration episodes, figures at 100 episodes (a few minutes on 2 cores).\n");
     return 0;
   }
   const std::string out = args.str("out", "");
-  const bool quick = args.flag("quick");
-  const std::string threads = std::to_string(args.integer("threads", 2, 1, 256));
+  chatrl::bench::runner::PaperScale scale;
+  scale.quick = args.flag("quick");
+  scale.threads = std::to_string(args.integer("threads", 2, 1, 256));
   args.reject_unused();
   if (out.empty()) throw chatrl::bench::UsageError("paper: --out DIR is required");
-  const std::string trials = quick ? "2" : "10", hours = quick ? "1" : "20", episodes = quick ? "200" : "3000";
-  const std::vector<std::pair<std::string, std::string>> sources = {
-      {"simple-response", "no-prior,hat1,hat2,gphat,dthat,nnhat,ensemble"},
-      {"complex-strategy", "no-prior,hat1,hat2,gphat"},
-      {"novice", "no-prior,hat1,hat2,gphat"},
-      {"learned-policy", "no-prior,hat1,hat2,gphat"}};
-  // Figure 6: the threshold ensemble against each of its single GPHAT thresholds (simple-response).
-  const std::vector<std::tuple<std::string, std::string, std::string>> runs = [&] {
-    std::vector<std::tuple<std::string, std::string, std::string>> r;
-    for (const auto& [source, methods] : sources) r.emplace_back("keepaway_" + source, source, methods);
-    r.emplace_back("keepaway_figure6", "simple-response",
-                   "no-prior,gphat@0.5,gphat@0.6,gphat@0.7,gphat@0.8,gphat@0.9,ensemble");
-    return r;
-  }();
-  for (const auto& [file, source, methods] : runs) {
-    std::string name = out + "/" + file;
-    std::fprintf(stderr, "paper: keepaway %s -> %s.md\n", source.c_str(), name.c_str());
-    run_words(chatrl::bench::keepaway_experiment,
-              {"chat-bench", "experiment", "--methods", methods, "--source", source, "--trials", trials, "--hours",
-               hours, "--threads", threads, "--json", name + ".json", "--csv", name + ".csv", "--svg", name + ".svg",
-               "--md", name + ".md"});
+  std::vector<chatrl::bench::runner::PaperRun> runs;
+  for (auto domain_runs : {chatrl::bench::keepaway_paper_runs, chatrl::bench::mario_paper_runs,
+                           chatrl::bench::cartpole_paper_runs}) {
+    auto r = domain_runs(scale, out);
+    runs.insert(runs.end(), r.begin(), r.end());
   }
-  const std::string name = out + "/mario";
-  std::fprintf(stderr, "paper: mario -> %s.md\n", name.c_str());
-  run_words(chatrl::bench::mario_experiment,
-            {"chat-bench", "experiment", "--methods", "no-prior,hat1,dthat,gphat,nnhat,ensemble", "--trials", trials,
-             "--episodes", episodes, "--block", quick ? "20" : "100", "--demo-episodes", quick ? "5" : "20",
-             "--threads", threads, "--json", name + ".json", "--csv", name + ".csv", "--svg", name + ".svg", "--md",
-             name + ".md"});
-  // Figures 2-4 (section 5). Full: 10 trials; Figure 3 at 2000 episodes and three PhiD values (CPU: each value
-  // is a learning run). --quick: 2 trials, 5 demonstration episodes (the model fits dominate), 100 episodes.
-  const std::vector<std::pair<std::string, std::vector<std::string>>> figures = {
-      {"2", quick ? std::vector<std::string>{"--episodes", "100", "--every", "50"}
-                  : std::vector<std::string>{"--episodes", "3000", "--every", "500"}},
-      {"3", quick ? std::vector<std::string>{"--episodes", "100", "--block", "20", "--phi-values", "0.9991,0.9999"}
-                  : std::vector<std::string>{"--episodes", "2000", "--block", "100", "--phi-values",
-                                             "0.9991,0.9995,0.9999"}},
-      {"4", quick ? std::vector<std::string>{"--train-episodes", "100"}
-                  : std::vector<std::string>{"--train-episodes", "3000"}}};
-  for (const auto& [fig, extra] : figures) {
-    const std::string fname = out + "/mario_figure" + fig;
-    std::fprintf(stderr, "paper: mario figure %s -> %s.md\n", fig.c_str(), fname.c_str());
-    std::vector<std::string> words = {"chat-bench", "figure", "--fig", fig, "--trials", trials, "--demo-episodes",
-                                      quick ? "5" : "20", "--threads", threads, "--json", fname + ".json", "--csv",
-                                      fname + ".csv", "--svg", fname + ".svg", "--md", fname + ".md"};
-    words.insert(words.end(), extra.begin(), extra.end());
-    run_words(chatrl::bench::mario_figure, words);
-  }
-  std::fprintf(stderr, "paper: done; tables in %s/*.md\n", out.c_str());
-  return 0;
+  return chatrl::bench::runner::run_paper(runs, out);
 }
 
 const Command COMMANDS[] = {

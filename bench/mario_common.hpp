@@ -6,7 +6,7 @@
 
 #include "experiment.hpp"
 #include "models.hpp"
-#include "runner.hpp"
+#include "episodic.hpp"
 
 #include "chatrl/confidence/ensemble.hpp"
 #include "chatrl/domains/mario/agent.hpp"
