@@ -42,7 +42,7 @@ struct CartpoleTask {
       "         [--source pd|mediocre=pd] [--trials K=10] [--episodes N=1000] [--block B=100] [--seed S=1]\n"
       "         [--threads T=2] [--trial-range A:B] [--demo-episodes 5] [--jumpstart-episodes 20]\n"
       "         [--phi-decay 0.9999] [--threshold-gp 0.8] [--threshold-nn 0.6] [--threshold-dt 0.85]\n"
-      "         [--json F] [--csv F] [--svg F] [--md F]\n"
+      "         [--teachers pd,mediocre] [--json F] [--csv F] [--svg F] [--md F]\n"
       "Each trial records the demonstrator, fits every method's model and learns with PPR (phi per step; below\n"
       "the threshold the agent's own epsilon-greedy action). Jumpstart: mean steps of the first\n"
       "--jumpstart-episodes episodes minus no-prior's; total reward: area under steps vs episodes.\n";
@@ -53,6 +53,8 @@ struct CartpoleTask {
   /// the threshold ensemble, which would vote for a0, is refused (Episodic::parse_options).
   static constexpr std::size_t DEFAULT_ACTION = 0;
   static constexpr LowConfidence LOW_CONFIDENCE = LowConfidence::own_policy;
+  /// DRoP's prior (drop-* methods): the 2x50 network, chosen on held-out seeds (bench/README.md).
+  static constexpr const char* DROP_MODEL = "nnhat";
   using W = Q16_16;
   using Unit = unit_t<W>;
   using NoPrior = EpsilonGreedy<Unit>;
@@ -103,6 +105,13 @@ struct CartpoleTask {
     return d;
   }
   static chat_train::FitData fit_data(const Demonstration& d) { return bench::fit_data(d); }
+  /// --teachers (drop-* methods with several priors): the PD and the mediocre controller.
+  static constexpr const char* TEACHERS = "pd,mediocre";
+  static bool is_teacher(const std::string& t) { return t == "pd" || t == "mediocre"; }
+  static Demonstration record_teacher(const Extra&, const std::string& t, std::uint64_t seed, std::int64_t episodes,
+                                      double& mean_steps) {
+    return record(Extra{t == "pd" ? cp::Demonstrator::pd : cp::Demonstrator::mediocre}, seed, episodes, mean_steps);
+  }
 
   template <class A>
   static std::uint32_t episode(Env& env, const Extra&, A& agent, Pcg32& rng) {

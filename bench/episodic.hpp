@@ -8,16 +8,19 @@
 #include "experiment.hpp"
 #include "merge.hpp"
 #include "models.hpp"
+#include "reuse.hpp"
 #include "runner.hpp"
 
 #include "chatrl/agent.hpp"
 #include "chatrl/confidence/ensemble.hpp"
+#include "chatrl/drop.hpp"
 #include "chatrl/ppr.hpp"
 
 #include <cmath>
 #include <cstdio>
 #include <map>
 #include <memory>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -72,8 +75,9 @@ inline Fitted fit_method(const std::string& name, const chat_train::FitData& f, 
 }
 
 /// The learner of one method, each the one chatrl::Agent: epsilon-greedy (no-prior), PPR over the method's model,
-/// or over the threshold ensemble of it (thresholds 0.5..0.9). The agent draws from rng and keeps its PPR state
-/// (phi, counts) across episodes. Task gives `template <class Sel> using Agent`, `default_params()`,
+/// over the threshold ensemble of it (thresholds 0.5..0.9), or DRoP over it (drop-*: online confidence in the
+/// model and in the agent's own Q over the agent's tiles). The agent draws from rng and keeps its selector's state
+/// (phi, counts, confidences) across episodes. Task gives `template <class Sel> using Agent`, `default_params()`,
 /// `default_selector()`, `NUM_FEATURES`, `NUM_ACTIONS`, `DEFAULT_ACTION` and `episode(env, ctx, agent, rng)`.
 template <class Task>
 class MethodAgent {
@@ -83,12 +87,33 @@ class MethodAgent {
   using Plain = typename Task::template Agent<typename Task::NoPrior>;
   using Single = typename Task::template Agent<PprSelector<Ref, P>>;
   using Multi = typename Task::template Agent<PprSelector<Ens, P>>;
+  using Unit = typename Plain::Unit;
+  /// DRoP over K priors (drop-* methods; K > 1 with --teachers).
+  template <std::size_t K>
+  using DropTbl = DropTable<typename Plain::Weight, K + 1, Plain::MEMORY>;
+  template <std::size_t K>
+  using DropSel = DropSelector<Ref, K, DropTbl<K>, Plain::NUM_ACTIVE, P>;
+  template <std::size_t K>
+  using Dropping = typename Task::template Agent<DropSel<K>>;
+  static constexpr std::size_t MAX_TEACHERS = 3;
 
-  MethodAgent(Pcg32& rng, const PprParams<P, P>& ppr, const std::string& method, const HostModel* model)
+  /// model: the method's (nullptr for no-prior); teachers: a drop-* method's priors when there are several (the
+  /// first is `model`'s demonstration's), at most MAX_TEACHERS.
+  MethodAgent(Pcg32& rng, const PprParams<P, P>& ppr, const std::string& method, const HostModel* model,
+              const DropParams<Unit>& drop = {}, const std::vector<const HostModel*>& teachers = {})
       : ref_(model) {
     const auto params = Task::default_params();
     if (model == nullptr) {
       plain_ = std::make_unique<Plain>(params, Task::default_selector(), rng);
+    } else if (ex::drop_method(method).is_drop) {
+      for (std::size_t k = 0; k < teachers.size() && k < MAX_TEACHERS; ++k) refs_[k] = Ref(teachers[k]);
+      if (teachers.size() <= 1) {
+        make_drop<1>(params, drop, {&ref_}, rng, drop1_, table1_);
+      } else if (teachers.size() == 2) {
+        make_drop<2>(params, drop, {&refs_[0], &refs_[1]}, rng, drop2_, table2_);
+      } else {
+        make_drop<3>(params, drop, {&refs_[0], &refs_[1], &refs_[2]}, rng, drop3_, table3_);
+      }
     } else if (method == "ensemble") {
       const std::array<P, 5> ts = {P::from_ratio(5, 10), P::from_ratio(6, 10), P::from_ratio(7, 10),
                                    P::from_ratio(8, 10), P::from_ratio(9, 10)};
@@ -99,36 +124,63 @@ class MethodAgent {
     }
   }
 
-  // The selectors point at ref_ and ens_: a copy or a move would point into the original.
+  // The selectors point at ref_, refs_, ens_ and the tables: a copy or a move would point into the original.
   MethodAgent(const MethodAgent&) = delete;
   MethodAgent& operator=(const MethodAgent&) = delete;
 
   /// One learning episode (rng: the run's generator, for an environment that draws its start); the Task's result.
   template <class Env, class Ctx>
   auto episode(Env& env, const Ctx& ctx, Pcg32& rng) {
-    if (plain_) return Task::episode(env, ctx, *plain_, rng);
-    if (multi_) return Task::episode(env, ctx, *multi_, rng);
-    return Task::episode(env, ctx, *single_, rng);
+    return visit([&](auto& a) { return Task::episode(env, ctx, a, rng); });
   }
   /// The greedy action on Q (ties low) for an observation.
   template <class Obs>
   std::size_t greedy_action(const Obs& obs) const {
-    if (plain_) return plain_->greedy_action(obs);
-    if (multi_) return multi_->greedy_action(obs);
-    return single_->greedy_action(obs);
+    return const_cast<MethodAgent*>(this)->visit([&](auto& a) { return a.greedy_action(obs); });
   }
   PprCounts counts() const {
-    if (plain_) return plain_->counts();
-    if (multi_) return multi_->counts();
-    return single_->counts();
+    return const_cast<MethodAgent*>(this)->visit([](auto& a) { return a.counts(); });
+  }
+  /// Decisions each source took (a drop-* method: the priors, then the agent's own; empty otherwise).
+  std::vector<std::uint64_t> acted() const {
+    std::vector<std::uint64_t> out;
+    if (drop1_) out.assign(drop1_->selector().acted().begin(), drop1_->selector().acted().end());
+    if (drop2_) out.assign(drop2_->selector().acted().begin(), drop2_->selector().acted().end());
+    if (drop3_) out.assign(drop3_->selector().acted().begin(), drop3_->selector().acted().end());
+    return out;
   }
 
  private:
+  template <std::size_t K>
+  static void make_drop(const LearnerParams<Unit>& params, const DropParams<Unit>& drop,
+                        const std::array<const Ref*, K>& priors, Pcg32& rng, std::unique_ptr<Dropping<K>>& agent,
+                        std::unique_ptr<DropTbl<K>>& table) {
+    table = std::make_unique<DropTbl<K>>();
+    agent = std::make_unique<Dropping<K>>(params, DropSel<K>(drop, priors, *table), rng);
+  }
+  /// fn on the one agent this method runs.
+  template <class Fn>
+  auto visit(Fn&& fn) {
+    if (plain_) return fn(*plain_);
+    if (multi_) return fn(*multi_);
+    if (drop1_) return fn(*drop1_);
+    if (drop2_) return fn(*drop2_);
+    if (drop3_) return fn(*drop3_);
+    return fn(*single_);
+  }
+
   Ref ref_;
+  std::array<Ref, MAX_TEACHERS> refs_{Ref(nullptr), Ref(nullptr), Ref(nullptr)};
   std::unique_ptr<Ens> ens_;
   std::unique_ptr<Plain> plain_;
   std::unique_ptr<Single> single_;
   std::unique_ptr<Multi> multi_;
+  std::unique_ptr<DropTbl<1>> table1_;
+  std::unique_ptr<DropTbl<2>> table2_;
+  std::unique_ptr<DropTbl<3>> table3_;
+  std::unique_ptr<Dropping<1>> drop1_;
+  std::unique_ptr<Dropping<2>> drop2_;
+  std::unique_ptr<Dropping<3>> drop3_;
 };
 
 /// The experiment of an episodic Task (training time = episodes, performance = Task::performance of an episode).
@@ -152,6 +204,8 @@ struct Episodic {
     double t_gp = Task::DEFAULT_T_GP, t_nn = Task::DEFAULT_T_NN, t_dt = Task::DEFAULT_T_DT,
            phi_decay = Task::DEFAULT_PHI_DECAY;
     typename Task::Extra extra{};
+    ex::ReuseOptions reuse{};
+    std::vector<std::string> teachers;  ///< --teachers: the drop-* methods' priors, one demonstration each
   };
   struct Job {
     std::int64_t trial;
@@ -168,7 +222,10 @@ struct Episodic {
     double js = 0, area = 0, last = 0, acc = 0, depth = 0, clusters = 0, decisions = 0, demo = 0;
   };
 
-  static const char* help() { return Task::HELP; }
+  static const char* help() {
+    static const std::string text = std::string(Task::HELP) + ex::REUSE_HELP;
+    return text.c_str();
+  }
   static std::string label() { return std::string(Task::NAME) + " experiment (trial, method) runs"; }
   static Job job(std::int64_t t, const std::string& m) { return Job{t, m}; }
   static std::size_t num_bins(const Options& o) {
@@ -199,6 +256,18 @@ struct Episodic {
     o.demo_episodes = args.integer("demo-episodes", Task::DEFAULT_DEMO_EPISODES, 1, 100000);
     o.jumpstart_episodes = args.integer("jumpstart-episodes", Task::DEFAULT_JUMPSTART, 1, 10000000);
     o.phi_decay = args.real("phi-decay", Task::DEFAULT_PHI_DECAY, 0, 1);
+    o.reuse = ex::parse_reuse(args, Task::LOW_CONFIDENCE, Task::DROP_MODEL);
+    const std::string teachers = args.str("teachers", "");
+    if (!teachers.empty()) {
+      std::stringstream ss(teachers);
+      for (std::string t; std::getline(ss, t, ',');) {
+        if (!Task::is_teacher(t))
+          throw UsageError("--teachers: unknown teacher '" + t + "' (" + Task::NAME + ": " + Task::TEACHERS + ")");
+        o.teachers.push_back(t);
+      }
+      if (o.teachers.empty() || o.teachers.size() > MethodAgent<Task>::MAX_TEACHERS)
+        throw UsageError("--teachers: 1 to 3 teachers, got '" + teachers + "'");
+    }
     o.t_gp = args.real("threshold-gp", Task::DEFAULT_T_GP, 0, 1);
     o.t_nn = args.real("threshold-nn", Task::DEFAULT_T_NN, 0, 1);
     o.t_dt = args.real("threshold-dt", Task::DEFAULT_T_DT, 0, 1);
@@ -227,29 +296,61 @@ struct Episodic {
                          {"threshold-gp", exact_number(o.t_gp)},
                          {"threshold-nn", exact_number(o.t_nn)},
                          {"threshold-dt", exact_number(o.t_dt)}});
+    for (auto& e : ex::reuse_settings(o.reuse)) kv.push_back(std::move(e));
+    if (!o.teachers.empty()) {
+      std::string t;
+      for (const auto& n : o.teachers) t += (t.empty() ? "" : ",") + n;
+      kv.emplace_back("teachers", t);
+    }
     return settings_json(kv);
   }
 
   static auto context(const Options& o) { return Task::context(o.extra); }
 
-  /// PPR as CHAT runs it: phi0 = PhiD = phi_decay per decision, the threshold, a0 (or the agent's own action
-  /// below it: Task::LOW_CONFIDENCE) and the Task's exploration rate.
-  static PprParams<P, P> ppr_params(double phi_decay, double threshold) {
+  /// PPR as CHAT runs it: phi0 = PhiD = phi_decay per decision (or per episode: --phi-decay-per), the threshold,
+  /// a0 (or the agent's own action below it: Task::LOW_CONFIDENCE, --low-confidence) and the Task's exploration.
+  static PprParams<P, P> ppr_params(double phi_decay, double threshold, PhiDecay per = PhiDecay::per_step,
+                                    LowConfidence low = Task::LOW_CONFIDENCE) {
     return {P::from_double(phi_decay), P::from_double(phi_decay), P::from_double(threshold), Task::DEFAULT_ACTION,
-            Task::ppr_epsilon(), PhiDecay::per_step, Task::LOW_CONFIDENCE};
+            Task::ppr_epsilon(), per, low};
+  }
+  /// DRoP for a drop-* method: its rule and update, beta (--drop-beta, else the learner's alpha), the Task's
+  /// exploration, the bootstrap.
+  static DropParams<typename MethodAgent<Task>::Unit> drop_params(const Options& o, const std::string& method) {
+    using U = typename MethodAgent<Task>::Unit;
+    const ex::DropMethod d = ex::drop_method(method);
+    return {d.rule, d.update, o.reuse.drop_beta < 0 ? Task::default_params().alpha : U::from_double(o.reuse.drop_beta),
+            convert<U>(Task::ppr_epsilon()), o.reuse.bootstrap, o.reuse.own,
+            o.reuse.drop_explore < 0 ? convert<U>(Task::ppr_epsilon()) : U::from_double(o.reuse.drop_explore)};
   }
 
   template <class Ctx>
   static void run_job(const Options& o, const Ctx& ctx, Job& job) {
     const std::uint64_t seed = trial_seed(o, job.trial);
     const Demonstration demo = Task::record(*ctx, seed, o.demo_episodes, job.demo_score);
-    const Fitted fit = fit_method(job.method, Task::fit_data(demo), Task::NUM_FEATURES, o.t_gp, o.t_nn, o.t_dt);
+    const bool drop = ex::drop_method(job.method).is_drop;
+    const Fitted fit = fit_method(drop ? o.reuse.drop_model : job.method, Task::fit_data(demo), Task::NUM_FEATURES,
+                                  o.t_gp, o.t_nn, o.t_dt);
     job.depth = fit.depth;
     job.accuracy = fit.accuracy;
     job.clusters = fit.clusters;
     auto env = std::make_unique<typename Task::Env>();
     Pcg32 rng(seed, 0x61676e74ULL);
-    MethodAgent<Task> agent(rng, ppr_params(o.phi_decay, fit.threshold), job.method, fit.model.get());
+    // --teachers: a drop-* method's priors are the teachers' models, each fit to its own demonstration.
+    std::vector<std::unique_ptr<HostModel>> teacher_models;
+    std::vector<const HostModel*> teachers;
+    if (drop && !o.teachers.empty()) {
+      for (const auto& t : o.teachers) {
+        double mean = 0;
+        const Demonstration d = Task::record_teacher(*ctx, t, seed, o.demo_episodes, mean);
+        teacher_models.push_back(
+            fit_method(o.reuse.drop_model, Task::fit_data(d), Task::NUM_FEATURES, o.t_gp, o.t_nn, o.t_dt).model);
+        teachers.push_back(teacher_models.back().get());
+      }
+    }
+    MethodAgent<Task> agent(rng, ppr_params(o.phi_decay, fit.threshold, o.reuse.decay, o.reuse.low), job.method,
+                            teachers.empty() ? fit.model.get() : teachers.front(), drop_params(o, job.method),
+                            teachers);
     for (std::int64_t e = 0; e < o.episodes; ++e) {
       const double y = Task::performance(agent.episode(*env, *ctx, rng));
       job.curve.t.push_back(static_cast<double>(e));

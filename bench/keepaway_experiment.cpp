@@ -12,6 +12,7 @@
 #include "experiment.hpp"
 #include "merge.hpp"
 #include "models.hpp"
+#include "reuse.hpp"
 #include "runner.hpp"
 
 #include "chatrl/confidence/ensemble.hpp"
@@ -25,6 +26,7 @@
 #include <cstdio>
 #include <memory>
 #include <mutex>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <tuple>
@@ -50,6 +52,8 @@ struct Options {
   ka::ParamSet params = ka::ParamSet::paper;
   ka::Era era = ka::Era::v19;
   std::shared_ptr<const Demonstration> demo;  ///< --demo's rows, read and checked once before any run
+  ex::ReuseOptions reuse{};
+  std::vector<std::string> teachers;  ///< --teachers: the drop-* methods' priors, one demonstration each
 };
 
 std::uint64_t trial_seed(const Options& o, std::int64_t t) { return o.seed * 1000003ULL + static_cast<std::uint64_t>(t); }
@@ -85,8 +89,8 @@ Demonstration empty_demo() {
   return d;
 }
 
-/// The trial's demonstration: episodes of the source, played on the fixed-point simulator.
-Demonstration record(const Options& o, std::uint64_t seed, DemoStats& st) {
+/// The trial's demonstration: episodes of `source`, played on the fixed-point simulator.
+Demonstration record(const Options& o, const std::string& source, std::uint64_t seed, DemoStats& st) {
   using S = Q16_16;
   Demonstration d = empty_demo();
   auto game = std::make_unique<ka::Game<S>>(o.era, seed ^ 0xdeadbeefULL);
@@ -98,7 +102,7 @@ Demonstration record(const Options& o, std::uint64_t seed, DemoStats& st) {
       total += game->episode(rec).duration() / 10.0;
     }
   };
-  if (o.source == "learned-policy") {
+  if (source == "learned-policy") {
     using K = ka::LearningKeepers<Q16_16>;
     auto keepers = std::make_unique<K>(K::params_of(ka::ParamSet::framework), seed);
     const auto limit = static_cast<std::int64_t>(o.learned_hours * static_cast<double>(ka::CYCLES_PER_HOUR));
@@ -106,9 +110,9 @@ Demonstration record(const Options& o, std::uint64_t seed, DemoStats& st) {
     keepers->set_learning(false);
     play(*keepers);
   } else {
-    const ka::DemonstratorKind kind = o.source == "simple-response"    ? ka::DemonstratorKind::simple_response
-                                      : o.source == "complex-strategy" ? ka::DemonstratorKind::complex_strategy
-                                                                       : ka::DemonstratorKind::novice;
+    const ka::DemonstratorKind kind = source == "simple-response"    ? ka::DemonstratorKind::simple_response
+                                      : source == "complex-strategy" ? ka::DemonstratorKind::complex_strategy
+                                                                     : ka::DemonstratorKind::novice;
     ka::Demonstrator<S> demo(kind, seed);
     play(demo);
   }
@@ -186,6 +190,9 @@ std::unique_ptr<HostModel> make_model(const std::string& method, const chat_trai
   return model;
 }
 
+template <class S, class Keepers>
+ex::Curve play(const Options& o, Keepers& keepers, std::uint64_t seed, chatrl::PprCounts& counts);
+
 template <class S, class W, class Model>
 ex::Curve learn(const Options& o, const Model& model, double threshold, double phi0, std::uint64_t seed,
                 chatrl::PprCounts& counts) {
@@ -194,18 +201,41 @@ ex::Curve learn(const Options& o, const Model& model, double threshold, double p
   auto pp = K::ppr_params(P::from_double(threshold), convert<P>(K::params_of(o.params).epsilon));
   pp.phi0 = P::from_double(phi0);
   pp.phi_decay = P::from_double(o.phi_decay);
+  pp.decay = o.reuse.decay;
+  pp.low_confidence = o.reuse.low;
   auto keepers = std::make_unique<K>(K::params_of(o.params), pp, model, seed);
+  return play<S>(o, *keepers, seed, counts);
+}
+
+/// --hours of learning by `keepers` on the trial's simulator seed: each episode's start (hours) and duration.
+template <class S, class Keepers>
+ex::Curve play(const Options& o, Keepers& keepers, std::uint64_t seed, chatrl::PprCounts& counts) {
   auto game = std::make_unique<ka::Game<S>>(o.era, seed);
   ex::Curve c;
   const auto limit = static_cast<std::int64_t>(o.hours * static_cast<double>(ka::CYCLES_PER_HOUR));
   for (std::int64_t elapsed = 0; elapsed < limit;) {
-    const auto rec = game->episode(*keepers);
+    const auto rec = game->episode(keepers);
     c.t.push_back(static_cast<double>(elapsed) / static_cast<double>(ka::CYCLES_PER_HOUR));
     c.y.push_back(rec.duration() / 10.0);
     elapsed += rec.duration();
   }
-  counts = keepers->counts();
+  counts = keepers.counts();
   return c;
+}
+
+/// DRoP keepers (a drop-* method) over the priors.
+template <class S, class W, class Model, std::size_t NP>
+ex::Curve learn_drop(const Options& o, const std::array<const Model*, NP>& priors, const std::string& method,
+                     std::uint64_t seed, chatrl::PprCounts& counts) {
+  using K = ka::DropKeepers<W, Model, NP>;
+  const ex::DropMethod d = ex::drop_method(method);
+  auto dp = K::drop_params(o.params, d.rule, d.update);
+  if (o.reuse.drop_beta >= 0) dp.beta = K::Unit::from_double(o.reuse.drop_beta);
+  dp.bootstrap = o.reuse.bootstrap;
+  dp.own = o.reuse.own;
+  if (o.reuse.drop_explore >= 0) dp.explore = K::Unit::from_double(o.reuse.drop_explore);
+  auto keepers = std::make_unique<K>(K::params_of(o.params), dp, priors, seed);  // over 1.3 MB: on the heap
+  return play<S>(o, *keepers, seed, counts);
 }
 
 struct Job {
@@ -222,12 +252,35 @@ void run_job(const Options& o, Job& job) {
   using P = probability_t<W>;
   using Ref = ModelRef<P, ka::NUM_STATE_VARS, ka::NUM_ACTIONS>;
   const std::uint64_t seed = trial_seed(o, job.trial);
-  const Demonstration demo = o.demo ? *o.demo : record(o, seed, job.ds);
+  const Demonstration demo = o.demo ? *o.demo : record(o, o.source, seed, job.ds);
   job.ds.rows = demo.rows();
   const chat_train::FitData f = fit_data(demo);
   double threshold = 0;
-  const auto model = make_model(job.method, f, o, threshold, job.ms);
-  if (!model) {
+  const bool drop = ex::drop_method(job.method).is_drop;
+  const auto model = make_model(drop ? o.reuse.drop_model : job.method, f, o, threshold, job.ms);
+  if (drop && !o.teachers.empty()) {
+    // --teachers: one demonstration and one --drop-model fit per teacher (the trial's seed for each).
+    std::vector<std::unique_ptr<HostModel>> models;
+    std::vector<Ref> refs;
+    for (const auto& t : o.teachers) {
+      DemoStats ts;
+      const Demonstration d = record(o, t, seed, ts);
+      double th = 0;
+      ModelStats ms;
+      models.push_back(make_model(o.reuse.drop_model, fit_data(d), o, th, ms));
+    }
+    for (const auto& m : models) refs.emplace_back(m.get());
+    if (refs.size() == 1) {
+      job.curve = learn_drop<S, W, Ref, 1>(o, {&refs[0]}, job.method, seed, job.counts);
+    } else if (refs.size() == 2) {
+      job.curve = learn_drop<S, W, Ref, 2>(o, {&refs[0], &refs[1]}, job.method, seed, job.counts);
+    } else {
+      job.curve = learn_drop<S, W, Ref, 3>(o, {&refs[0], &refs[1], &refs[2]}, job.method, seed, job.counts);
+    }
+  } else if (drop) {
+    const Ref ref(model.get());
+    job.curve = learn_drop<S, W, Ref, 1>(o, {&ref}, job.method, seed, job.counts);
+  } else if (!model) {
     job.curve = learn<S, W>(o, ka::NoModel<P>{}, 1.0, 0.0, seed, job.counts);
   } else if (job.method == "ensemble") {
     const std::array<P, 5> ts = {P::from_ratio(5, 10), P::from_ratio(6, 10), P::from_ratio(7, 10),
@@ -257,6 +310,20 @@ Options parse_options(const Args& args) {
   o.jumpstart_episodes = args.integer("jumpstart-episodes", 10, 1, 1000000);
   o.learned_hours = args.real("learned-hours", 2, 0, 1000);
   o.phi_decay = args.real("phi-decay", 0.999, 0, 1);
+  // DRoP's prior: the J48 with leaf accuracy (a policy over Hold and both passes; GPHAT's classifiers cover the
+  // passes only, Hold being CHAT's a0), chosen on held-out seeds (bench/README.md).
+  o.reuse = ex::parse_reuse(args, LowConfidence::default_action, "dthat");
+  const std::string teachers = args.str("teachers", "");
+  if (!teachers.empty()) {
+    std::stringstream ss(teachers);
+    for (std::string t; std::getline(ss, t, ',');) {
+      if (t != "simple-response" && t != "complex-strategy" && t != "novice" && t != "learned-policy")
+        throw UsageError("--teachers: unknown teacher '" + t +
+                         "' (keepaway: simple-response,complex-strategy,novice,learned-policy)");
+      o.teachers.push_back(t);
+    }
+    if (o.teachers.empty() || o.teachers.size() > 3) throw UsageError("--teachers: 1 to 3 teachers, got '" + teachers + "'");
+  }
   o.t_gp = args.real("threshold-gp", 0.9, 0, 1);
   o.t_nn = args.real("threshold-nn", 0.6, 0, 1);
   o.t_dt = args.real("threshold-dt", 0.85, 0, 1);
@@ -298,6 +365,12 @@ std::string settings_of(const Options& o) {
                                                                                       : "posterior-cluster"},
       {"gp-background-clusters", std::to_string(o.gp_background_clusters)}};
   if (!o.demo_path.empty()) kv.insert(kv.begin() + 2, {"demo", o.demo_path});
+  for (auto& e : ex::reuse_settings(o.reuse)) kv.push_back(std::move(e));
+  if (!o.teachers.empty()) {
+    std::string t;
+    for (const auto& n : o.teachers) t += (t.empty() ? "" : ",") + n;
+    kv.emplace_back("teachers", t);
+  }
   return settings_json(kv);
 }
 
@@ -458,7 +531,10 @@ struct KeepawayExperiment {
   using Job = bench::Job;
   using Row = bench::Row;
   static const char* help() {
-    return
+    static const std::string text = std::string(HELP) + ex::REUSE_HELP;
+    return text.c_str();
+  }
+  static constexpr const char* HELP =
     "usage: chat-bench experiment --domain keepaway [--methods LIST=no-prior,hat1,hat2,gphat]\n"
     "         [--source simple-response|complex-strategy|novice|learned-policy=simple-response | --demo FILE]\n"
     "         [--trials K=10] [--hours H=20] [--seed S=1] [--threads T=2] [--trial-range A:B]\n"
@@ -466,11 +542,11 @@ struct KeepawayExperiment {
     "         [--demo-episodes 20] [--jumpstart-episodes 10] [--learned-hours 2] [--phi-decay 0.999]\n"
     "         [--threshold-gp 0.9] [--threshold-nn 0.6] [--threshold-dt 0.85]\n"
     "         [--gp-confidence posterior-cluster|posterior-action] [--gp-background-clusters 3|-1]\n"
+    "         [--teachers LIST (drop-* methods: up to 3 of the sources, one prior each)]\n"
     "         [--json F] [--csv F] [--svg F] [--md F]\n"
     "Methods: no-prior hat1 hat2 gphat nnhat dthat ensemble (CHAT section 6); gphat@T, nnhat@T, dthat@T\n"
     "follow the model where its confidence >= T (Figure 6: gphat@0.5,...,gphat@0.9,ensemble). Jumpstart: mean duration of\n"
     "the first --jumpstart-episodes episodes minus no-prior's; total reward: area under duration vs hours.\n";
-  }
   static const char* label() { return "keepaway experiment (trial, method) runs"; }
   static Options parse_options(const Args& args) { return bench::parse_options(args); }
   /// Every input is read and checked before the first run: a malformed --demo is chat-train's one located line

@@ -11,6 +11,7 @@
 #include "chatrl/confidence/ensemble.hpp"
 #include "chatrl/domains/mario/agent.hpp"
 #include "chatrl/domains/mario/demonstrators.hpp"
+#include "chatrl/domains/mario/policies.hpp"
 
 #include <array>
 #include <cmath>
@@ -91,7 +92,7 @@ struct MarioTask {
       "         [--trials K=10] [--episodes N=3000] [--block B=100] [--seed S=1] [--level-seed L=0]\n"
       "         [--threads T=2] [--trial-range A:B] [--demo-episodes 20] [--jumpstart-episodes 20]\n"
       "         [--phi-decay 0.9999] [--threshold-gp 0.8] [--threshold-nn 0.6] [--threshold-dt 0.85]\n"
-      "         [--json F] [--csv F] [--svg F] [--md F]\n"
+      "         [--teachers player,forward-jumper] [--json F] [--csv F] [--svg F] [--md F]\n"
       "Jumpstart: mean score of the first --jumpstart-episodes episodes minus no-prior's; total reward: area\n"
       "under score vs episodes (block means x block width).\n";
 
@@ -99,6 +100,8 @@ struct MarioTask {
   static constexpr std::size_t NUM_ACTIONS = mario::NUM_ACTIONS;
   static constexpr std::size_t DEFAULT_ACTION = mario::ACTION_NONE;  // a0 = no keys
   static constexpr LowConfidence LOW_CONFIDENCE = LowConfidence::default_action;
+  /// DRoP's prior (drop-* methods), chosen on held-out seeds (bench/README.md).
+  static constexpr const char* DROP_MODEL = "gphat";
   using Unit = unit_t<Q16_16>;
   using NoPrior = EpsilonGreedy<Unit>;
   template <class Sel>
@@ -130,6 +133,18 @@ struct MarioTask {
     return mario_common::record(level, seed, episodes, mean_score);
   }
   static chat_train::FitData fit_data(const Demonstration& d) { return bench::fit_data(d); }
+  /// --teachers (drop-* methods with several priors): the scripted player and the forward jumper.
+  static constexpr const char* TEACHERS = "player,forward-jumper";
+  static bool is_teacher(const std::string& t) { return t == "player" || t == "forward-jumper"; }
+  static Demonstration record_teacher(const mario::Level& level, const std::string& t, std::uint64_t seed,
+                                      std::int64_t episodes, double& mean_score) {
+    if (t == "player") return record(level, seed, episodes, mean_score);
+    Pcg32 rng(seed, 0x6a756d70ULL);  // unused by the forward jumper's policy, which draws nothing
+    return mario_common::record_with(
+        level, episodes, [] {},
+        [&](const Env& env) { return mario::policy_action(mario::Policy::forward_jumper, env.features(), rng); },
+        mean_score);
+  }
   template <class A>
   static mario::EpisodeResult episode(Env& env, const mario::Level& level, A& agent, Pcg32&) {
     return mario::run_episode(env, level, agent);

@@ -5,7 +5,8 @@
 # line per episode; mountain-car-bench is the instruction-count harness (bench/mcu/insn-count.sh); mario-demo
 # learns a generated Mario level with Q-learning; model-bench is the instruction-count harness of the confidence
 # models (GPHAT, PPR with GPHAT, J48 tree, int8 MLP; bench/mcu/insn-count.sh --program model-bench);
-# cartpole-demo, cartpole-chat-demo and cartpole-bench are the same three for Cartpole.
+# cartpole-demo, cartpole-chat-demo and cartpole-bench are the same three for Cartpole; cartpole-drop-demo learns
+# Cartpole with DRoP (online confidence, core's drop.hpp) over the committed GPHAT header.
 chatrl_add_program(chatrl-empty SOURCES empty.cpp)
 chatrl_add_program(chatrl-hello SOURCES hello.cpp)
 chatrl_add_program(mountain-car-sim SOURCES mountain_car_sim.cpp)
@@ -19,6 +20,7 @@ chatrl_add_program(model-bench SOURCES model_bench.cpp)
 # header models/cartpole_gphat.hpp) and the instruction-count harness of one agent step.
 chatrl_add_program(cartpole-demo SOURCES cartpole_demo.cpp)
 chatrl_add_program(cartpole-chat-demo SOURCES cartpole_chat_demo.cpp)
+chatrl_add_program(cartpole-drop-demo SOURCES cartpole_drop_demo.cpp)
 chatrl_add_program(cartpole-bench SOURCES cartpole_bench.cpp)
 
 # readme-learn: the README's "Your own task" learn.cpp, exactly as the README shows it (tests/readme extracts it,

@@ -22,7 +22,10 @@
 //   template <class Obs, class V, std::size_t N>
 //   std::size_t select(const Obs&, const std::array<V, N>& q, Pcg32&, bool& exploited) noexcept;
 //   void end_episode() noexcept;   const PprCounts& counts() const noexcept;
-// so a new way of reusing knowledge plugs in without touching the learner. Cost per decision: one coder call,
+// so a new way of reusing knowledge plugs in without touching the learner. A selector that learns from reward
+// (DRoP, drop.hpp) says `static constexpr bool LEARNS = true`; the agent then passes it the state's tiles,
+//   select(obs, tiles, q, rng, exploited);  learn(reward, gamma^tau, next_tiles, next_q);  learn_terminal(reward);
+// before the learner's own update at every step. Cost per decision: one coder call,
 // one pass over the tiles for Q(s, .), the selector, and the learner's update (sarsa.hpp).
 // RAM: the learner's (table, traces, last tiles) + NUM_ACTIVE x 4 B tiles + NUM_ACTIONS Q values + the selector.
 #pragma once
@@ -139,6 +142,11 @@ constexpr Unit discount_of(Unit gamma, std::uint32_t tau) noexcept {
 }
 
 namespace detail {
+template <class S, class = void>
+struct selector_learns : std::false_type {};
+template <class S>
+struct selector_learns<S, std::void_t<decltype(S::LEARNS)>> : std::bool_constant<S::LEARNS> {};
+
 template <class Spec>
 using agent_table_t = QFunction<typename Spec::Weight, Spec::NUM_ACTIONS, Spec::Coder::MEMORY>;
 template <class Spec>
@@ -175,6 +183,7 @@ class Agent {
   /// First decision of an episode.
   template <class Obs>
   constexpr std::size_t start(const Obs& obs) noexcept {
+    encode(obs);
     const std::size_t a = choose(obs);
     learner_.start(tiles_, a, q_);
     return a;
@@ -184,13 +193,17 @@ class Agent {
   /// gamma^tau), and the new observation.
   template <class Obs>
   constexpr std::size_t step(Weight reward, std::uint32_t duration, const Obs& obs) noexcept {
+    const Unit discount = discount_of(learner_.params().gamma, duration);
+    encode(obs);
+    if constexpr (LEARNING_SELECTOR) selector_.learn(reward, discount, tiles_, q_);
     const std::size_t a = choose(obs);
-    learner_.step(reward, discount_of(learner_.params().gamma, duration), tiles_, a, q_, greedy_);
+    learner_.step(reward, discount, tiles_, a, q_, greedy_);
     return a;
   }
   /// The episode ended in a terminal state (value 0) after reward.
   constexpr void end(Weight reward) noexcept {
     learner_.end(reward);
+    if constexpr (LEARNING_SELECTOR) selector_.learn_terminal(reward);
     selector_.end_episode();
   }
   /// The episode was cut (a time limit): no terminal update; the next start() begins afresh.
@@ -199,8 +212,7 @@ class Agent {
   /// The greedy action on Q (ties by act_ties); nothing is learned and the selector is not asked.
   template <class Obs>
   constexpr std::size_t act(const Obs& obs) noexcept {
-    Coder::active_tiles(obs, tiles_);
-    learner_.values(tiles_, q_);
+    encode(obs);
     return act_ties_ == TieBreak::random ? greedy(q_, *rng_) : lowest_argmax(q_);
   }
   /// The same without a draw: ties to the lowest action (evaluation, export).
@@ -228,12 +240,24 @@ class Agent {
   }
 
  private:
+  static constexpr bool LEARNING_SELECTOR = detail::selector_learns<Selector>::value;
+
+  /// The state's tiles and Q(s, .).
   template <class Obs>
-  constexpr std::size_t choose(const Obs& obs) noexcept {
+  constexpr void encode(const Obs& obs) noexcept {
     Coder::active_tiles(obs, tiles_);
     learner_.values(tiles_, q_);
+  }
+  /// The selector's action for the encoded state.
+  template <class Obs>
+  constexpr std::size_t choose(const Obs& obs) noexcept {
     bool exploited = true;  // the selector's own account (its counts); Watkins' test is on the action itself
-    std::size_t a = selector_.select(obs, q_, *rng_, exploited);
+    std::size_t a = 0;
+    if constexpr (LEARNING_SELECTOR) {
+      a = selector_.select(obs, tiles_, q_, *rng_, exploited);
+    } else {
+      a = selector_.select(obs, q_, *rng_, exploited);
+    }
     a = a < NUM_ACTIONS ? a : NUM_ACTIONS - 1;
     // Q(lambda) cuts the traces after an action that is not greedy: one whose value is below the maximum, whoever
     // chose it (a model's action or an exploratory draw that is also an argmax keeps them; Sutton & Barto 12.10).

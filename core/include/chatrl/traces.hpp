@@ -88,6 +88,7 @@ class Traces {
     return best;
   }
   constexpr void remove_at(std::size_t i) noexcept {
+    if (i >= count_) return;  // never taken (callers pass a live slot); it lets GCC see that count_ > 0 below
     slot_[entries_[i].key] = NONE;
     --count_;
     if (i != count_) {

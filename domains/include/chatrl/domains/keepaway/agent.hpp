@@ -112,6 +112,10 @@ class Keepers : private detail::HiveTable<QFunction<W, NUM_ACTIONS, Memory>, Tab
   /// Every keeper starts with the same parameters and selector; all draw from Pcg32(seed, AGENT_STREAM).
   Keepers(const LearnerParams<Unit>& lp, const Selector& selector, std::uint64_t seed) noexcept
       : rng_(seed, AGENT_STREAM), agents_{make_agent(lp, selector), make_agent(lp, selector), make_agent(lp, selector)} {}
+  /// Each keeper with a selector of its own (DRoP: each keeper's confidence tables).
+  Keepers(const LearnerParams<Unit>& lp, const std::array<Selector, NUM_KEEPERS>& selectors, std::uint64_t seed) noexcept
+      : rng_(seed, AGENT_STREAM),
+        agents_{make_agent(lp, selectors[0]), make_agent(lp, selectors[1]), make_agent(lp, selectors[2])} {}
   // The agents point at this object's generator (and hive table): a copy would share the original's.
   Keepers(const Keepers&) = delete;
   Keepers& operator=(const Keepers&) = delete;

@@ -6,10 +6,13 @@
 // (Hold); otherwise epsilon-greedy on Q. Each keeper is its own agent, as in the framework's three processes,
 // so each has its own phi, decayed per decision (PhiD = 0.999, section 4.3). With phi0 = 0 this is learning
 // with no prior. It is a Brain for Players::decide. RAM: LearningKeepers' plus 3 x sizeof(PprSelector); the model is
-// held by pointer (a header model stays in flash), so it must outlive the keepers.
+// held by pointer (a header model stays in flash), so it must outlive the keepers. DropKeepers: the same keepers
+// with DRoP (drop.hpp) in place of PPR, each keeper with its own confidence tables (the prior's and its own, over
+// its 416 tiles): no phi, no threshold.
 #pragma once
 
 #include "chatrl/agent.hpp"
+#include "chatrl/drop.hpp"
 #include "chatrl/domains/keepaway/agent.hpp"
 #include "chatrl/domains/keepaway/features.hpp"
 #include "chatrl/domains/keepaway/spec.hpp"
@@ -66,6 +69,58 @@ class ChatKeepers : public Keepers<W, Memory, KeeperTables::per_keeper, PprSelec
   ChatKeepers(Params, PprParams<P, Confidence>, const Model&&, std::uint64_t) = delete;
 
   P phi(int keeper) const noexcept { return this->agent_of(keeper).selector().phi(); }
+};
+
+namespace detail {
+/// DropKeepers' confidence tables, a base so that they exist before the keepers that point at them.
+template <class W, std::size_t K, std::size_t Memory>
+struct DropTables {
+  using Table = DropTable<W, K + 1, Memory>;
+  std::array<Table, NUM_KEEPERS> drop_tables{};
+};
+template <class W, class Model, std::size_t K, std::size_t Memory>
+using drop_selector_t =
+    DropSelector<Model, K, DropTable<W, K + 1, Memory>, TileCoder<KeepawayCmac<Memory>>::NUM_ACTIVE, probability_t<W>>;
+}  // namespace detail
+
+/// DRoP keepers over K priors: W the weight format, Model the priors' confidence model type (held by pointer: they
+/// must outlive the keepers). RAM: LearningKeepers' plus 3 x (K + 1) x Memory x sizeof(W) confidence weights
+/// (3 x 128 KiB for one prior at 2^14, Q16.16).
+template <class W, class Model, std::size_t K = 1, std::size_t Memory = DEFAULT_MEMORY>
+class DropKeepers
+    : private detail::DropTables<W, K, Memory>,
+      public Keepers<W, Memory, KeeperTables::per_keeper, detail::drop_selector_t<W, Model, K, Memory>> {
+  using Tables = detail::DropTables<W, K, Memory>;
+  using Selector = detail::drop_selector_t<W, Model, K, Memory>;
+  using Base = Keepers<W, Memory, KeeperTables::per_keeper, Selector>;
+
+ public:
+  using Unit = typename Base::Unit;
+  using Params = KeeperParams<Unit>;
+  using DropParamsType = DropParams<Unit>;
+  using Priors = std::array<const Model*, K>;
+  static_assert(Model::NUM_FEATURES == NUM_STATE_VARS, "a Keepaway model reads the 13 state variables");
+
+  static constexpr Params params_of(ParamSet p) noexcept { return keeper_params<Unit>(p); }
+  /// DRoP's Keepaway settings: beta = the learner's alpha, epsilon the learner's, the confidences bootstrapped on
+  /// the acting source, the agent's own a table of its own, a random source with probability 0.001 (bench/README.md
+  /// "Online confidence": chosen on held-out seeds).
+  static constexpr DropParamsType drop_params(ParamSet p, DropRule rule, DropUpdate update) noexcept {
+    const Params k = params_of(p);
+    return {rule,          update,           k.learner.alpha,        k.epsilon, DropBootstrap::same_source,
+            DropOwn::learned, Unit::from_ratio(1, 1000)};
+  }
+
+  DropKeepers(Params p, const DropParamsType& drop, const Priors& priors, std::uint64_t seed) noexcept
+      : Tables(), Base(p.learner, selectors(drop, priors, *this), seed) {}
+
+  /// Keeper k's selector: its confidence tables and the decisions each source took.
+  const Selector& selector_of(int keeper) const noexcept { return this->agent_of(keeper).selector(); }
+
+ private:
+  static std::array<Selector, NUM_KEEPERS> selectors(const DropParamsType& d, const Priors& m, Tables& t) noexcept {
+    return {Selector(d, m, t.drop_tables[0]), Selector(d, m, t.drop_tables[1]), Selector(d, m, t.drop_tables[2])};
+  }
 };
 
 }  // namespace chatrl::domains::keepaway

@@ -1,0 +1,90 @@
+// SPDX-License-Identifier: MIT
+// reuse.hpp: how an experiment reuses a prior beyond its method (host only): the DRoP methods' rule and update
+// (drop-hard, drop-soft, -dcu), CHAT's PPR reading (the ablation of issue 19) and DRoP's options, shared by every
+// domain's experiment.
+#pragma once
+
+#include "cli.hpp"
+#include "merge.hpp"
+
+#include "chatrl/drop.hpp"
+#include "chatrl/ppr.hpp"
+
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace chatrl::bench::experiment {
+
+/// A DRoP method (drop.hpp): drop-hard / drop-soft with the raw-reward update, -dcu for the confidence-weighted
+/// one. Its prior is the --drop-model fit of the trial's demonstration.
+struct DropMethod {
+  bool is_drop = false;
+  DropRule rule = DropRule::hard;
+  DropUpdate update = DropUpdate::raw;
+};
+inline DropMethod drop_method(const std::string& m) {
+  DropMethod d;
+  if (m.rfind("drop-", 0) != 0) return d;
+  d.is_drop = true;
+  d.rule = m.rfind("drop-soft", 0) == 0 ? DropRule::soft : DropRule::hard;
+  d.update = m.size() > 4 && m.compare(m.size() - 4, 4, "-dcu") == 0 ? DropUpdate::confidence_weighted : DropUpdate::raw;
+  return d;
+}
+
+/// How a prior is reused, beyond the method: CHAT's PPR reading (phi decayed per decision or per episode; below
+/// the threshold a0 or the agent's own action: the ablation of issue 19) and DRoP's model, step size and
+/// bootstrap. Each is a command-line option; a setting left at its default is not written to "settings", so runs
+/// made before these options existed merge with runs made after.
+struct ReuseOptions {
+  PhiDecay decay = PhiDecay::per_step;
+  LowConfidence low = LowConfidence::default_action;  ///< the domain's default (Cartpole: own_policy)
+  LowConfidence low_default = LowConfidence::default_action;
+  std::string drop_model = "gphat";
+  std::string drop_model_default = "gphat";  ///< the domain's (chosen on held-out seeds)
+  double drop_beta = -1;     ///< < 0: the learner's alpha
+  double drop_explore = -1;  ///< < 0: the learner's epsilon
+  DropBootstrap bootstrap = DropBootstrap::same_source;
+  DropOwn own = DropOwn::learned;
+};
+
+inline ReuseOptions parse_reuse(const Args& args, LowConfidence low_default, const std::string& model_default) {
+  ReuseOptions r;
+  r.low_default = low_default;
+  r.drop_model_default = model_default;
+  r.decay = args.choice("phi-decay-per", "step", {"step", "episode"}) == "episode" ? PhiDecay::per_episode
+                                                                                  : PhiDecay::per_step;
+  const char* low = low_default == LowConfidence::own_policy ? "own" : "a0";
+  r.low = args.choice("low-confidence", low, {"a0", "own"}) == "own" ? LowConfidence::own_policy
+                                                                     : LowConfidence::default_action;
+  r.drop_model = args.choice("drop-model", model_default, {"gphat", "nnhat", "dthat", "hat1"});
+  r.drop_beta = args.real("drop-beta", -1, -1, 1);
+  r.drop_explore = args.real("drop-explore", -1, -1, 1);
+  r.bootstrap = args.choice("drop-bootstrap", "same", {"best", "same"}) == "best" ? DropBootstrap::best_source
+                                                                                 : DropBootstrap::same_source;
+  r.own = args.choice("drop-own", "learned", {"learned", "q"}) == "q" ? DropOwn::q_value : DropOwn::learned;
+  return r;
+}
+
+/// The reuse options that differ from their defaults, as settings pairs.
+inline std::vector<std::pair<std::string, std::string>> reuse_settings(const ReuseOptions& r) {
+  std::vector<std::pair<std::string, std::string>> kv;
+  if (r.decay != PhiDecay::per_step) kv.emplace_back("phi-decay-per", "episode");
+  if (r.low != r.low_default) kv.emplace_back("low-confidence", r.low == LowConfidence::own_policy ? "own" : "a0");
+  if (r.drop_model != r.drop_model_default) kv.emplace_back("drop-model", r.drop_model);
+  if (r.drop_beta >= 0) kv.emplace_back("drop-beta", exact_number(r.drop_beta));
+  if (r.drop_explore >= 0) kv.emplace_back("drop-explore", exact_number(r.drop_explore));
+  if (r.bootstrap != DropBootstrap::same_source) kv.emplace_back("drop-bootstrap", "best");
+  if (r.own != DropOwn::learned) kv.emplace_back("drop-own", "q");
+  return kv;
+}
+
+/// The help paragraph of the reuse options.
+inline constexpr const char* REUSE_HELP =
+    "Reuse: [--phi-decay-per step|episode=step] [--low-confidence a0|own] (PPR's reading of CHAT); the DRoP\n"
+    "methods drop-hard, drop-soft, drop-hard-dcu, drop-soft-dcu (online confidence, core's drop.hpp) with\n"
+    "[--drop-model gphat|nnhat|dthat|hat1 (default: the domain's)] [--drop-beta B (default: the learner's alpha)]\n"
+    "[--drop-bootstrap same|best=same] [--drop-own learned|q=learned] [--drop-explore E (hard rule: a random\n"
+    "source with probability E; default: the learner's epsilon)].\n";
+
+}  // namespace chatrl::bench::experiment
