@@ -1,15 +1,15 @@
 // SPDX-License-Identifier: MIT
 // cartpole_drop_demo.cpp: DRoP on Cartpole on the MCU (issue 19): cartpole-demo's agent and seed with
-// chatrl::DropSelector (core's drop.hpp) over the GPHAT header that `chat-train fit --model gaussian` exported from
-// a recorded PD demonstration (models/cartpole_gphat.hpp, as in cartpole-bench). No phi and no threshold: each
+// chatrl::DropSelector (core's drop.hpp) over cartpole-chat-demo's prior, the int8 MLP (4-50-50-2) that `chat-train
+// fit --model mlp` exported from a recorded PD demonstration (models/cartpole_mlp.hpp). No phi and no threshold: each
 // state's online confidence in the prior and in the agent's own Q, learned by TD from the reward, picks who acts
-// (the hard rule, ties to the prior, a random source with probability epsilon 0.05; beta = the learner's alpha;
-// the raw-reward update, bootstrap on the best source). It checks the header's check vectors, then learns
+// (the hard rule, ties to the prior, a random source with probability 0.05; beta = the learner's alpha; the
+// raw-reward update, bootstrap on the acting source: chat-bench's Cartpole settings). It checks the header's check vectors, then learns
 // NUM_EPISODES episodes, one line each: episode, steps, decisions by the prior and by the agent's own Q (explore,
 // exploit) so far, the sum of the confidence weights (raw), the Q weights' checksum; then a final line. Host = M4 =
 // M3 byte for byte (mcu:<cpu>:cartpole-drop-demo). RAM: the agent (53 KiB) and the confidence table (2 x 4096 x
 // 4 B = 32 KiB), static; the model stays in flash (held by pointer).
-#include "models/cartpole_gphat.hpp"
+#include "models/cartpole_mlp.hpp"
 
 #include <chatrl/agent.hpp>
 #include <chatrl/domains/cartpole/spec.hpp>
@@ -26,7 +26,7 @@
 namespace {
 
 namespace cp = chatrl::domains::cartpole;
-namespace gm = chatrl::models::cartpole_gphat;
+namespace gm = chatrl::models::cartpole_mlp;
 
 constexpr std::uint64_t SEED = 20170519;  // cartpole-demo's
 constexpr std::uint32_t NUM_EPISODES = 40;

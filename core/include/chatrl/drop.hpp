@@ -33,8 +33,8 @@
 //     action is counted as a model decision, so the JSON fields are those of PPR.
 //   - The main learner is untouched: it learns from every executed action at its own alpha (the
 //     reimplementation also scales alpha by the prior's confidence; that is not done here).
-// Cost per decision: (K + 1) sums of n tile weights for the decision and as many for the bootstrap, one model
-// query when a prior acts, n adds for the update. Draws: hard one (two when exploring sources), soft one, plus the
+// Cost per decision: (K + 1) sums of n tile weights for the decision and one (same_source) or K + 1 (best_source)
+// for the bootstrap, one model query when a prior acts, n adds for the update. Draws: hard one (two when exploring sources), soft one, plus the
 // agent's own epsilon-greedy draws when its source acts. No heap, integer-only for Fixed weights.
 #pragma once
 
@@ -161,10 +161,14 @@ class DropSelector {
   constexpr void learn(Weight reward, Unit discount, const Tiles& next, const std::array<V, N>& next_q) noexcept {
     if (!last_.valid) return;
     if (params_.own == DropOwn::q_value && last_.source == OWN) return;  // the learner's own update trains it
-    const Values c = confidences(next, next_q);
-    Weight boot = c[last_.source];
-    if (params_.bootstrap == DropBootstrap::best_source)
+    Weight boot{};
+    if (params_.bootstrap == DropBootstrap::same_source) {
+      boot = value(last_.source, next);  // one row: the only one this bootstrap reads
+    } else {
+      const Values c = confidences(next, next_q);
+      boot = c[0];
       for (const Weight v : c) boot = boot < v ? v : boot;
+    }
     update(target_reward(reward) + mul<Weight>(boot, discount));
   }
   /// The episode ended in a terminal state after `reward`.
@@ -189,10 +193,19 @@ class DropSelector {
     Tiles tiles{};
   };
 
+  /// C_k at these tiles. Fixed weights sum in 64 bits and saturate once (the same as tile-by-tile saturating adds
+  /// unless a partial sum leaves the format's range), as QFunction's bounded sums do.
   constexpr Weight value(std::size_t k, const Tiles& tiles) const noexcept {
-    Weight v{};
-    for (const std::uint32_t t : tiles) v += table_->weights[k][t % Table::MEMORY];
-    return v;
+    const auto& w = table_->weights[k];
+    if constexpr (is_fixed_v<Weight>) {
+      std::int64_t sum = 0;
+      for (const std::uint32_t t : tiles) sum += w[t % Table::MEMORY].raw();
+      return Weight::from_wide_raw(sum);
+    } else {
+      Weight v{};
+      for (const std::uint32_t t : tiles) v += w[t % Table::MEMORY];
+      return v;
+    }
   }
   constexpr Weight target_reward(Weight r) const noexcept {
     return params_.update == DropUpdate::confidence_weighted && last_.source < K ? mul<Weight>(r, last_.offline) : r;
