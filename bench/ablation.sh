@@ -12,22 +12,22 @@ OUT=$2
 TRIALS=${3:-10}
 mkdir -p "$OUT"
 
-run() {  # run NAME ARGS...: one experiment into OUT/NAME.{json,md}
-  name=$1; shift
-  echo "ablation: $name" >&2
-  "$B" experiment "$@" --trials "$TRIALS" --seed 1 --json "$OUT/$name.json" --md "$OUT/$name.md" > /dev/null
+run() {  # run FILE ARGS...: one experiment into OUT/FILE.{json,md} (sh has no local variables: own names)
+  file=$1; shift
+  echo "ablation: $file" >&2
+  "$B" experiment "$@" --trials "$TRIALS" --seed 1 --json "$OUT/$file.json" --md "$OUT/$file.md" > /dev/null
 }
 
 # domain NAME DEFAULT_LOW OTHER_LOW ARGS...: the seven settings of one domain.
 domain() {
-  name=$1; low=$2; other=$3; shift 3
+  dom=$1; low=$2; other=$3; shift 3
   for per in step episode; do
     for phid in 0.99 0.999 0.9999; do
-      run "${name}_${per}_${phid}" "$@" --methods no-prior,gphat --phi-decay "$phid" --phi-decay-per "$per" \
+      run "${dom}_${per}_${phid}" "$@" --methods no-prior,gphat --phi-decay "$phid" --phi-decay-per "$per" \
         --low-confidence "$low"
     done
   done
-  run "${name}_low_${other}" "$@" --methods no-prior,gphat --low-confidence "$other"
+  run "${dom}_low_${other}" "$@" --methods no-prior,gphat --low-confidence "$other"
 }
 
 domain keepaway_sr a0 own --domain keepaway --source simple-response

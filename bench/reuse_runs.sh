@@ -1,16 +1,17 @@
 #!/bin/sh
 # SPDX-License-Identifier: MIT
 # reuse_runs.sh CHAT_BENCH OUT_DIR [DOMAIN...]: issue 19's reported runs (--seed 1, 10 trials; the DRoP settings were
-# chosen on --seed 101, bench/README.md "Online confidence": Mario's bootstrap on the best source, the others' on
+# chosen on --seed 101, bench/README.md "Reuse that pays": Mario's bootstrap on the best source, the others' on
 # the acting source, the defaults). Per domain, every CHAT model and the four DRoP methods
 # against no-prior: OUT_DIR/<domain>.{md,json,csv,svg} (Keepaway: one per demonstration); then several teachers:
-# drop-hard with the good teacher alone, the bad one alone, and both (OUT_DIR/teachers_<domain>_<set>.*).
-# DOMAIN: keepaway, mario, cartpole, teachers (default: all four).
+# drop-hard with the good teacher alone, the bad one alone, and both (OUT_DIR/teachers_<domain>_<set>.*); float: the
+# double reference of Keepaway Simple-Response (OUT_DIR/keepaway_simple-response_float.*).
+# DOMAIN: keepaway, mario, cartpole, teachers, float (default: all five).
 set -eu
 B=$1
 OUT=$2
 shift 2
-DOMAINS=${*:-keepaway mario cartpole teachers}
+DOMAINS=${*:-keepaway mario cartpole teachers float}
 mkdir -p "$OUT"
 DROP=drop-hard,drop-soft,drop-hard-dcu,drop-soft-dcu
 
@@ -40,7 +41,12 @@ for d in $DOMAINS; do
         run "teachers_mario_$(echo "$t" | tr , +)" --domain mario --methods no-prior,drop-hard --teachers "$t" \
           --drop-bootstrap best
       done ;;
-    *) echo "reuse_runs: unknown domain '$d' (keepaway, mario, cartpole, teachers)" >&2; exit 2 ;;
+    float)
+      echo "reuse_runs: keepaway_simple-response_float" >&2
+      "$B" experiment --domain keepaway --source simple-response --methods no-prior,drop-hard,drop-soft --scalar float \
+        --trials 10 --seed 1 --json "$OUT/keepaway_simple-response_float.json" \
+        --md "$OUT/keepaway_simple-response_float.md" > /dev/null ;;
+    *) echo "reuse_runs: unknown domain '$d' (keepaway, mario, cartpole, teachers, float)" >&2; exit 2 ;;
   esac
 done
 echo "reuse_runs: done; tables in $OUT/*.md" >&2

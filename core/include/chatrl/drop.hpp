@@ -9,7 +9,7 @@
 // What is known of DRoP (../shared/research/drop.md: its abstracts and a public reimplementation) fixes the
 // shape; the rest is designed here, and each choice is a parameter where it matters:
 //   - C_k(s) is linear in the agent's own tile features, one weight per tile and source (hashed into
-//     ConfMemory weights per source; the reimplementation keys a dict on exact observations, which cannot work
+//     the table's Memory weights per source; the reimplementation keys a dict on exact observations, which cannot work
 //     in continuous states). The tables live outside the selector (DropTable, like SharedQ), so an MCU program
 //     keeps them in .bss and the selector passed by value stays small.
 //   - Hard decision: the source with the highest C_k(s); ties go to the priors, in order, so an untried state
@@ -23,8 +23,12 @@
 //       C_k(s) += (beta / n) [r~ + gamma^tau B(s') - C_k(s)]   (r~ = r; the terminal target is r~ alone)
 //     raw (DRoP's "DRU"), or confidence-weighted ("DCU"): r~ = c(s) r with c(s) the prior's offline CHAT
 //     confidence where it acted (the agent's own source keeps r). B(s') is max_j C_j(s') (best_source: the value
-//     of acting on s' with whichever source is best, Q-learning over sources), or C_k(s') (same_source: the
-//     reimplementation's, which under-values a source where it rarely acts).
+//     of acting on s' with whichever source is best, Q-learning over sources: it makes every source's C the same
+//     number), or C_k(s') (same_source: the reimplementation's, the return of following k; chat-bench's choice,
+//     made on held-out seeds, bench/README.md "Reuse that pays").
+//   - Known weakness, measured there: every C starts at 0, so in a task whose rewards are positive the source that
+//     acts first earns confidence first and tends to keep the lead (a weak first prior is kept; an early random
+//     pick of the agent's own source can drop a good prior). Optimistic initial confidences would address it.
 //   - The agent's own confidence C_K: its own TD table (learned, as the reimplementation's CQ), or its own value
 //     estimate max_a Q(s, a) (q_value: trained by every step whoever acted, so an agent that has learned to do
 //     better than the prior somewhere takes over there; its table row is then unused).
@@ -34,8 +38,9 @@
 //   - The main learner is untouched: it learns from every executed action at its own alpha (the
 //     reimplementation also scales alpha by the prior's confidence; that is not done here).
 // Cost per decision: (K + 1) sums of n tile weights for the decision and one (same_source) or K + 1 (best_source)
-// for the bootstrap, one model query when a prior acts, n adds for the update. Draws: hard one (two when exploring sources), soft one, plus the
-// agent's own epsilon-greedy draws when its source acts. No heap, integer-only for Fixed weights.
+// for the bootstrap, one model query when a prior acts, n adds for the update (M4: 3,602 instructions with
+// Cartpole's 16 tiles and a GPHAT prior, cartpole-bench). Draws: hard one (two when exploring sources), soft
+// one, plus the agent's own epsilon-greedy draws when its source acts. No heap, integer-only for Fixed weights.
 #pragma once
 
 #include "chatrl/agent.hpp"
