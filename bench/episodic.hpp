@@ -131,23 +131,15 @@ class MethodAgent {
   /// One learning episode (rng: the run's generator, for an environment that draws its start); the Task's result.
   template <class Env, class Ctx>
   auto episode(Env& env, const Ctx& ctx, Pcg32& rng) {
-    return visit([&](auto& a) { return Task::episode(env, ctx, a, rng); });
+    return visit(*this, [&](auto& a) { return Task::episode(env, ctx, a, rng); });
   }
   /// The greedy action on Q (ties low) for an observation.
   template <class Obs>
   std::size_t greedy_action(const Obs& obs) const {
-    return const_cast<MethodAgent*>(this)->visit([&](auto& a) { return a.greedy_action(obs); });
+    return visit(*this, [&](const auto& a) { return a.greedy_action(obs); });
   }
   PprCounts counts() const {
-    return const_cast<MethodAgent*>(this)->visit([](auto& a) { return a.counts(); });
-  }
-  /// Decisions each source took (a drop-* method: the priors, then the agent's own; empty otherwise).
-  std::vector<std::uint64_t> acted() const {
-    std::vector<std::uint64_t> out;
-    if (drop1_) out.assign(drop1_->selector().acted().begin(), drop1_->selector().acted().end());
-    if (drop2_) out.assign(drop2_->selector().acted().begin(), drop2_->selector().acted().end());
-    if (drop3_) out.assign(drop3_->selector().acted().begin(), drop3_->selector().acted().end());
-    return out;
+    return visit(*this, [](const auto& a) { return a.counts(); });
   }
 
  private:
@@ -158,15 +150,15 @@ class MethodAgent {
     table = std::make_unique<DropTbl<K>>();
     agent = std::make_unique<Dropping<K>>(params, DropSel<K>(drop, priors, *table), rng);
   }
-  /// fn on the one agent this method runs.
-  template <class Fn>
-  auto visit(Fn&& fn) {
-    if (plain_) return fn(*plain_);
-    if (multi_) return fn(*multi_);
-    if (drop1_) return fn(*drop1_);
-    if (drop2_) return fn(*drop2_);
-    if (drop3_) return fn(*drop3_);
-    return fn(*single_);
+  /// fn on the one agent this method runs (self: this object, const or not).
+  template <class Self, class Fn>
+  static auto visit(Self& self, Fn&& fn) {
+    if (self.plain_) return fn(*self.plain_);
+    if (self.multi_) return fn(*self.multi_);
+    if (self.drop1_) return fn(*self.drop1_);
+    if (self.drop2_) return fn(*self.drop2_);
+    if (self.drop3_) return fn(*self.drop3_);
+    return fn(*self.single_);
   }
 
   Ref ref_;
