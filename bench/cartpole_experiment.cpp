@@ -113,6 +113,19 @@ struct CartpoleTask {
     return record(Extra{t == "pd" ? cp::Demonstrator::pd : cp::Demonstrator::mediocre}, seed, episodes, mean_steps);
   }
 
+  /// -ask methods: the demonstrator answers a state as it demonstrates, slips included (its own stream).
+  struct Persona {
+    cp::LinearController<cp::State> teacher;
+    Pcg32 rng;
+    std::size_t answer(const std::array<cp::State, NUM_FEATURES>& s) { return teacher.act(s, rng); }
+  };
+  static Persona make_persona(const Extra& e, std::uint64_t seed) {
+    return {cp::LinearController<cp::State>(e.source), Pcg32(seed ^ 0x61736b73ULL, cp::STREAM)};  // "asks"
+  }
+  static void row(const std::array<cp::State, NUM_FEATURES>& s, std::vector<double>& out) {
+    for (const auto& v : s) out.push_back(v.to_double());
+  }
+
   template <class A>
   static std::uint32_t episode(Env& env, const Extra&, A& agent, Pcg32& rng) {
     env.reset(rng);

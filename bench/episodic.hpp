@@ -5,6 +5,7 @@
 // model, or over its threshold ensemble); Episodic<Task> is the struct runner::experiment and runner::merge take.
 #pragma once
 
+#include "asking.hpp"
 #include "experiment.hpp"
 #include "merge.hpp"
 #include "models.hpp"
@@ -22,9 +23,40 @@
 #include <memory>
 #include <sstream>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 namespace chatrl::bench::runner {
+
+/// Whether Task has a demonstrator to ask (Task::Persona, make_persona, row): the -ask methods need one.
+template <class Task, class = void>
+struct has_persona : std::false_type {};
+template <class Task>
+struct has_persona<Task, std::void_t<typename Task::Persona>> : std::true_type {};
+/// A stand-in persona for a Task without one (the -ask methods are refused at parse time).
+struct NoPersona {
+  template <class Obs>
+  std::size_t answer(const Obs&) {
+    return 0;
+  }
+};
+template <class Task, bool = has_persona<Task>::value>
+struct PersonaOf {
+  using type = NoPersona;
+};
+template <class Task>
+struct PersonaOf<Task, true> {
+  using type = typename Task::Persona;
+};
+/// Asker's view of a Task: its persona and rows.
+template <class Task>
+struct AskTask {
+  using Persona = typename PersonaOf<Task>::type;
+  template <class Obs>
+  static void row(const Obs& obs, std::vector<double>& out) {
+    if constexpr (has_persona<Task>::value) Task::row(obs, out);
+  }
+};
 
 /// The probability type of the bench's PPR (the device's Q1.30).
 using P = Probability;
@@ -95,16 +127,24 @@ class MethodAgent {
   using DropSel = DropSelector<Ref, K, DropTbl<K>, Plain::NUM_ACTIVE, P>;
   template <std::size_t K>
   using Dropping = typename Task::template Agent<DropSel<K>>;
+  /// DRoP that asks its demonstrator (-ask methods: one prior).
+  using Ask = Asker<AskTask<Task>, Ref>;
+  using AskSel = DropSelector<Ref, 1, DropTbl<1>, Plain::NUM_ACTIVE, P, Ask>;
+  using Asking = typename Task::template Agent<AskSel>;
   static constexpr std::size_t MAX_TEACHERS = 3;
 
   /// model: the method's (nullptr for no-prior); teachers: a drop-* method's priors when there are several (the
-  /// first is `model`'s demonstration's), at most MAX_TEACHERS.
+  /// first is `model`'s demonstration's), at most MAX_TEACHERS; ask: a drop-*-ask method's hook (one prior).
   MethodAgent(Pcg32& rng, const PprParams<P, P>& ppr, const std::string& method, const HostModel* model,
-              const DropParams<Unit>& drop = {}, const std::vector<const HostModel*>& teachers = {})
+              const DropParams<Unit>& drop = {}, const std::vector<const HostModel*>& teachers = {},
+              Ask* ask = nullptr)
       : ref_(model) {
     const auto params = Task::default_params();
     if (model == nullptr) {
       plain_ = std::make_unique<Plain>(params, Task::default_selector(), rng);
+    } else if (ex::drop_method(method).is_drop && ask != nullptr) {
+      table1_ = std::make_unique<DropTbl<1>>();
+      asking_ = std::make_unique<Asking>(params, AskSel(drop, {&ref_}, *table1_, ask), rng);
     } else if (ex::drop_method(method).is_drop) {
       for (std::size_t k = 0; k < teachers.size() && k < MAX_TEACHERS; ++k) refs_[k] = Ref(teachers[k]);
       if (teachers.size() <= 1) {
@@ -158,6 +198,7 @@ class MethodAgent {
     if (self.drop1_) return fn(*self.drop1_);
     if (self.drop2_) return fn(*self.drop2_);
     if (self.drop3_) return fn(*self.drop3_);
+    if (self.asking_) return fn(*self.asking_);
     return fn(*self.single_);
   }
 
@@ -173,6 +214,7 @@ class MethodAgent {
   std::unique_ptr<Dropping<1>> drop1_;
   std::unique_ptr<Dropping<2>> drop2_;
   std::unique_ptr<Dropping<3>> drop3_;
+  std::unique_ptr<Asking> asking_;
 };
 
 /// The experiment of an episodic Task (training time = episodes, performance = Task::performance of an episode).
@@ -205,6 +247,7 @@ struct Episodic {
     ex::Curve curve{};
     double demo_score = 0, accuracy = std::nan(""), depth = std::nan(""), clusters = std::nan("");
     std::uint64_t model_decisions = 0;
+    std::int64_t asked = 0;  ///< -ask methods: pairs the demonstrator was asked for
   };
   /// One (trial, method) run reduced to what the statistics need; merge reads these back from "raw".
   struct Row {
@@ -212,6 +255,7 @@ struct Episodic {
     std::string method;
     std::vector<double> bins;
     double js = 0, area = 0, last = 0, acc = 0, depth = 0, clusters = 0, decisions = 0, demo = 0;
+    double asked = 0;  ///< written only when > 0 (older runs have none)
   };
 
   static const char* help() {
@@ -249,6 +293,7 @@ struct Episodic {
     o.jumpstart_episodes = args.integer("jumpstart-episodes", Task::DEFAULT_JUMPSTART, 1, 10000000);
     o.phi_decay = args.real("phi-decay", Task::DEFAULT_PHI_DECAY, 0, 1);
     o.reuse = ex::parse_reuse(args, Task::LOW_CONFIDENCE, Task::DROP_MODEL);
+
     const std::string teachers = args.str("teachers", "");
     if (!teachers.empty()) {
       std::stringstream ss(teachers);
@@ -259,6 +304,13 @@ struct Episodic {
       }
       if (o.teachers.empty() || o.teachers.size() > MethodAgent<Task>::MAX_TEACHERS)
         throw UsageError("--teachers: 1 to 3 teachers, got '" + teachers + "'");
+    }
+    for (const auto& m : o.methods) {
+      const ex::DropMethod d = ex::drop_method(m);
+      if (d.ask && !has_persona<Task>::value)
+        throw UsageError("--methods: " + m + " asks a demonstrator, and " + Task::NAME + " has none to ask");
+      if ((d.ask || d.more) && !o.teachers.empty())
+        throw UsageError("--methods: " + m + " asks the trial's one demonstrator (no --teachers)");
     }
     o.t_gp = args.real("threshold-gp", Task::DEFAULT_T_GP, 0, 1);
     o.t_nn = args.real("threshold-nn", Task::DEFAULT_T_NN, 0, 1);
@@ -319,10 +371,12 @@ struct Episodic {
   template <class Ctx>
   static void run_job(const Options& o, const Ctx& ctx, Job& job) {
     const std::uint64_t seed = trial_seed(o, job.trial);
-    const Demonstration demo = Task::record(*ctx, seed, o.demo_episodes, job.demo_score);
-    const bool drop = ex::drop_method(job.method).is_drop;
-    const Fitted fit = fit_method(drop ? o.reuse.drop_model : job.method, Task::fit_data(demo), Task::NUM_FEATURES,
-                                  o.t_gp, o.t_nn, o.t_dt);
+    const ex::DropMethod dm = ex::drop_method(job.method);
+    const bool drop = dm.is_drop;
+    Demonstration demo = Task::record(*ctx, seed, o.demo_episodes, job.demo_score);
+    if (dm.more) demo = with_more_rows(o, *ctx, seed, demo.rows());
+    Fitted fit = fit_method(drop ? o.reuse.drop_model : job.method, Task::fit_data(demo), Task::NUM_FEATURES,
+                            o.t_gp, o.t_nn, o.t_dt);
     job.depth = fit.depth;
     job.accuracy = fit.accuracy;
     job.clusters = fit.clusters;
@@ -340,15 +394,60 @@ struct Episodic {
         teachers.push_back(teacher_models.back().get());
       }
     }
+    // -ask: the model sits behind a RefitModel, refitted between episodes with the pairs the demonstrator gave.
+    using Ask = typename MethodAgent<Task>::Ask;
+    std::unique_ptr<RefitModel> refit;
+    std::unique_ptr<Ask> asker;
+    if (dm.ask) {
+      refit = std::make_unique<RefitModel>(std::move(fit.model));
+      asker = std::make_unique<Ask>(AskOptions{o.reuse.ask_budget, o.reuse.ask_fraction, ask_refit_every(o)}, *refit,
+                                    fit.threshold, make_persona(*ctx, seed));
+    }
+    const HostModel* model = refit ? refit.get() : teachers.empty() ? fit.model.get() : teachers.front();
     MethodAgent<Task> agent(rng, ppr_params(o.phi_decay, fit.threshold, o.reuse.decay, o.reuse.low), job.method,
-                            teachers.empty() ? fit.model.get() : teachers.front(), drop_params(o, job.method),
-                            teachers);
+                            model, drop_params(o, job.method), teachers, asker.get());
     for (std::int64_t e = 0; e < o.episodes; ++e) {
       const double y = Task::performance(agent.episode(*env, *ctx, rng));
       job.curve.t.push_back(static_cast<double>(e));
       job.curve.y.push_back(y);
+      if (asker && asker->refit_due()) {
+        asker->drain_into(demo, static_cast<long long>(o.demo_episodes + asker->refits()));
+        refit->replace(
+            fit_method(o.reuse.drop_model, Task::fit_data(demo), Task::NUM_FEATURES, o.t_gp, o.t_nn, o.t_dt).model);
+      }
     }
     job.model_decisions = agent.counts().model;
+    if (asker) job.asked = asker->asked();
+  }
+
+  /// -ask: a refit once a fifth of the budget waits (at most five refits a trial), at least every 20 pairs.
+  static std::int64_t ask_refit_every(const Options& o) {
+    return o.reuse.ask_budget / 5 > 20 ? o.reuse.ask_budget / 5 : 20;
+  }
+  template <class Ctx>
+  static typename AskTask<Task>::Persona make_persona(const Ctx& ctx, std::uint64_t seed) {
+    if constexpr (has_persona<Task>::value) {
+      return Task::make_persona(ctx, seed);
+    } else {
+      return {};
+    }
+  }
+  /// -more: the trial's demonstration and the demonstrator's next episodes, cut to --ask-budget rows beyond
+  /// the `base` rows of the demonstration itself (the recording is sequential: its first episodes are the same).
+  template <class Ctx>
+  static Demonstration with_more_rows(const Options& o, const Ctx& ctx, std::uint64_t seed, std::size_t base) {
+    const std::size_t want = base + static_cast<std::size_t>(o.reuse.ask_budget);
+    Demonstration d;
+    for (std::int64_t extra = o.demo_episodes;; extra *= 2) {
+      double mean = 0;
+      d = Task::record(ctx, seed, o.demo_episodes + extra, mean);
+      if (d.rows() >= want) break;
+    }
+    const std::size_t nf = d.x.size() / d.rows();
+    d.x.resize(want * nf);
+    d.action.resize(want);
+    d.episode.resize(want);
+    return d;
   }
 
   static Row row_of(const Options& o, const Job& j) {
@@ -365,6 +464,7 @@ struct Episodic {
     r.clusters = j.clusters;
     r.decisions = static_cast<double>(j.model_decisions);
     r.demo = j.demo_score;
+    r.asked = static_cast<double>(j.asked);
     return r;
   }
 
@@ -377,6 +477,7 @@ struct Episodic {
     row.clusters = r.number(v, "clusters");
     row.decisions = r.number(v, "model_decisions");
     row.demo = r.number(v, std::string("demo_") + Task::PERF);
+    row.asked = v.find("asked") != nullptr ? r.number(v, "asked") : 0;
   }
 
   static std::string raw_json(const std::vector<Row>& rows) {
@@ -387,7 +488,8 @@ struct Episodic {
            r.method + "\", \"jumpstart\": " + exact_number(r.js) + ", \"area\": " + exact_number(r.area) +
            ", \"last\": " + exact_number(r.last) + ", \"accuracy\": " + exact_number(r.acc) + ", \"depth\": " +
            exact_number(r.depth) + ", \"clusters\": " + exact_number(r.clusters) + ", \"model_decisions\": " +
-           exact_number(r.decisions) + ", \"demo_" + Task::PERF + "\": " + exact_number(r.demo) + ", \"bins\": " +
+           exact_number(r.decisions) + ", \"demo_" + Task::PERF + "\": " + exact_number(r.demo) +
+           (r.asked > 0 ? ", \"asked\": " + exact_number(r.asked) : std::string()) + ", \"bins\": " +
            exact_array(r.bins) + "}";
     }
     return s + "]";
@@ -399,7 +501,7 @@ struct Episodic {
     const double width = static_cast<double>(o.block);
     const std::string perf = Task::PERF, unit = Task::UNIT;
     struct PerMethod {
-      std::vector<double> js, area, last, acc, depth, clusters, decisions, demo;
+      std::vector<double> js, area, last, acc, depth, clusters, decisions, demo, asked;
       std::vector<std::vector<double>> bins;
     };
     std::map<std::string, PerMethod> pm;
@@ -414,6 +516,7 @@ struct Episodic {
       p.clusters.push_back(r.clusters);
       p.decisions.push_back(r.decisions);
       p.demo.push_back(r.demo);
+      p.asked.push_back(r.asked);
     }
     using ex::cell;
     using ex::nanmean;
@@ -433,6 +536,7 @@ struct Episodic {
                         "|---|---|---|---|---|---|---|---|---|---|\n";
     Plot plot{Task::plot_title(ntrials), "episode", perf + " (block mean)", {}};
     std::string csv = "method,trial,block_start_episode,mean_" + perf + "\n";
+    std::string notes;  // after the table: what the -ask methods asked
     bool first = true;
     for (const auto& m : o.methods) {
       PerMethod& p = pm[m];
@@ -460,6 +564,7 @@ struct Episodic {
               ex::stat_json(last, p.last) + ",\n   \"accuracy\": " + json_number(nanmean(p.acc)) +
               ", \"tree_depth\": " + json_number(nanmean(p.depth)) + ", \"clusters_per_action\": " +
               json_number(nanmean(p.clusters)) + ", \"model_decisions\": " + json_number(nanmean(p.decisions)) +
+              (ex::drop_method(m).ask ? ", \"asked\": " + json_number(nanmean(p.asked)) : std::string()) +
               ",\n   \"curve\": {\"block_start_episode\": " + json_array(curve.bin_start) + ", \"mean\": " +
               json_array(curve.mean) + ", \"ci95\": " + json_array(curve.ci95) + "}}";
       first = false;
@@ -468,11 +573,12 @@ struct Episodic {
                cell(a.ci95, "%.0f") + " | " + cell(a.p_no_prior, "%.2g") + " | " + cell(a.p_hat, "%.2g") + " | " +
                cell(last.mean, "%.0f") + " | " + cell(nanmean(p.acc) * 100, "%.1f %%") + " | " +
                cell(nanmean(p.decisions), "%.0f") + " |\n";
+      if (ex::drop_method(m).ask) notes += "\n" + m + ": " + cell(nanmean(p.asked), "%.1f") + " pairs asked a trial (mean).\n";
     }
     json += "\n },\n \"trials_total\": " + std::to_string(o.trials) + ", \"settings\": " + settings_of(o) +
             ",\n \"raw\": " + raw_json(rows) + "}\n";
     MergeOutputs out;
-    out.md = Task::head(o.extra, o.demo_episodes, demo_mean, ntrials, o.episodes, wall) + table;
+    out.md = Task::head(o.extra, o.demo_episodes, demo_mean, ntrials, o.episodes, wall) + table + notes;
     out.json = json;
     out.csv = csv;
     out.svg = render_svg(plot);

@@ -30,7 +30,8 @@ namespace chatrl::bench::experiment {
 
 inline const std::vector<std::string> ALL_METHODS = {"no-prior", "hat1",      "hat2",      "gphat",         "nnhat",
                                                      "dthat",    "ensemble",  "drop-hard", "drop-soft",     "drop-hard-dcu",
-                                                     "drop-soft-dcu"};
+                                                     "drop-soft-dcu", "drop-hard-ask", "drop-hard-more", "drop-soft-ask",
+                                                     "drop-soft-more"};
 
 /// One trial's raw curve: the training time at each episode's start (hours or episodes) and its performance.
 struct Curve {
@@ -191,7 +192,7 @@ inline std::vector<std::string> parse_methods(const std::string& list) {
     if (std::find(ALL_METHODS.begin(), ALL_METHODS.end(), base) == ALL_METHODS.end())
       throw UsageError("--methods: unknown method '" + m +
                        "' (known: no-prior,hat1,hat2,gphat,nnhat,dthat,ensemble,drop-hard,drop-soft,drop-hard-dcu,"
-                       "drop-soft-dcu; gphat@T, nnhat@T, dthat@T)");
+                       "drop-soft-dcu,drop-hard-ask,drop-hard-more,drop-soft-ask,drop-soft-more; gphat@T, nnhat@T, dthat@T)");
     if (std::find(out.begin(), out.end(), m) == out.end()) out.push_back(m);
   }
   if (out.empty()) throw UsageError("--methods is empty");

@@ -92,11 +92,13 @@ EvalResult run_eval_with(Brain& brain, std::int64_t episodes, std::uint64_t seed
 /// Benchmark policies (random, hold, hand) and the scripted Table 1 demonstrators (demonstrators.hpp).
 template <class S>
 EvalResult run_eval(const std::string& policy, std::int64_t episodes, std::uint64_t seed, ka::Era era,
-                    const Perception& pc, bool want_kwy) {
+                    const Perception& pc, bool want_kwy, double learned_hours) {
   if (policy == "learned-policy") {
     if constexpr (std::is_same_v<S, Q16_16>) {
-      // chat-train record's learned demonstrator: 3 simulated hours of framework-parameter SARSA, then greedy.
-      auto keepers = chat_train::record::train_keepers(3.0, seed, era, std::cerr);
+      // chat-train record's learned demonstrator: framework-parameter SARSA, its best checkpoint played greedily.
+      chat_train::record::LearnedSpec spec;
+      spec.hours = learned_hours;
+      auto keepers = chat_train::record::train_keepers(spec, seed, era, &std::cerr);
       return run_eval_with<S>(*keepers, episodes, seed, era, pc, want_kwy);
     } else {
       throw UsageError("--policy learned-policy runs on the fixed-point path only (--scalar fixed)");
@@ -389,6 +391,7 @@ struct KeepawayEval {
     std::string policy;
     std::int64_t episodes;
     std::uint64_t seed;
+    double learned_hours;
     ka::Era era;
     Perception perception;
     bool fixed, json;
@@ -398,7 +401,7 @@ struct KeepawayEval {
   static const char* help() {
     return
         "usage: chat-bench eval --domain keepaway --policy random|hold|hand|simple-response|complex-strategy|novice|\n"
-        "         learned-policy\n"
+        "         learned-policy [--learned-hours H=40]\n"
         "         [--episodes N=2000] [--seed S=1]\n"
         "         [--era v19|2003] [--vision quantised|exact|all] [--see cycle|150ms=150ms] [--scalar fixed|double] [--kwy FILE]\n"
         "         [--json]\n"
@@ -410,6 +413,7 @@ struct KeepawayEval {
         "policy", "hand", {"random", "hold", "hand", "simple-response", "complex-strategy", "novice", "learned-policy"});
     o.episodes = args.integer("episodes", 2000, 1, 100000000);
     o.seed = static_cast<std::uint64_t>(args.integer("seed", 1, 0, INT64_MAX));
+    o.learned_hours = o.policy == "learned-policy" ? args.real("learned-hours", 40, 0.01, 1000) : 0;
     o.era = parse_era(args);
     o.perception = parse_perception(args);
     o.fixed = args.choice("scalar", "fixed", {"fixed", "double"}) == "fixed";
@@ -420,8 +424,8 @@ struct KeepawayEval {
   }
   static Result run(const Options& o) {
     const bool kwy = !o.kwy_path.empty();
-    return o.fixed ? run_eval<Q16_16>(o.policy, o.episodes, o.seed, o.era, o.perception, kwy)
-                   : run_eval<RealD>(o.policy, o.episodes, o.seed, o.era, o.perception, kwy);
+    return o.fixed ? run_eval<Q16_16>(o.policy, o.episodes, o.seed, o.era, o.perception, kwy, o.learned_hours)
+                   : run_eval<RealD>(o.policy, o.episodes, o.seed, o.era, o.perception, kwy, o.learned_hours);
   }
   static int report(const Options& o, const Result& r, double) {
     if (!o.kwy_path.empty()) write_file_atomic(o.kwy_path, r.kwy);

@@ -8,6 +8,7 @@
 // method of a trial plays the same simulator seed (common random numbers), so differences are the methods'.
 // K1 decides every cycle it holds the ball, so phi (0.999 per decision) halves in about 5 episodes: the
 // jumpstart window defaults to the first 10 episodes.
+#include "asking.hpp"
 #include "commands.hpp"
 #include "experiment.hpp"
 #include "merge.hpp"
@@ -20,7 +21,9 @@
 #include "chatrl/domains/keepaway/demonstrators.hpp"
 #include "chatrl/domains/keepaway/players.hpp"
 #include "chatrl/host/real.hpp"
+#include "chatrl/train/learned_policy.hpp"
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cstdio>
@@ -43,7 +46,7 @@ struct Options {
   std::string source, demo_path, json_path, csv_path, svg_path, md_path;
   std::int64_t trials = 10, threads = 2, demo_episodes = 20, jumpstart_episodes = 10;
   std::pair<std::int64_t, std::int64_t> range{0, 10};
-  double hours = 20, learned_hours = 2, bin_h = 1;
+  double hours = 20, learned_hours = 40, bin_h = 1;
   double t_gp = 0.9, t_nn = 0.6, t_dt = 0.85, phi_decay = 0.999;
   confidence::GaussianConfidence gp_mode = confidence::GaussianConfidence::posterior_cluster;
   std::int64_t gp_background_clusters = 3;
@@ -103,12 +106,9 @@ Demonstration record(const Options& o, const std::string& source, std::uint64_t 
     }
   };
   if (source == "learned-policy") {
-    using K = ka::LearningKeepers<Q16_16>;
-    auto keepers = std::make_unique<K>(K::params_of(ka::ParamSet::framework), seed);
-    const auto limit = static_cast<std::int64_t>(o.learned_hours * static_cast<double>(ka::CYCLES_PER_HOUR));
-    for (std::int64_t c = 0; c < limit;) c += game->episode(*keepers).duration();
-    keepers->set_learning(false);
-    play(*keepers);
+    chat_train::record::LearnedSpec spec;  // chat-train record's learned demonstrator: the best checkpoint
+    spec.hours = o.learned_hours;
+    play(*chat_train::record::train_keepers(spec, seed, o.era, nullptr));
   } else {
     const ka::DemonstratorKind kind = source == "simple-response"    ? ka::DemonstratorKind::simple_response
                                       : source == "complex-strategy" ? ka::DemonstratorKind::complex_strategy
@@ -190,8 +190,14 @@ std::unique_ptr<HostModel> make_model(const std::string& method, const chat_trai
   return model;
 }
 
-template <class S, class Keepers>
-ex::Curve play(const Options& o, Keepers& keepers, std::uint64_t seed, chatrl::PprCounts& counts);
+/// Nothing between episodes (play's default).
+struct NoHook {
+  void operator()() const {}
+};
+
+template <class S, class Keepers, class Between = NoHook>
+ex::Curve play(const Options& o, Keepers& keepers, std::uint64_t seed, chatrl::PprCounts& counts,
+               Between between = {});
 
 template <class S, class W, class Model>
 ex::Curve learn(const Options& o, const Model& model, double threshold, double phi0, std::uint64_t seed,
@@ -207,9 +213,10 @@ ex::Curve learn(const Options& o, const Model& model, double threshold, double p
   return play<S>(o, *keepers, seed, counts);
 }
 
-/// --hours of learning by `keepers` on the trial's simulator seed: each episode's start (hours) and duration.
-template <class S, class Keepers>
-ex::Curve play(const Options& o, Keepers& keepers, std::uint64_t seed, chatrl::PprCounts& counts) {
+/// --hours of learning by `keepers` on the trial's simulator seed: each episode's start (hours) and duration;
+/// `between` runs after every episode (the -ask methods' refit).
+template <class S, class Keepers, class Between>
+ex::Curve play(const Options& o, Keepers& keepers, std::uint64_t seed, chatrl::PprCounts& counts, Between between) {
   auto game = std::make_unique<ka::Game<S>>(o.era, seed);
   ex::Curve c;
   const auto limit = static_cast<std::int64_t>(o.hours * static_cast<double>(ka::CYCLES_PER_HOUR));
@@ -218,24 +225,45 @@ ex::Curve play(const Options& o, Keepers& keepers, std::uint64_t seed, chatrl::P
     c.t.push_back(static_cast<double>(elapsed) / static_cast<double>(ka::CYCLES_PER_HOUR));
     c.y.push_back(rec.duration() / 10.0);
     elapsed += rec.duration();
+    between();
   }
   counts = keepers.counts();
   return c;
 }
 
-/// DRoP keepers (a drop-* method) over the priors.
-template <class S, class W, class Model, std::size_t NP>
+/// DRoP keepers (a drop-* method) over the priors; with an Ask hook (-ask methods) the keepers ask through it and
+/// `between` refits the model between episodes.
+template <class S, class W, class Model, std::size_t NP, class Ask = NoAsk, class Between = NoHook>
 ex::Curve learn_drop(const Options& o, const std::array<const Model*, NP>& priors, const std::string& method,
-                     std::uint64_t seed, chatrl::PprCounts& counts) {
-  using K = ka::DropKeepers<W, Model, NP>;
+                     std::uint64_t seed, chatrl::PprCounts& counts, Ask* ask = nullptr, Between between = {}) {
+  using K = ka::DropKeepers<W, Model, NP, ka::DEFAULT_MEMORY, Ask>;
   const ex::DropMethod d = ex::drop_method(method);
   auto dp = K::drop_params(o.params, d.rule, d.update);
   if (o.reuse.drop_beta >= 0) dp.beta = K::Unit::from_double(o.reuse.drop_beta);
   dp.bootstrap = o.reuse.bootstrap;
   dp.own = o.reuse.own;
   if (o.reuse.drop_explore >= 0) dp.explore = K::Unit::from_double(o.reuse.drop_explore);
-  auto keepers = std::make_unique<K>(K::params_of(o.params), dp, priors, seed);  // over 1.3 MB: on the heap
-  return play<S>(o, *keepers, seed, counts);
+  auto keepers = std::make_unique<K>(K::params_of(o.params), dp, priors, seed, ask);  // over 1.3 MB: on the heap
+  return play<S>(o, *keepers, seed, counts, between);
+}
+
+/// The -ask methods' demonstrator: the trial's scripted source answering from the 13 state variables, its slips
+/// and mistakes included (a stream of its own), and the features as rows.
+template <class S>
+struct KeepawayAsk {
+  struct Persona {
+    ka::Demonstrator<S> demo;
+    std::size_t answer(const ka::Features<S>& f) { return demo.act(f); }
+  };
+  static void row(const ka::Features<S>& f, std::vector<double>& out) {
+    for (const auto& v : f) out.push_back(v.to_double());
+  }
+};
+
+ka::DemonstratorKind kind_of(const std::string& source) {
+  return source == "simple-response"    ? ka::DemonstratorKind::simple_response
+         : source == "complex-strategy" ? ka::DemonstratorKind::complex_strategy
+                                        : ka::DemonstratorKind::novice;
 }
 
 struct Job {
@@ -245,6 +273,7 @@ struct Job {
   ModelStats ms;
   DemoStats ds;
   chatrl::PprCounts counts;
+  std::int64_t asked = 0;  ///< -ask methods: pairs the demonstrator gave
 };
 
 template <class S, class W>
@@ -252,12 +281,25 @@ void run_job(const Options& o, Job& job) {
   using P = probability_t<W>;
   using Ref = ModelRef<P, ka::NUM_STATE_VARS, ka::NUM_ACTIONS>;
   const std::uint64_t seed = trial_seed(o, job.trial);
-  const Demonstration demo = o.demo ? *o.demo : record(o, o.source, seed, job.ds);
+  Demonstration demo = o.demo ? *o.demo : record(o, o.source, seed, job.ds);
+  const ex::DropMethod dm = ex::drop_method(job.method);
+  if (dm.more) {
+    // -more: the demonstrator's next episodes (the recording is sequential), cut to --ask-budget extra rows.
+    const std::size_t want = demo.rows() + static_cast<std::size_t>(o.reuse.ask_budget);
+    Options more = o;
+    for (; demo.rows() < want; more.demo_episodes *= 2) {
+      DemoStats ignored;
+      demo = record(more, o.source, seed, ignored);
+    }
+    demo.x.resize(want * ka::NUM_STATE_VARS);
+    demo.action.resize(want);
+    demo.episode.resize(want);
+  }
   job.ds.rows = demo.rows();
   const chat_train::FitData f = fit_data(demo);
   double threshold = 0;
-  const bool drop = ex::drop_method(job.method).is_drop;
-  const auto model = make_model(drop ? o.reuse.drop_model : job.method, f, o, threshold, job.ms);
+  const bool drop = dm.is_drop;
+  auto model = make_model(drop ? o.reuse.drop_model : job.method, f, o, threshold, job.ms);
   if (drop && !o.teachers.empty()) {
     // --teachers: one demonstration and one --drop-model fit per teacher (the trial's seed for each).
     std::vector<std::unique_ptr<HostModel>> models;
@@ -277,6 +319,23 @@ void run_job(const Options& o, Job& job) {
     } else {
       job.curve = learn_drop<S, W, Ref, 3>(o, {&refs[0], &refs[1], &refs[2]}, job.method, seed, job.counts);
     }
+  } else if (drop && dm.ask) {
+    // -ask: the model behind a RefitModel; the pairs the demonstrator gives join the demonstration and the model is
+    // refitted between episodes (asking.hpp).
+    runner::RefitModel refit(std::move(model));
+    const Ref ref(&refit);
+    using Asker = runner::Asker<KeepawayAsk<S>, Ref>;
+    const std::int64_t every = o.reuse.ask_budget / 5 > 20 ? o.reuse.ask_budget / 5 : 20;
+    Asker asker({o.reuse.ask_budget, o.reuse.ask_fraction, every}, refit, threshold,
+                {ka::Demonstrator<S>(kind_of(o.source), seed ^ 0x61736b73ULL)});  // "asks"
+    job.curve = learn_drop<S, W, Ref, 1>(o, {&ref}, job.method, seed, job.counts, &asker, [&] {
+      if (!asker.refit_due()) return;
+      asker.drain_into(demo, static_cast<long long>(o.demo_episodes + asker.refits()));
+      double th = 0;
+      ModelStats ms;
+      refit.replace(make_model(o.reuse.drop_model, fit_data(demo), o, th, ms));
+    });
+    job.asked = asker.asked();
   } else if (drop) {
     const Ref ref(model.get());
     job.curve = learn_drop<S, W, Ref, 1>(o, {&ref}, job.method, seed, job.counts);
@@ -308,7 +367,7 @@ Options parse_options(const Args& args) {
   o.era = args.choice("era", "v19", {"v19", "2003"}) == "v19" ? ka::Era::v19 : ka::Era::y2003;
   o.demo_episodes = args.integer("demo-episodes", 20, 1, 100000);
   o.jumpstart_episodes = args.integer("jumpstart-episodes", 10, 1, 1000000);
-  o.learned_hours = args.real("learned-hours", 2, 0, 1000);
+  o.learned_hours = args.real("learned-hours", 40, 0.01, 1000);
   o.phi_decay = args.real("phi-decay", 0.999, 0, 1);
   // DRoP's prior: the J48 with leaf accuracy (a policy over Hold and both passes; GPHAT's classifiers cover the
   // passes only, Hold being CHAT's a0), chosen on held-out seeds (bench/README.md).
@@ -323,6 +382,13 @@ Options parse_options(const Args& args) {
       o.teachers.push_back(t);
     }
     if (o.teachers.empty() || o.teachers.size() > 3) throw UsageError("--teachers: 1 to 3 teachers, got '" + teachers + "'");
+  }
+  for (const auto& m : o.methods) {
+    const ex::DropMethod d = ex::drop_method(m);
+    if ((d.ask || d.more) && (!o.demo_path.empty() || !o.teachers.empty()))
+      throw UsageError("--methods: " + m + " records the demonstrator itself (no --demo, no --teachers)");
+    if (d.ask && o.source == "learned-policy")
+      throw UsageError("--methods: " + m + " asks a scripted demonstrator (simple-response, complex-strategy, novice)");
   }
   o.t_gp = args.real("threshold-gp", 0.9, 0, 1);
   o.t_nn = args.real("threshold-nn", 0.6, 0, 1);
@@ -356,7 +422,6 @@ std::string settings_of(const Options& o) {
       {"era", o.era == ka::Era::v19 ? "v19" : "2003"},
       {"demo-episodes", std::to_string(o.demo_episodes)},
       {"jumpstart-episodes", std::to_string(o.jumpstart_episodes)},
-      {"learned-hours", exact_number(o.learned_hours)},
       {"phi-decay", exact_number(o.phi_decay)},
       {"threshold-gp", exact_number(o.t_gp)},
       {"threshold-nn", exact_number(o.t_nn)},
@@ -365,6 +430,10 @@ std::string settings_of(const Options& o) {
                                                                                       : "posterior-cluster"},
       {"gp-background-clusters", std::to_string(o.gp_background_clusters)}};
   if (!o.demo_path.empty()) kv.insert(kv.begin() + 2, {"demo", o.demo_path});
+  // Only a run with a learned-policy demonstration depends on its training time.
+  const bool learned = (o.demo_path.empty() && o.source == "learned-policy") ||
+                       std::find(o.teachers.begin(), o.teachers.end(), "learned-policy") != o.teachers.end();
+  if (learned) kv.push_back({"learned-hours", exact_number(o.learned_hours)});
   for (auto& e : ex::reuse_settings(o.reuse)) kv.push_back(std::move(e));
   if (!o.teachers.empty()) {
     std::string t;
@@ -380,6 +449,7 @@ struct Row {
   std::string method;
   std::vector<double> bins;
   double js = 0, area5 = 0, area = 0, final_bin = 0, depth = 0, acc = 0, clusters = 0, reuse = 0, demo_mean = 0;
+  double asked = 0;  ///< written only when > 0 (older runs have none)
 };
 
 std::size_t num_bins(const Options& o) { return static_cast<std::size_t>(std::ceil(o.hours / o.bin_h - 1e-9)); }
@@ -398,6 +468,7 @@ Row row_of(const Options& o, const Job& j) {
   r.clusters = j.ms.clusters;
   r.reuse = static_cast<double>(j.counts.model);
   r.demo_mean = j.ds.mean_duration_s;
+  r.asked = static_cast<double>(j.asked);
   return r;
 }
 
@@ -410,7 +481,8 @@ std::string raw_json(const std::vector<Row>& rows) {
          exact_number(r.area) + ", \"final_bin\": " + exact_number(r.final_bin) + ", \"depth\": " +
          exact_number(r.depth) + ", \"accuracy\": " + exact_number(r.acc) + ", \"clusters\": " +
          exact_number(r.clusters) + ", \"model_decisions\": " + exact_number(r.reuse) + ", \"demo_mean\": " +
-         exact_number(r.demo_mean) + ", \"bins\": " + exact_array(r.bins) + "}";
+         exact_number(r.demo_mean) + (r.asked > 0 ? ", \"asked\": " + exact_number(r.asked) : std::string()) +
+         ", \"bins\": " + exact_array(r.bins) + "}";
   }
   return s + "]";
 }
@@ -419,7 +491,7 @@ std::string raw_json(const std::vector<Row>& rows) {
 MergeOutputs summary_of(const Options& o, const std::vector<Row>& rows, double wall) {
   const std::size_t nbins = num_bins(o);
   struct PerMethod {
-    std::vector<double> js, area5, area, final_bin, depth, acc, clusters, reuse;
+    std::vector<double> js, area5, area, final_bin, depth, acc, clusters, reuse, asked;
     std::vector<std::vector<double>> bins;
   };
   std::map<std::string, PerMethod> pm;
@@ -435,6 +507,7 @@ MergeOutputs summary_of(const Options& o, const std::vector<Row>& rows, double w
     p.acc.push_back(r.acc);
     p.clusters.push_back(r.clusters);
     p.reuse.push_back(r.reuse);
+    p.asked.push_back(r.asked);
     if (r.method == o.methods.front()) demo_means.push_back(r.demo_mean);
   }
   const bool have_np = pm.count("no-prior") != 0;
@@ -466,6 +539,7 @@ MergeOutputs summary_of(const Options& o, const std::vector<Row>& rows, double w
                 std::to_string(o.range.second - o.range.first) + " trials, 95 % CI)",
             "training time (simulated hours)", "episode duration (s)", {}};
   std::string csv = "method,trial,bin_start_h,mean_duration_s\n";
+  std::string notes;  // after the table: what the -ask methods asked
   bool first_method = true;
   for (const auto& m : o.methods) {
     PerMethod& p = pm[m];
@@ -497,6 +571,7 @@ MergeOutputs summary_of(const Options& o, const std::vector<Row>& rows, double w
             ",\n   \"tree_depth\": " + json_number(nanmean(p.depth)) + ", \"accuracy\": " + json_number(nanmean(p.acc)) +
             ", \"clusters_per_action\": " + json_number(nanmean(p.clusters)) +
             ", \"model_decisions\": " + json_number(nanmean(p.reuse)) +
+            (ex::drop_method(m).ask ? ", \"asked\": " + json_number(nanmean(p.asked)) : std::string()) +
             ",\n   \"curve\": {\"bin_start_h\": " + json_array(curve.bin_start) + ", \"mean\": " +
             json_array(curve.mean) + ", \"ci95\": " + json_array(curve.ci95) + "}}";
     first_method = false;
@@ -506,6 +581,7 @@ MergeOutputs summary_of(const Options& o, const std::vector<Row>& rows, double w
              cell(a.ci95, "%.1f") + " | " + cell(a.p_no_prior, "%.2g") + " | " + cell(a.p_hat, "%.2g") + " | " +
              cell(fin.mean, "%.2f") + " | " + cell(nanmean(p.depth), "%.1f") + " | " +
              cell(nanmean(p.acc) * 100, "%.1f %%") + " | " + cell(nanmean(p.clusters), "%.1f") + " |\n";
+    if (ex::drop_method(m).ask) notes += "\n" + m + ": " + cell(nanmean(p.asked), "%.1f") + " pairs asked a trial (mean).\n";
   }
   json += "\n },\n \"trials_total\": " + std::to_string(o.trials) + ", \"settings\": " + settings_of(o) +
           ",\n \"raw\": " + raw_json(rows) + "}\n";
@@ -517,7 +593,7 @@ MergeOutputs summary_of(const Options& o, const std::vector<Row>& rows, double w
               o.fixed ? "fixed point" : "float reference", static_cast<long long>(o.range.second - o.range.first),
               o.hours, wall);
   MergeOutputs out;
-  out.md = std::string(head) + table;
+  out.md = std::string(head) + table + notes;
   out.json = json;
   out.csv = csv;
   out.svg = render_svg(plot);
@@ -539,7 +615,7 @@ struct KeepawayExperiment {
     "         [--source simple-response|complex-strategy|novice|learned-policy=simple-response | --demo FILE]\n"
     "         [--trials K=10] [--hours H=20] [--seed S=1] [--threads T=2] [--trial-range A:B]\n"
     "         [--scalar fixed|float=fixed] [--params paper|framework=paper] [--era v19|2003=v19]\n"
-    "         [--demo-episodes 20] [--jumpstart-episodes 10] [--learned-hours 2] [--phi-decay 0.999]\n"
+    "         [--demo-episodes 20] [--jumpstart-episodes 10] [--learned-hours 40] [--phi-decay 0.999]\n"
     "         [--threshold-gp 0.9] [--threshold-nn 0.6] [--threshold-dt 0.85]\n"
     "         [--gp-confidence posterior-cluster|posterior-action] [--gp-background-clusters 3|-1]\n"
     "         [--teachers LIST (drop-* methods: up to 3 of the sources, one prior each)]\n"
@@ -582,6 +658,7 @@ struct KeepawayExperiment {
     row.clusters = r.number(v, "clusters");
     row.reuse = r.number(v, "model_decisions");
     row.demo_mean = r.number(v, "demo_mean");
+    row.asked = v.find("asked") != nullptr ? r.number(v, "asked") : 0;
   }
   static MergeOutputs summarize(const Options& o, const std::vector<Row>& rows, double wall) {
     return summary_of(o, rows, wall);

@@ -145,6 +145,21 @@ struct MarioTask {
         [&](const Env& env) { return mario::policy_action(mario::Policy::forward_jumper, env.features(), rng); },
         mean_score);
   }
+  /// -ask methods: the scripted player answers a state as it plays (slips and its fire timing included).
+  struct Persona {
+    mario::ScriptedPlayer player;
+    std::size_t answer(const std::array<Q16_16, NUM_FEATURES>& x) {  // the model's view: the features as Q16.16
+      mario::Features f{};
+      for (std::size_t i = 0; i < NUM_FEATURES; ++i) f[i] = static_cast<std::uint8_t>(x[i].to_int());
+      return player.act(f);
+    }
+  };
+  static Persona make_persona(const mario::Level&, std::uint64_t seed) {
+    return {mario::ScriptedPlayer(seed ^ 0x61736b73ULL)};  // "asks"
+  }
+  static void row(const std::array<Q16_16, NUM_FEATURES>& x, std::vector<double>& out) {
+    for (const auto& v : x) out.push_back(v.to_double());
+  }
   template <class A>
   static mario::EpisodeResult episode(Env& env, const mario::Level& level, A& agent, Pcg32&) {
     return mario::run_episode(env, level, agent);

@@ -10,6 +10,7 @@
 #include "chatrl/drop.hpp"
 #include "chatrl/ppr.hpp"
 
+#include <cstdint>
 #include <string>
 #include <utility>
 #include <vector>
@@ -17,18 +18,27 @@
 namespace chatrl::bench::experiment {
 
 /// A DRoP method (drop.hpp): drop-hard / drop-soft with the raw-reward update, -dcu for the confidence-weighted
-/// one. Its prior is the --drop-model fit of the trial's demonstration.
+/// one. Its prior is the --drop-model fit of the trial's demonstration. A final -ask asks the demonstrator during
+/// learning (asking.hpp, --ask-budget pairs at most); -more instead records the same number of extra pairs up
+/// front (the demonstrator's next episodes, cut to --ask-budget rows), the comparison issue 19 asks for.
 struct DropMethod {
   bool is_drop = false;
   DropRule rule = DropRule::hard;
   DropUpdate update = DropUpdate::raw;
+  bool ask = false, more = false;
 };
-inline DropMethod drop_method(const std::string& m) {
+inline DropMethod drop_method(std::string m) {
   DropMethod d;
   if (m.rfind("drop-", 0) != 0) return d;
   d.is_drop = true;
+  auto ends = [&m](const char* tail) {
+    const std::string t = tail;
+    return m.size() > t.size() && m.compare(m.size() - t.size(), t.size(), t) == 0;
+  };
+  if (ends("-ask")) d.ask = true, m.resize(m.size() - 4);
+  if (ends("-more")) d.more = true, m.resize(m.size() - 5);
   d.rule = m.rfind("drop-soft", 0) == 0 ? DropRule::soft : DropRule::hard;
-  d.update = m.size() > 4 && m.compare(m.size() - 4, 4, "-dcu") == 0 ? DropUpdate::confidence_weighted : DropUpdate::raw;
+  d.update = ends("-dcu") ? DropUpdate::confidence_weighted : DropUpdate::raw;
   return d;
 }
 
@@ -46,6 +56,8 @@ struct ReuseOptions {
   double drop_explore = -1;  ///< < 0: the learner's epsilon
   DropBootstrap bootstrap = DropBootstrap::same_source;
   DropOwn own = DropOwn::learned;
+  std::int64_t ask_budget = 500;  ///< -ask / -more methods: demonstration pairs asked for (or recorded up front)
+  double ask_fraction = 0.5;      ///< -ask: "no source trusted": max_k C_k(s) <= this x the run's largest
 };
 
 inline ReuseOptions parse_reuse(const Args& args, LowConfidence low_default, const std::string& model_default) {
@@ -63,6 +75,8 @@ inline ReuseOptions parse_reuse(const Args& args, LowConfidence low_default, con
   r.bootstrap = args.choice("drop-bootstrap", "same", {"best", "same"}) == "best" ? DropBootstrap::best_source
                                                                                  : DropBootstrap::same_source;
   r.own = args.choice("drop-own", "learned", {"learned", "q"}) == "q" ? DropOwn::q_value : DropOwn::learned;
+  r.ask_budget = args.integer("ask-budget", 500, 1, 100000000);
+  r.ask_fraction = args.real("ask-fraction", 0.5, 0, 1);
   return r;
 }
 
@@ -76,6 +90,8 @@ inline std::vector<std::pair<std::string, std::string>> reuse_settings(const Reu
   if (r.drop_explore >= 0) kv.emplace_back("drop-explore", exact_number(r.drop_explore));
   if (r.bootstrap != DropBootstrap::same_source) kv.emplace_back("drop-bootstrap", "best");
   if (r.own != DropOwn::learned) kv.emplace_back("drop-own", "q");
+  if (r.ask_budget != 500) kv.emplace_back("ask-budget", std::to_string(r.ask_budget));
+  if (r.ask_fraction != 0.5) kv.emplace_back("ask-fraction", exact_number(r.ask_fraction));
   return kv;
 }
 
@@ -85,6 +101,8 @@ inline constexpr const char* REUSE_HELP =
     "methods drop-hard, drop-soft, drop-hard-dcu, drop-soft-dcu (online confidence, core's drop.hpp) with\n"
     "[--drop-model gphat|nnhat|dthat|hat1 (default: the domain's)] [--drop-beta B (default: the learner's alpha)]\n"
     "[--drop-bootstrap same|best=same] [--drop-own learned|q=learned] [--drop-explore E (hard rule: a random\n"
-    "source with probability E; default: the learner's epsilon)].\n";
+    "source with probability E; default: the learner's epsilon)]. Asking: drop-hard-ask asks the demonstrator\n"
+    "where no source is trusted and the model is unsure, refitting between episodes; drop-hard-more records the\n"
+    "same number of extra pairs up front [--ask-budget N=500] [--ask-fraction F=0.5].\n";
 
 }  // namespace chatrl::bench::experiment

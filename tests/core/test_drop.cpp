@@ -175,6 +175,67 @@ TEST_CASE("drop: the hard decision drops a prior that loses and keeps one that w
   }
 }
 
+namespace {
+/// An Ask hook that answers `action` while its budget lasts, keeping the confidences it was shown.
+struct CountingAsk {
+  std::size_t action = 1;
+  int budget = 0;
+  int calls = 0;
+  double last_c0 = -1;
+  template <class Values>
+  bool answer(const Obs&, const Values& c, std::size_t& a) {
+    ++calls;
+    last_c0 = c[0].to_double();
+    if (budget == 0) return false;
+    --budget;
+    a = action;
+    return true;
+  }
+};
+}  // namespace
+
+TEST_CASE("drop: an Ask hook's answers are executed and credited to the first prior, then the rule takes over",
+          "[drop]") {
+  using W = Q16_16;
+  using AskDrop = chatrl::DropSelector<Stump, 1, ToyTable<W>, 1, chatrl::Probability, CountingAsk>;
+  using AskAgent = chatrl::Agent<ToySpec<W>, AskDrop>;
+  const Stump bad = always(0, 0.9);  // the model says the -1 action; the demonstrator asked says +1
+  auto table = std::make_unique<ToyTable<W>>();
+  CountingAsk ask;
+  ask.budget = 5;
+  chatrl::Pcg32 rng(3, 4);
+  AskAgent agent(toy_params<W>(),
+                 AskDrop(drop_params<W>(chatrl::DropRule::hard, chatrl::DropUpdate::raw, 0.0), {&bad}, *table, &ask),
+                 rng);
+  int total = 0;
+  for (int e = 0; e < 5; ++e) {
+    const std::size_t a = agent.start(Obs{Q16_16::from_int(0)});
+    CHECK(a == 1);  // the asked answer, not the model's action 0
+    total += 1;
+    agent.end(W::from_int(1));
+  }
+  CHECK(total == 5);
+  CHECK(agent.selector().asked() == 5);
+  CHECK(agent.selector().acted()[0] == 5);  // credited to the prior
+  CHECK(agent.counts().model == 5);
+  // C_0(0) after five +1 terminal updates at beta 1/2: 1 - 2^-5.
+  CHECK(table->weights[0][0].to_double() == Approx(1 - 1.0 / 32).margin(1e-4));
+  CHECK(ask.last_c0 == Approx(1 - 1.0 / 16).margin(1e-4));  // the hook saw the confidences before the update
+  // Budget spent: the hard rule follows the prior (C_0 > C_1 = 0), whose model says 0.
+  CHECK(agent.start(Obs{Q16_16::from_int(0)}) == 0);
+  CHECK(ask.calls == 6);
+  CHECK(agent.selector().asked() == 5);
+  agent.end(W::from_int(-1));
+  // The same selector without a hook (nullptr) never asks.
+  auto table2 = std::make_unique<ToyTable<W>>();
+  chatrl::Pcg32 rng2(3, 4);
+  AskAgent silent(toy_params<W>(),
+                  AskDrop(drop_params<W>(chatrl::DropRule::hard, chatrl::DropUpdate::raw, 0.0), {&bad}, *table2),
+                  rng2);
+  CHECK(silent.start(Obs{Q16_16::from_int(0)}) == 0);
+  CHECK(silent.selector().asked() == 0);
+}
+
 TEST_CASE("drop: with DropOwn::q_value the agent's confidence is max_a Q(s, a), trained whoever acted", "[drop]") {
   using W = Q16_16;
   const Stump bad = always(0, 0.9);

@@ -194,7 +194,7 @@ struct KeepawayOptions {
   long long episodes = 20;
   std::uint64_t seed = 1;
   ka::Era era = ka::Era::v19;
-  double train_hours = 3.0;
+  double train_hours = 40.0;
 };
 
 template <class Brain>
@@ -219,7 +219,11 @@ inline Demo record_keepaway(const KeepawayOptions& o, std::vector<double>& durat
   if (o.source == "learned-policy") meta.emplace_back("train_hours", fmt(o.train_hours, 2));
   Demo d = empty_demo("keepaway", meta);
   if (o.source == "learned-policy") {
-    auto keepers = train_keepers(o.train_hours, o.seed, o.era, err);
+    LearnedSpec spec;
+    spec.hours = o.train_hours;
+    LearnedReport report;
+    auto keepers = train_keepers(spec, o.seed, o.era, &err, &report);
+    d.extra_meta.emplace_back("best_checkpoint_h", fmt(report.best_hour, 2));
     durations = play_keepaway(*keepers, d, o.episodes, o.seed, o.era, err);
   } else {
     const ka::DemonstratorKind kind = o.source == "simple-response"    ? ka::DemonstratorKind::simple_response
@@ -355,7 +359,7 @@ inline const std::vector<OptionSpec>& record_options() {
       {"seed", false, "run seed: simulator, demonstrator and learner streams (default 1)"},
       {"out", false, "output demonstration (.csv chatrl-demo v1, or .arff); written via OUT.tmp, then renamed"},
       {"era", false, "keepaway: v19 (default) | 2003 rules"},
-      {"train-hours", false, "keepaway learned-policy: simulated hours of SARSA training first (default 3)"},
+      {"train-hours", false, "keepaway learned-policy: simulated hours of SARSA training, the best hourly checkpoint kept (default 40)"},
       {"level-seed", false, "mario: level seed, difficulty 0 (default 0, the learning level)"},
       {"train-episodes", false, "mario learned-policy: Q-learning episodes first (default 2000)"},
       {"play-epsilon", false, "mario learned-policy: random action probability while recording (default 0: greedy)"},
@@ -414,7 +418,7 @@ inline int cmd_record(const std::vector<std::string>& argv, std::ostream& out, s
     o.episodes = episodes;
     o.seed = seed;
     o.era = parse_era(args.get("era", "v19"));
-    o.train_hours = args.number("train-hours", 3.0);
+    o.train_hours = args.number("train-hours", 40.0);
     if (!(o.train_hours > 0 && o.train_hours <= 1000)) throw Error("option '--train-hours' must be in (0, 1000]");
     check_writable(path);
     d = record::record_keepaway(o, per_episode, err);

@@ -37,6 +37,11 @@
 //     action is counted as a model decision, so the JSON fields are those of PPR.
 //   - The main learner is untouched: it learns from every executed action at its own alpha (the
 //     reimplementation also scales alpha by the prior's confidence; that is not done here).
+//   - Asking for demonstrations (IJCAI's "selectively request additional demonstrations"): an optional Ask hook
+//     sees each decision's confidences before the rule does and may answer with the demonstrator's own action;
+//     that action is executed and credited to the first prior (the demonstrator's model), so C_0 learns the
+//     return of following the demonstrator there. Which states ask, the budget and the refit of the model are the
+//     hook's (host side, bench/asking.hpp); NoAsk, the default, compiles to nothing.
 // Cost per decision: (K + 1) sums of n tile weights for the decision and one (same_source) or K + 1 (best_source)
 // for the bootstrap, one model query when a prior acts, n adds for the update (M4: 3,602 instructions with
 // Cartpole's 16 tiles and a GPHAT prior, cartpole-bench). Draws: hard one (two when exploring sources), soft
@@ -74,6 +79,9 @@ struct DropParams {
   Unit explore{};  ///< hard rule: the chance of a uniformly random source instead of the best
 };
 
+/// No demonstration requests (the default hook, and the MCU's).
+struct NoAsk {};
+
 /// The confidence weights: NumSources x Memory (the priors, then the agent's own source), zero at start.
 template <class Weight, std::size_t NumSources, std::size_t Memory>
 struct DropTable {
@@ -92,8 +100,10 @@ constexpr S tanh_unit(S x) noexcept {
 }
 
 /// DRoP over K priors (each a confidence model; all of one type, held by pointer like PprSelector's) and the
-/// agent's own Q. Table is a DropTable<Weight, K + 1, M>; NumActive the agent's active tiles per state.
-template <class Model, std::size_t K, class Table, std::size_t NumActive, class P = Probability>
+/// agent's own Q. Table is a DropTable<Weight, K + 1, M>; NumActive the agent's active tiles per state. Ask: NoAsk,
+/// or a hook with `bool answer(const Obs&, const Values& confidences, std::size_t& action)` that returns true
+/// (and an action below N) when it asked the demonstrator, held by pointer.
+template <class Model, std::size_t K, class Table, std::size_t NumActive, class P = Probability, class Ask = NoAsk>
 class DropSelector {
  public:
   static constexpr bool LEARNS = true;  ///< the agent passes its tiles and feeds learn() / learn_terminal()
@@ -108,8 +118,10 @@ class DropSelector {
   static_assert(K >= 1, "DRoP needs at least one prior");
   static_assert(Table::NUM_SOURCES == K + 1, "the table holds one row per prior and one for the agent");
 
-  constexpr DropSelector(Params p, const std::array<const Model*, K>& priors, Table& table) noexcept
-      : params_(p), beta_n_(p.beta / static_cast<std::int32_t>(NumActive)), priors_(priors), table_(&table) {}
+  constexpr DropSelector(Params p, const std::array<const Model*, K>& priors, Table& table,
+                         Ask* ask = nullptr) noexcept
+      : params_(p), beta_n_(p.beta / static_cast<std::int32_t>(NumActive)), priors_(priors), table_(&table),
+        ask_(ask) {}
 
   /// C_k(s) for every source at these tiles (q: Q(s, .), the agent's own confidence under DropOwn::q_value).
   template <class V, std::size_t N>
@@ -131,6 +143,17 @@ class DropSelector {
   constexpr std::size_t select(const Obs& obs, const Tiles& tiles, const std::array<V, N>& q, Pcg32& rng,
                                bool& greedy) noexcept {
     const Values c = confidences(tiles, q);
+    if constexpr (!std::is_same_v<Ask, NoAsk>) {
+      std::size_t asked = N;
+      if (ask_ != nullptr && ask_->answer(obs, c, asked) && asked < N) {
+        ++counts_.model;
+        ++acted_[0];
+        ++asked_;
+        greedy = true;
+        last_ = {true, 0, c[0], Unit::one(), tiles};
+        return asked;
+      }
+    }
     std::size_t source = params_.rule == DropRule::hard ? pick_hard(c, rng) : pick_soft(c, rng);
     std::size_t action = N;
     Unit offline = Unit::one();
@@ -184,8 +207,10 @@ class DropSelector {
   constexpr void end_episode() noexcept { last_.valid = false; }
 
   constexpr const PprCounts& counts() const noexcept { return counts_; }
-  /// Decisions taken by each source (the priors, then the agent's own).
+  /// Decisions taken by each source (the priors, then the agent's own); asked ones count for the first prior.
   constexpr const std::array<std::uint64_t, K + 1>& acted() const noexcept { return acted_; }
+  /// Decisions the Ask hook answered.
+  constexpr std::uint64_t asked() const noexcept { return asked_; }
   constexpr const Params& params() const noexcept { return params_; }
   constexpr const Table& table() const noexcept { return *table_; }
 
@@ -255,9 +280,11 @@ class DropSelector {
   Unit beta_n_;
   std::array<const Model*, K> priors_;
   Table* table_;
+  Ask* ask_;
   Last last_{};
   PprCounts counts_{};
   std::array<std::uint64_t, K + 1> acted_{};
+  std::uint64_t asked_ = 0;
 };
 
 }  // namespace chatrl

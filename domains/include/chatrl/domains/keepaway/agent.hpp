@@ -123,6 +123,16 @@ class Keepers : private detail::HiveTable<QFunction<W, NUM_ACTIONS, Memory>, Tab
   /// When false, actions are greedy and nothing is learned.
   void set_learning(bool on) noexcept { learning_ = on; }
 
+  /// Takes other's action values (weight tables), nothing else: a checkpoint of a learning run, to be played
+  /// greedily (set_learning(false)). Traces and SMDP bookkeeping stay this object's; call between episodes.
+  void copy_values_from(const Keepers& other) noexcept {
+    if constexpr (Tables == KeeperTables::shared) {
+      this->hive = other.hive;
+    } else {
+      for (int k = 0; k < NUM_KEEPERS; ++k) agent(k).learner().q() = other.learner_of(k).q();
+    }
+  }
+
   template <class S>
   std::size_t start(int keeper, const Features<S>& f) noexcept {
     ++decisions_;

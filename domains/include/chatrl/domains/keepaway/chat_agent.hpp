@@ -78,20 +78,22 @@ struct DropTables {
   using Table = DropTable<W, K + 1, Memory>;
   std::array<Table, NUM_KEEPERS> drop_tables{};
 };
-template <class W, class Model, std::size_t K, std::size_t Memory>
-using drop_selector_t =
-    DropSelector<Model, K, DropTable<W, K + 1, Memory>, TileCoder<KeepawayCmac<Memory>>::NUM_ACTIVE, probability_t<W>>;
+template <class W, class Model, std::size_t K, std::size_t Memory, class Ask = NoAsk>
+using drop_selector_t = DropSelector<Model, K, DropTable<W, K + 1, Memory>, TileCoder<KeepawayCmac<Memory>>::NUM_ACTIVE,
+                                     probability_t<W>, Ask>;
 }  // namespace detail
 
 /// DRoP keepers over K priors: W the weight format, Model the priors' confidence model type (held by pointer: they
 /// must outlive the keepers). RAM: LearningKeepers' plus 3 x (K + 1) x Memory x sizeof(W) confidence weights
 /// (3 x 128 KiB for one prior at 2^14, Q16.16).
-template <class W, class Model, std::size_t K = 1, std::size_t Memory = DEFAULT_MEMORY>
+/// Ask: drop.hpp's demonstration-request hook (NoAsk: none), one for the three keepers (one demonstrator, one
+/// budget).
+template <class W, class Model, std::size_t K = 1, std::size_t Memory = DEFAULT_MEMORY, class Ask = NoAsk>
 class DropKeepers
     : private detail::DropTables<W, K, Memory>,
-      public Keepers<W, Memory, KeeperTables::per_keeper, detail::drop_selector_t<W, Model, K, Memory>> {
+      public Keepers<W, Memory, KeeperTables::per_keeper, detail::drop_selector_t<W, Model, K, Memory, Ask>> {
   using Tables = detail::DropTables<W, K, Memory>;
-  using Selector = detail::drop_selector_t<W, Model, K, Memory>;
+  using Selector = detail::drop_selector_t<W, Model, K, Memory, Ask>;
   using Base = Keepers<W, Memory, KeeperTables::per_keeper, Selector>;
 
  public:
@@ -111,15 +113,18 @@ class DropKeepers
             DropOwn::learned, Unit::from_ratio(1, 1000)};
   }
 
-  DropKeepers(Params p, const DropParamsType& drop, const Priors& priors, std::uint64_t seed) noexcept
-      : Tables(), Base(p.learner, selectors(drop, priors, *this), seed) {}
+  DropKeepers(Params p, const DropParamsType& drop, const Priors& priors, std::uint64_t seed,
+              Ask* ask = nullptr) noexcept
+      : Tables(), Base(p.learner, selectors(drop, priors, *this, ask), seed) {}
 
   /// Keeper k's selector: its confidence tables and the decisions each source took.
   const Selector& selector_of(int keeper) const noexcept { return this->agent_of(keeper).selector(); }
 
  private:
-  static std::array<Selector, NUM_KEEPERS> selectors(const DropParamsType& d, const Priors& m, Tables& t) noexcept {
-    return {Selector(d, m, t.drop_tables[0]), Selector(d, m, t.drop_tables[1]), Selector(d, m, t.drop_tables[2])};
+  static std::array<Selector, NUM_KEEPERS> selectors(const DropParamsType& d, const Priors& m, Tables& t,
+                                                      Ask* ask) noexcept {
+    return {Selector(d, m, t.drop_tables[0], ask), Selector(d, m, t.drop_tables[1], ask),
+            Selector(d, m, t.drop_tables[2], ask)};
   }
 };
 
