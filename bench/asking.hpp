@@ -46,7 +46,7 @@ class RefitModel : public HostModel {
 /// How much and where to ask (--ask-budget, --ask-fraction; the refit batch).
 struct AskOptions {
   std::int64_t budget = 500;     ///< requests per trial
-  double fraction = 0.5;         ///< "no source trusted here": max_k C_k(s) <= fraction x the run's largest
+  double fraction = 0.9;         ///< "no source trusted here": max_k C_k(s) <= fraction x the run's largest
   std::int64_t refit_every = 100;  ///< pending pairs that trigger a refit between episodes
 };
 

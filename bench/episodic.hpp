@@ -120,6 +120,7 @@ class MethodAgent {
   using Single = typename Task::template Agent<PprSelector<Ref, P>>;
   using Multi = typename Task::template Agent<PprSelector<Ens, P>>;
   using Unit = typename Plain::Unit;
+  using Weight = typename Plain::Weight;
   /// DRoP over K priors (drop-* methods; K > 1 with --teachers).
   template <std::size_t K>
   using DropTbl = DropTable<typename Plain::Weight, K + 1, Plain::MEMORY>;
@@ -137,13 +138,14 @@ class MethodAgent {
   /// first is `model`'s demonstration's), at most MAX_TEACHERS; ask: a drop-*-ask method's hook (one prior).
   MethodAgent(Pcg32& rng, const PprParams<P, P>& ppr, const std::string& method, const HostModel* model,
               const DropParams<Unit>& drop = {}, const std::vector<const HostModel*>& teachers = {},
-              Ask* ask = nullptr)
-      : ref_(model) {
+              Ask* ask = nullptr, double optimism = 0)
+      : ref_(model), optimism_(optimism) {
     const auto params = Task::default_params();
     if (model == nullptr) {
       plain_ = std::make_unique<Plain>(params, Task::default_selector(), rng);
     } else if (ex::drop_method(method).is_drop && ask != nullptr) {
       table1_ = std::make_unique<DropTbl<1>>();
+      if (optimism_ > 0) drop_optimistic_start<Plain::NUM_ACTIVE>(*table1_, Weight::from_double(optimism_));
       asking_ = std::make_unique<Asking>(params, AskSel(drop, {&ref_}, *table1_, ask), rng);
     } else if (ex::drop_method(method).is_drop) {
       for (std::size_t k = 0; k < teachers.size() && k < MAX_TEACHERS; ++k) refs_[k] = Ref(teachers[k]);
@@ -184,10 +186,10 @@ class MethodAgent {
 
  private:
   template <std::size_t K>
-  static void make_drop(const LearnerParams<Unit>& params, const DropParams<Unit>& drop,
-                        const std::array<const Ref*, K>& priors, Pcg32& rng, std::unique_ptr<Dropping<K>>& agent,
-                        std::unique_ptr<DropTbl<K>>& table) {
+  void make_drop(const LearnerParams<Unit>& params, const DropParams<Unit>& drop, const std::array<const Ref*, K>& priors,
+                 Pcg32& rng, std::unique_ptr<Dropping<K>>& agent, std::unique_ptr<DropTbl<K>>& table) {
     table = std::make_unique<DropTbl<K>>();
+    if (optimism_ > 0) drop_optimistic_start<Plain::NUM_ACTIVE>(*table, Weight::from_double(optimism_));
     agent = std::make_unique<Dropping<K>>(params, DropSel<K>(drop, priors, *table), rng);
   }
   /// fn on the one agent this method runs (self: this object, const or not).
@@ -203,6 +205,7 @@ class MethodAgent {
   }
 
   Ref ref_;
+  double optimism_;
   std::array<Ref, MAX_TEACHERS> refs_{Ref(nullptr), Ref(nullptr), Ref(nullptr)};
   std::unique_ptr<Ens> ens_;
   std::unique_ptr<Plain> plain_;
@@ -294,17 +297,8 @@ struct Episodic {
     o.phi_decay = args.real("phi-decay", Task::DEFAULT_PHI_DECAY, 0, 1);
     o.reuse = ex::parse_reuse(args, Task::LOW_CONFIDENCE, Task::DROP_MODEL);
 
-    const std::string teachers = args.str("teachers", "");
-    if (!teachers.empty()) {
-      std::stringstream ss(teachers);
-      for (std::string t; std::getline(ss, t, ',');) {
-        if (!Task::is_teacher(t))
-          throw UsageError("--teachers: unknown teacher '" + t + "' (" + Task::NAME + ": " + Task::TEACHERS + ")");
-        o.teachers.push_back(t);
-      }
-      if (o.teachers.empty() || o.teachers.size() > MethodAgent<Task>::MAX_TEACHERS)
-        throw UsageError("--teachers: 1 to 3 teachers, got '" + teachers + "'");
-    }
+    o.teachers = ex::parse_teachers(args.str("teachers", ""), Task::is_teacher, Task::NAME, Task::TEACHERS,
+                                    MethodAgent<Task>::MAX_TEACHERS);
     for (const auto& m : o.methods) {
       const ex::DropMethod d = ex::drop_method(m);
       if (d.ask && !has_persona<Task>::value)
@@ -405,7 +399,7 @@ struct Episodic {
     }
     const HostModel* model = refit ? refit.get() : teachers.empty() ? fit.model.get() : teachers.front();
     MethodAgent<Task> agent(rng, ppr_params(o.phi_decay, fit.threshold, o.reuse.decay, o.reuse.low), job.method,
-                            model, drop_params(o, job.method), teachers, asker.get());
+                            model, drop_params(o, job.method), teachers, asker.get(), o.reuse.drop_optimism);
     for (std::int64_t e = 0; e < o.episodes; ++e) {
       const double y = Task::performance(agent.episode(*env, *ctx, rng));
       job.curve.t.push_back(static_cast<double>(e));

@@ -244,6 +244,7 @@ ex::Curve learn_drop(const Options& o, const std::array<const Model*, NP>& prior
   dp.own = o.reuse.own;
   if (o.reuse.drop_explore >= 0) dp.explore = K::Unit::from_double(o.reuse.drop_explore);
   auto keepers = std::make_unique<K>(K::params_of(o.params), dp, priors, seed, ask);  // over 1.3 MB: on the heap
+  if (o.reuse.drop_optimism > 0) keepers->optimistic_start(W::from_double(o.reuse.drop_optimism));
   return play<S>(o, *keepers, seed, counts, between);
 }
 
@@ -372,17 +373,12 @@ Options parse_options(const Args& args) {
   // DRoP's prior: the J48 with leaf accuracy (a policy over Hold and both passes; GPHAT's classifiers cover the
   // passes only, Hold being CHAT's a0), chosen on held-out seeds (bench/README.md).
   o.reuse = ex::parse_reuse(args, LowConfidence::default_action, "dthat");
-  const std::string teachers = args.str("teachers", "");
-  if (!teachers.empty()) {
-    std::stringstream ss(teachers);
-    for (std::string t; std::getline(ss, t, ',');) {
-      if (t != "simple-response" && t != "complex-strategy" && t != "novice" && t != "learned-policy")
-        throw UsageError("--teachers: unknown teacher '" + t +
-                         "' (keepaway: simple-response,complex-strategy,novice,learned-policy)");
-      o.teachers.push_back(t);
-    }
-    if (o.teachers.empty() || o.teachers.size() > 3) throw UsageError("--teachers: 1 to 3 teachers, got '" + teachers + "'");
-  }
+  o.teachers = ex::parse_teachers(
+      args.str("teachers", ""),
+      [](const std::string& t) {
+        return t == "simple-response" || t == "complex-strategy" || t == "novice" || t == "learned-policy";
+      },
+      "keepaway", "simple-response,complex-strategy,novice,learned-policy", 3);
   for (const auto& m : o.methods) {
     const ex::DropMethod d = ex::drop_method(m);
     if ((d.ask || d.more) && (!o.demo_path.empty() || !o.teachers.empty()))

@@ -54,7 +54,8 @@ class Progress {
     if (done < total_ && std::chrono::duration<double>(now - last_).count() < 0.5) return;
     last_ = now;
     const double rate = elapsed > 0 ? static_cast<double>(done) / elapsed : 0.0;
-    const double eta = rate > 0 ? static_cast<double>(total_ - done) / rate : 0.0;
+    const std::size_t left = done < total_ ? total_ - done : 0;  // a unit of simulated time can overshoot
+    const double eta = rate > 0 ? static_cast<double>(left) / rate : 0.0;
     std::fprintf(stderr, "%s: %zu/%zu, %.1f/s, ETA %.0f s\n", label_.c_str(), done, total_, rate, eta);
   }
 

@@ -11,6 +11,7 @@
 #include "chatrl/ppr.hpp"
 
 #include <cstdint>
+#include <sstream>
 #include <string>
 #include <utility>
 #include <vector>
@@ -56,8 +57,9 @@ struct ReuseOptions {
   double drop_explore = -1;  ///< < 0: the learner's epsilon
   DropBootstrap bootstrap = DropBootstrap::same_source;
   DropOwn own = DropOwn::learned;
+  double drop_optimism = 0;  ///< > 0: every confidence starts there (drop_optimistic_start), in reward units
   std::int64_t ask_budget = 500;  ///< -ask / -more methods: demonstration pairs asked for (or recorded up front)
-  double ask_fraction = 0.5;      ///< -ask: "no source trusted": max_k C_k(s) <= this x the run's largest
+  double ask_fraction = 0.9;      ///< -ask: "no source trusted": max_k C_k(s) <= this x the run's largest (seed 101)
 };
 
 inline ReuseOptions parse_reuse(const Args& args, LowConfidence low_default, const std::string& model_default) {
@@ -75,9 +77,26 @@ inline ReuseOptions parse_reuse(const Args& args, LowConfidence low_default, con
   r.bootstrap = args.choice("drop-bootstrap", "same", {"best", "same"}) == "best" ? DropBootstrap::best_source
                                                                                  : DropBootstrap::same_source;
   r.own = args.choice("drop-own", "learned", {"learned", "q"}) == "q" ? DropOwn::q_value : DropOwn::learned;
+  r.drop_optimism = args.real("drop-optimism", 0, 0, 30000);
   r.ask_budget = args.integer("ask-budget", 500, 1, 100000000);
-  r.ask_fraction = args.real("ask-fraction", 0.5, 0, 1);
+  r.ask_fraction = args.real("ask-fraction", 0.9, 0, 1);
   return r;
+}
+
+/// --teachers A,B[,C]: the drop-* methods' priors, each known to is_teacher; `known` lists them for the message.
+template <class IsTeacher>
+std::vector<std::string> parse_teachers(const std::string& list, IsTeacher is_teacher, const std::string& domain,
+                                        const std::string& known, std::size_t max_teachers) {
+  std::vector<std::string> out;
+  if (list.empty()) return out;
+  std::stringstream ss(list);
+  for (std::string t; std::getline(ss, t, ',');) {
+    if (!is_teacher(t)) throw UsageError("--teachers: unknown teacher '" + t + "' (" + domain + ": " + known + ")");
+    out.push_back(t);
+  }
+  if (out.empty() || out.size() > max_teachers)
+    throw UsageError("--teachers: 1 to " + std::to_string(max_teachers) + " teachers, got '" + list + "'");
+  return out;
 }
 
 /// The reuse options that differ from their defaults, as settings pairs.
@@ -90,8 +109,9 @@ inline std::vector<std::pair<std::string, std::string>> reuse_settings(const Reu
   if (r.drop_explore >= 0) kv.emplace_back("drop-explore", exact_number(r.drop_explore));
   if (r.bootstrap != DropBootstrap::same_source) kv.emplace_back("drop-bootstrap", "best");
   if (r.own != DropOwn::learned) kv.emplace_back("drop-own", "q");
+  if (r.drop_optimism > 0) kv.emplace_back("drop-optimism", exact_number(r.drop_optimism));
   if (r.ask_budget != 500) kv.emplace_back("ask-budget", std::to_string(r.ask_budget));
-  if (r.ask_fraction != 0.5) kv.emplace_back("ask-fraction", exact_number(r.ask_fraction));
+  if (r.ask_fraction != 0.9) kv.emplace_back("ask-fraction", exact_number(r.ask_fraction));
   return kv;
 }
 
@@ -101,8 +121,9 @@ inline constexpr const char* REUSE_HELP =
     "methods drop-hard, drop-soft, drop-hard-dcu, drop-soft-dcu (online confidence, core's drop.hpp) with\n"
     "[--drop-model gphat|nnhat|dthat|hat1 (default: the domain's)] [--drop-beta B (default: the learner's alpha)]\n"
     "[--drop-bootstrap same|best=same] [--drop-own learned|q=learned] [--drop-explore E (hard rule: a random\n"
-    "source with probability E; default: the learner's epsilon)]. Asking: drop-hard-ask asks the demonstrator\n"
+    "source with probability E; default: the learner's epsilon)] [--drop-optimism C0 (every confidence starts at\n"
+    "C0, reward units; default 0)]. Asking: drop-hard-ask asks the demonstrator\n"
     "where no source is trusted and the model is unsure, refitting between episodes; drop-hard-more records the\n"
-    "same number of extra pairs up front [--ask-budget N=500] [--ask-fraction F=0.5].\n";
+    "same number of extra pairs up front [--ask-budget N=500] [--ask-fraction F=0.9].\n";
 
 }  // namespace chatrl::bench::experiment

@@ -5,13 +5,16 @@
 # the acting source, the defaults). Per domain, every CHAT model and the four DRoP methods
 # against no-prior: OUT_DIR/<domain>.{md,json,csv,svg} (Keepaway: one per demonstration); then several teachers:
 # drop-hard with the good teacher alone, the bad one alone, and both (OUT_DIR/teachers_<domain>_<set>.*); float: the
-# double reference of Keepaway Simple-Response (OUT_DIR/keepaway_simple-response_float.*).
-# DOMAIN: keepaway, mario, cartpole, teachers, float (default: all five).
+# double reference of Keepaway Simple-Response (OUT_DIR/keepaway_simple-response_float.*); ask: DRoP-hard asking its
+# demonstrator during learning against the same number of pairs recorded up front (OUT_DIR/ask_<domain>.*; --ask-fraction
+# chosen on --seed 101, the budget of 500 pairs not tuned).
+# DOMAIN: keepaway, mario, cartpole, teachers, float, ask (default: all six).
 set -eu
 B=$1
 OUT=$2
 shift 2
-DOMAINS=${*:-keepaway mario cartpole teachers float}
+DOMAINS=${*:-keepaway mario cartpole teachers float ask}
+ASK=no-prior,drop-hard,drop-hard-ask,drop-hard-more
 mkdir -p "$OUT"
 DROP=drop-hard,drop-soft,drop-hard-dcu,drop-soft-dcu
 
@@ -46,7 +49,11 @@ for d in $DOMAINS; do
       "$B" experiment --domain keepaway --source simple-response --methods no-prior,drop-hard,drop-soft --scalar float \
         --trials 10 --seed 1 --json "$OUT/keepaway_simple-response_float.json" \
         --md "$OUT/keepaway_simple-response_float.md" > /dev/null ;;
-    *) echo "reuse_runs: unknown domain '$d' (keepaway, mario, cartpole, teachers, float)" >&2; exit 2 ;;
+    ask)
+      run ask_keepaway --domain keepaway --source simple-response --methods "$ASK"
+      run ask_cartpole --domain cartpole --methods "$ASK"
+      run ask_mario --domain mario --methods "$ASK" --drop-bootstrap best ;;
+    *) echo "reuse_runs: unknown domain '$d' (keepaway, mario, cartpole, teachers, float, ask)" >&2; exit 2 ;;
   esac
 done
 echo "reuse_runs: done; tables in $OUT/*.md" >&2

@@ -236,6 +236,28 @@ TEST_CASE("drop: an Ask hook's answers are executed and credited to the first pr
   CHECK(silent.selector().asked() == 0);
 }
 
+TEST_CASE("drop: an optimistic start sets every confidence and makes the hard rule try each source", "[drop]") {
+  using W = Q16_16;
+  const Stump good = always(1, 0.9);  // +1 every time
+  auto table = std::make_unique<ToyTable<W>>();
+  chatrl::drop_optimistic_start<1>(*table, W::from_int(2));
+  for (const auto& row : table->weights)
+    for (const auto& v : row) CHECK(v == W::from_int(2));
+  chatrl::Pcg32 rng(3, 4);
+  ToyAgent<W> agent(toy_params<W>(),
+                    ToyDrop<W>(drop_params<W>(chatrl::DropRule::hard, chatrl::DropUpdate::raw, 0.0), {&good}, *table),
+                    rng);
+  bandit(agent, 1);  // a tie at 2: the prior acts, earns 1, and its C falls to 2 + (1 - 2) / 2 = 1.5
+  CHECK(table->weights[0][0].to_double() == Approx(1.5).margin(1e-4));
+  CHECK(agent.selector().acted()[1] == 0);
+  bandit(agent, 1);  // the agent's own source, still at 2, is tried: with no explore a zero start never would
+  CHECK(agent.selector().acted()[1] == 1);
+  // With a 4-tile state the weights are c0 / 4 each, so the state's confidence is c0.
+  chatrl::DropTable<W, 2, 8> wide;
+  chatrl::drop_optimistic_start<4>(wide, W::from_int(3));
+  CHECK(wide.weights[1][5].to_double() == Approx(0.75).margin(1e-9));
+}
+
 TEST_CASE("drop: with DropOwn::q_value the agent's confidence is max_a Q(s, a), trained whoever acted", "[drop]") {
   using W = Q16_16;
   const Stump bad = always(0, 0.9);

@@ -90,6 +90,16 @@ struct DropTable {
   std::array<std::array<Weight, Memory>, NumSources> weights{};
 };
 
+/// An optimistic start: every source's confidence c0 in every state (each weight c0 / n, n the active tiles per
+/// state), so that under the hard rule each source is tried in a state before it is trusted or dropped there (zero
+/// starts let the first source that earns reward keep the lead). c0 should bound the return from above.
+template <std::size_t NumActive, class Weight, std::size_t NumSources, std::size_t Memory>
+constexpr void drop_optimistic_start(DropTable<Weight, NumSources, Memory>& t, Weight c0) noexcept {
+  const Weight w = c0 / static_cast<std::int32_t>(NumActive);
+  for (auto& row : t.weights)
+    for (auto& v : row) v = w;
+}
+
 /// tanh on [-1, 1] by Lambert's continued fraction, x (15 + x^2) / (15 + 6 x^2): the same rational on every
 /// scalar (exact at 0, within 4e-4 of tanh on [-1, 1], odd, increasing).
 template <class S>

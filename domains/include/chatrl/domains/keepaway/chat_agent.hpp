@@ -117,6 +117,11 @@ class DropKeepers
               Ask* ask = nullptr) noexcept
       : Tables(), Base(p.learner, selectors(drop, priors, *this, ask), seed) {}
 
+  /// Every keeper's confidences start at c0 (drop_optimistic_start); call before the first episode.
+  void optimistic_start(W c0) noexcept {
+    for (auto& t : this->drop_tables) drop_optimistic_start<TileCoder<KeepawayCmac<Memory>>::NUM_ACTIVE>(t, c0);
+  }
+
   /// Keeper k's selector: its confidence tables and the decisions each source took.
   const Selector& selector_of(int keeper) const noexcept { return this->agent_of(keeper).selector(); }
 
