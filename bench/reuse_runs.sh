@@ -52,6 +52,9 @@ for d in $DOMAINS; do
     ask)
       run ask_keepaway --domain keepaway --source simple-response --methods "$ASK"
       run ask_cartpole --domain cartpole --methods "$ASK"
+      run ask_cartpole_mediocre --domain cartpole --source mediocre --methods "$ASK"
+      # the number of pairs Keepaway's drop-hard-ask asked (43.4 a trial at --seed 1), up front
+      run ask_keepaway_43 --domain keepaway --source simple-response --methods no-prior,drop-hard-more --ask-budget 43
       run ask_mario --domain mario --methods "$ASK" --drop-bootstrap best ;;
     *) echo "reuse_runs: unknown domain '$d' (keepaway, mario, cartpole, teachers, float, ask)" >&2; exit 2 ;;
   esac
