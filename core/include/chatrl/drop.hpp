@@ -28,7 +28,8 @@
 //     made on held-out seeds, bench/README.md "Reuse that pays").
 //   - Known weakness, measured there: every C starts at 0, so in a task whose rewards are positive the source that
 //     acts first earns confidence first and tends to keep the lead (a weak first prior is kept; an early random
-//     pick of the agent's own source can drop a good prior). Optimistic initial confidences would address it.
+//     pick of the agent's own source can drop a good prior). Optimistic initial confidences
+//     (drop_optimistic_start) were measured against it and made every tuning run worse (bench/README.md).
 //   - The agent's own confidence C_K: its own TD table (learned, as the reimplementation's CQ), or its own value
 //     estimate max_a Q(s, a) (q_value: trained by every step whoever acted, so an agent that has learned to do
 //     better than the prior somewhere takes over there; its table row is then unused).
