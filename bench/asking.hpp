@@ -20,6 +20,7 @@
 #include "chatrl/agent.hpp"
 #include "chatrl/fixed.hpp"
 
+#include <cstddef>
 #include <cstdint>
 #include <memory>
 #include <utility>
@@ -69,8 +70,11 @@ class Asker {
     const auto pred = Ref(model_).predict(x);
     if (!(pred.confidence.to_double() < threshold_)) return false;  // the model is sure here
     action = persona_.answer(x);
+    const std::size_t at = pending_x_.size();
     Task::row(x, pending_x_);
+    log_x_.insert(log_x_.end(), pending_x_.begin() + static_cast<std::ptrdiff_t>(at), pending_x_.end());
     pending_action_.push_back(static_cast<int>(action));
+    log_action_.push_back(static_cast<int>(action));
     --left_;
     ++asked_;
     return true;
@@ -93,6 +97,10 @@ class Asker {
     ++refits_;
   }
   std::int64_t asked() const { return asked_; }
+  /// Every pair asked so far, in order (the states as rows of features, the demonstrator's answers): what
+  /// `--ask-log` writes for a person to answer with `chat-train play --label`.
+  const std::vector<double>& asked_x() const { return log_x_; }
+  const std::vector<int>& asked_actions() const { return log_action_; }
   std::int64_t refits() const { return refits_; }
 
  private:
@@ -105,6 +113,8 @@ class Asker {
   double best_ = 0;
   std::vector<double> pending_x_;
   std::vector<int> pending_action_;
+  std::vector<double> log_x_;
+  std::vector<int> log_action_;
 };
 
 }  // namespace chatrl::bench::runner

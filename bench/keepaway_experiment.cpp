@@ -21,6 +21,7 @@
 #include "chatrl/domains/keepaway/demonstrators.hpp"
 #include "chatrl/domains/keepaway/players.hpp"
 #include "chatrl/host/real.hpp"
+#include "chatrl/train/demo.hpp"
 #include "chatrl/train/learned_policy.hpp"
 
 #include <algorithm>
@@ -57,6 +58,7 @@ struct Options {
   std::shared_ptr<const Demonstration> demo;  ///< --demo's rows, read and checked once before any run
   ex::ReuseOptions reuse{};
   std::vector<std::string> teachers;  ///< --teachers: the drop-* methods' priors, one demonstration each
+  std::string ask_log;                ///< --ask-log: the states the first -ask method asked about in the first trial
 };
 
 std::uint64_t trial_seed(const Options& o, std::int64_t t) { return o.seed * 1000003ULL + static_cast<std::uint64_t>(t); }
@@ -268,14 +270,23 @@ ka::DemonstratorKind kind_of(const std::string& source) {
 }
 
 struct Job {
-  std::int64_t trial;
+  std::int64_t trial = 0;
   std::string method;
   ex::Curve curve;
   ModelStats ms;
   DemoStats ds;
   chatrl::PprCounts counts;
   std::int64_t asked = 0;  ///< -ask methods: pairs the demonstrator gave
+  Demonstration asked_log;  ///< --ask-log's job: those pairs, as demonstration rows
 };
+
+/// Whether this job's asked pairs are --ask-log's: the first trial of the range, the first -ask method.
+bool logs_asks(const Options& o, const Job& job) {
+  if (o.ask_log.empty() || job.trial != o.range.first) return false;
+  for (const auto& m : o.methods)
+    if (ex::drop_method(m).ask) return m == job.method;
+  return false;
+}
 
 template <class S, class W>
 void run_job(const Options& o, Job& job) {
@@ -337,6 +348,12 @@ void run_job(const Options& o, Job& job) {
       refit.replace(make_model(o.reuse.drop_model, fit_data(demo), o, th, ms));
     });
     job.asked = asker.asked();
+    if (logs_asks(o, job)) {
+      job.asked_log = empty_demo();
+      job.asked_log.x = asker.asked_x();
+      job.asked_log.action = asker.asked_actions();
+      job.asked_log.episode.assign(job.asked_log.action.size(), 0);
+    }
   } else if (drop) {
     const Ref ref(model.get());
     job.curve = learn_drop<S, W, Ref, 1>(o, {&ref}, job.method, seed, job.counts);
@@ -397,6 +414,10 @@ Options parse_options(const Args& args) {
   o.json_path = args.str("json", "");
   o.csv_path = args.str("csv", "");
   o.svg_path = args.str("svg", "");
+  o.ask_log = args.str("ask-log", "");
+  if (!o.ask_log.empty() && std::none_of(o.methods.begin(), o.methods.end(),
+                                         [](const std::string& m) { return ex::drop_method(m).ask; }))
+    throw UsageError("--ask-log FILE needs a drop-*-ask method in --methods");
   o.md_path = args.str("md", "");
   args.reject_unused();
   return o;
@@ -615,6 +636,8 @@ struct KeepawayExperiment {
     "         [--threshold-gp 0.9] [--threshold-nn 0.6] [--threshold-dt 0.85]\n"
     "         [--gp-confidence posterior-cluster|posterior-action] [--gp-background-clusters 3|-1]\n"
     "         [--teachers LIST (drop-* methods: up to 3 of the sources, one prior each)]\n"
+    "         [--ask-log FILE (the states the first -ask method asked about in the first trial, with the\n"
+    "         scripted answers, as a chatrl demonstration: `chat-train play --label FILE` lets a person answer)]\n"
     "         [--json F] [--csv F] [--svg F] [--md F]\n"
     "Methods: no-prior hat1 hat2 gphat nnhat dthat ensemble (CHAT section 6); gphat@T, nnhat@T, dthat@T\n"
     "follow the model where its confidence >= T (Figure 6: gphat@0.5,...,gphat@0.9,ensemble). Jumpstart: mean duration of\n"
@@ -634,7 +657,22 @@ struct KeepawayExperiment {
     return 0;
   }
   static const Options* context(const Options& o) { return &o; }  // every job reads only the options
-  static Job job(std::int64_t t, const std::string& m) { return Job{t, m, {}, {}, {}, {}}; }
+  /// --ask-log: the logged job's asked states and the scripted answers, written whole (a temporary, renamed).
+  static void after_jobs(const Options& o, const std::vector<Job>& jobs) {
+    for (const Job& j : jobs) {
+      if (!logs_asks(o, j)) continue;
+      chat_train::Demo d = fit_data(j.asked_log).demo;
+      d.extra_meta = {{"source", "ask-log"}, {"method", j.method}, {"trial", std::to_string(j.trial)},
+                      {"seed", std::to_string(o.seed)}};
+      chat_train::write_demo(d, o.ask_log);
+    }
+  }
+  static Job job(std::int64_t t, const std::string& m) {
+    Job j;
+    j.trial = t;
+    j.method = m;
+    return j;
+  }
   static void run_job(const Options& o, const Options*, Job& j) {
     if (o.fixed) {
       bench::run_job<Q16_16, Q16_16>(o, j);

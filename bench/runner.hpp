@@ -40,6 +40,8 @@
 #include <mutex>
 #include <string>
 #include <thread>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 namespace chatrl::bench::runner {
@@ -53,6 +55,15 @@ inline void write_outputs(const MergeOutputs& paths, const MergeOutputs& out) {
   if (!paths.csv.empty()) write_file_atomic(paths.csv, out.csv);
   if (!paths.svg.empty()) write_file_atomic(paths.svg, out.svg);
 }
+
+/// Whether D writes outputs of its own from the finished jobs (`static void after_jobs(const Options&, const
+/// std::vector<Job>&)`), after every job ran and before the tables.
+template <class D, class = void>
+struct has_after_jobs : std::false_type {};
+template <class D>
+struct has_after_jobs<D, std::void_t<decltype(D::after_jobs(std::declval<const typename D::Options&>(),
+                                                            std::declval<const std::vector<typename D::Job>&>()))>>
+    : std::true_type {};
 
 /// `chat-bench experiment --domain D`.
 template <class D>
@@ -72,6 +83,7 @@ int experiment(const Args& args) {
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::vector<typename D::Row> rows;
   for (const auto& j : jobs) rows.push_back(D::row_of(o, j));
+  if constexpr (has_after_jobs<D>::value) D::after_jobs(o, jobs);  // a domain's own outputs (Keepaway: --ask-log)
   write_outputs({o.json_path, o.csv_path, o.svg_path, o.md_path}, D::summarize(o, rows, wall));
   return 0;
 }

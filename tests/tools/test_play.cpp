@@ -10,6 +10,7 @@
 #include "chatrl/domains/mario/features.hpp"
 #include "chatrl/domains/mario/level.hpp"
 
+#include <algorithm>
 #include <filesystem>
 #include <memory>
 #include <string>
@@ -170,4 +171,69 @@ TEST_CASE("play: bad key files are one located error, exit 2, nothing written", 
   CHECK(r.err == missing + ":1:1: error: cannot open file: No such file or directory\n");
   const auto o = run({"play", "--domain", "mario", "--keys", keys, "--seed", "3", "--out", old});
   CHECK(o.err == "chat-train: error: option '--seed' applies to --domain keepaway only\n");
+}
+
+TEST_CASE("play --label: a person's key for every state of a file, after --base's rows", "[tools][play]") {
+  tools_test::Scratch s("play-label");
+  const std::string states = s.path("asked.csv"), base = s.path("base.csv"), keys = s.path("keys.txt"),
+                    out = s.path("labelled.csv"), with_base = s.path("with-base.csv");
+  REQUIRE(run({"record", "--domain", "keepaway", "--source", "novice", "--episodes", "1", "--seed", "3", "--out", states})
+              .status == 0);
+  REQUIRE(run({"record", "--domain", "keepaway", "--source", "simple-response", "--episodes", "2", "--seed", "5",
+               "--out", base})
+              .status == 0);
+  const chat_train::Demo in = chat_train::read_csv(states), b = chat_train::read_csv(base);
+  REQUIRE(in.rows() >= 3);
+  // Pass2, Pass1, then Hold for every other state.
+  tools_test::spit(keys, "2 1 h*" + std::to_string(in.rows() - 2) + "\n");
+  const auto r = run({"play", "--domain", "keepaway", "--label", states, "--keys", keys, "--out", out});
+  REQUIRE(r.status == 0);
+  const chat_train::Demo d = chat_train::read_csv(out);
+  REQUIRE(d.rows() == in.rows());
+  CHECK(d.x == in.x);  // the states themselves, value for value
+  CHECK(d.action[0] == 2);
+  CHECK(d.action[1] == 1);
+  CHECK(std::count(d.action.begin() + 2, d.action.end(), 0) == static_cast<long>(in.rows() - 2));
+  CHECK(d.extra_meta == std::vector<std::pair<std::string, std::string>>{{"source", "human-label"}, {"states", states}});
+  CHECK(r.out == "keepaway human labels: " + std::to_string(in.rows()) + " of " + std::to_string(in.rows()) +
+                     " states, " + std::to_string(in.rows()) + " rows -> " + out + "\n");
+  // --base: its rows first, unchanged; the labelled states as its next episode (2: its episodes are 0 and 1).
+  REQUIRE(run({"play", "--domain", "keepaway", "--label", states, "--base", base, "--keys", keys, "--out", with_base})
+              .status == 0);
+  const chat_train::Demo w = chat_train::read_csv(with_base);
+  REQUIRE(w.rows() == b.rows() + in.rows());
+  CHECK(std::vector<int>(w.action.begin(), w.action.begin() + static_cast<long>(b.rows())) == b.action);
+  CHECK(std::vector<int>(w.action.begin() + static_cast<long>(b.rows()), w.action.end()) == d.action);
+  CHECK(w.episode.back() == 2);
+  // q after two states keeps those two.
+  tools_test::spit(keys, "1 1 q\n");
+  REQUIRE(run({"play", "--domain", "keepaway", "--label", states, "--keys", keys, "--out", out}).status == 0);
+  CHECK(chat_train::read_csv(out).rows() == 2);
+}
+
+TEST_CASE("play --label: a short key file, a wrong domain or a game option is an error, nothing written",
+          "[tools][play]") {
+  tools_test::Scratch s("play-label-bad");
+  const std::string states = s.path("asked.csv"), mario = s.path("mario.csv"), keys = s.path("keys.txt"),
+                    old = s.path("old.csv");
+  REQUIRE(run({"record", "--domain", "keepaway", "--source", "novice", "--episodes", "1", "--out", states}).status == 0);
+  REQUIRE(run({"record", "--domain", "mario", "--source", "player", "--episodes", "1", "--out", mario}).status == 0);
+  const std::size_t n = chat_train::read_csv(states).rows();
+  tools_test::spit(old, "precious\n");
+  tools_test::spit(keys, "h h\n");
+  auto r = run({"play", "--domain", "keepaway", "--label", states, "--keys", keys, "--out", old});
+  CHECK(r.status == chat_train::EXIT_BAD_INPUT);
+  CHECK(r.err == keys + ":2:1: error: the key file ends after 2 of " + std::to_string(n) + " states: nothing written\n");
+  r = run({"play", "--domain", "keepaway", "--label", mario, "--keys", keys, "--out", old});
+  CHECK(r.status == chat_train::EXIT_BAD_INPUT);
+  CHECK(r.err == mario + ":1:1: error: a keepaway demonstration has domain=keepaway and 13 features, got domain=mario "
+                         "and 27\n");
+  r = run({"play", "--domain", "keepaway", "--label", states, "--keys", keys, "--episodes", "3", "--out", old});
+  CHECK(r.err == "chat-train: error: option '--episodes' does not apply to --label (no game is played)\n");
+  r = run({"play", "--domain", "keepaway", "--base", states, "--keys", keys, "--out", old});
+  CHECK(r.err == "chat-train: error: option '--base' needs --label\n");
+  tools_test::spit(keys, "q\n");
+  r = run({"play", "--domain", "keepaway", "--label", states, "--keys", keys, "--out", old});
+  CHECK(r.err == "chat-train: error: quit before the first state was labelled: nothing written\n");
+  CHECK(tools_test::slurp(old) == "precious\n");
 }

@@ -9,6 +9,12 @@
 //   Mario     the ASCII camera view of render.hpp; 12 keys for the 12 actions (a grid: q w e jumps, a s d
 //             walk/none, z x c fire, u i o jump+fire). Interactive: 15 ticks a second (one mario-second); a
 //             terminal reports no key releases, so the last key pressed holds until another one is pressed.
+//   --label STATES  no game: the states of a demonstration file (chat-bench experiment --ask-log writes the ones a
+//             learner asked its demonstrator about) shown one by one, the 13 / 27 variables and the action the file
+//             holds; the key pressed is the person's action for that state (Keepaway h 1 2, Mario the 12 keys).
+//             --base DEMO puts DEMO's rows first (the labelled rows become its next episode), so the output is
+//             the demonstration to fit or run with (`chat-bench experiment --demo OUT`). q / Q keeps the rows
+//             labelled so far; a key file that runs out first is an error (nothing written).
 //   --keys FILE replays key presses: one key per decision (Keepaway) or per tick (Mario), no waiting, no frames
 //             (unless --show). Keys are separated by blanks or line ends, `K*N` repeats K N times, `#` starts a
 //             comment. Quit: q (Keepaway) / Q (Mario) keeps the finished episodes; a key file that ends inside
@@ -300,6 +306,60 @@ inline std::vector<double> play_mario(Keys& keys, std::ostream& out, bool show, 
   return scores;
 }
 
+// ---------------------------------------------------------------------------------------------- Labelling
+
+/// The next valid key; a terminal is waited on (20 ms polls), a used-up key file gives 0.
+inline int wait_key(Keys& keys, const char* valid) {
+  for (;;) {
+    const int k = keys.next(valid, 0);
+    if (k != 0 || keys.from_file()) return k;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+}
+
+/// One state of `states` as text: its variables, three to a line, and the action the file holds.
+inline std::string state_text(const Demo& states, std::size_t r) {
+  std::string s;
+  for (std::size_t j = 0; j < states.num_features(); ++j) {
+    char b[80];
+    std::snprintf(b, sizeof b, "%-20s %8.2f%s", states.feature_names[j].c_str(), states.at(r, j),
+                  j % 3 == 2 ? "\n" : "   ");
+    s += b;
+  }
+  const auto a = static_cast<std::size_t>(states.action[r]);
+  s += "\nthe file's action: " + (a < states.action_names.size() ? states.action_names[a] : std::to_string(a)) + "\n";
+  return s;
+}
+
+/// Labels every row of `states` with a key; `out_rows` receives the labelled rows (features as in states).
+/// Returns false when the person quit (the rows labelled so far are kept).
+inline bool label_states(const Demo& states, bool keepaway, Keys& keys, std::ostream& out, bool show,
+                         bool interactive, Demo& labelled, long long episode, bool& exhausted) {
+  const char* valid = keepaway ? KEEPAWAY_KEYS : MARIO_KEYS;
+  for (std::size_t r = 0; r < states.rows(); ++r) {
+    if (show || interactive) {
+      char head[96];
+      std::snprintf(head, sizeof head, "label: state %zu/%zu\n", r + 1, states.rows());
+      out << (interactive ? "\x1b[H\x1b[2J" : "") << head << state_text(states, r)
+          << (keepaway ? "your action: h Hold, 1 Pass1, 2 Pass2, q quit"
+                       : "your action: q w e jump (left/-/right), a s d (left/none/right), z x c fire, u i o jump+fire, Q quit")
+          << "\n" << std::flush;
+    }
+    const int k = wait_key(keys, valid);
+    if (k == 0) {
+      exhausted = true;
+      return false;
+    }
+    if (k == (keepaway ? 'q' : 'Q')) return false;
+    const int a = keepaway ? (k == '1' ? 1 : (k == '2' ? 2 : 0)) : mario_action_of(k);
+    labelled.x.insert(labelled.x.end(), states.row(r), states.row(r) + states.num_features());
+    labelled.action.push_back(a);
+    labelled.episode.push_back(episode);
+    labelled.line.push_back(0);
+  }
+  return true;
+}
+
 }  // namespace play
 
 inline const std::vector<OptionSpec>& play_options() {
@@ -313,15 +373,59 @@ inline const std::vector<OptionSpec>& play_options() {
       {"level-seed", false, "mario: level seed, difficulty 0 (default 0, the learning level)"},
       {"speed", false, "interactive pace relative to real time (default 1; 0.5 = half speed)"},
       {"show", true, "with --keys: print every frame (no pacing)"},
+      {"label", false, "label the states of FILE (a demonstration, e.g. chat-bench's --ask-log) instead of playing"},
+      {"base", false, "with --label: DEMO's rows first, the labelled ones as its next episode"},
   };
   return o;
+}
+
+/// A demonstration file of `domain` for --label / --base: its domain and features must be the domain's.
+inline Demo read_domain_demo(const std::string& file, const std::string& domain) {
+  Demo d = read_demo(file);
+  const std::size_t nf = domain == "keepaway" ? keepaway_feature_names().size() : mario_feature_names().size();
+  if (d.domain != domain || d.num_features() != nf)
+    throw Error(file, 1, 1, "a " + domain + " demonstration has domain=" + domain + " and " + std::to_string(nf) +
+                                " features, got domain=" + d.domain + " and " + std::to_string(d.num_features()));
+  return d;
+}
+
+/// `chat-train play --label STATES`: the person's action for every state of STATES (after --base's rows).
+inline int label_command(const Args& args, const std::string& domain, const std::string& path, play::Keys& keys,
+                         std::unique_ptr<RawTerminal>& term, const std::string& keys_path, bool interactive,
+                         std::ostream& out, std::ostream& err) {
+  const std::string states_path = args.get("label");
+  const Demo states = read_domain_demo(states_path, domain);
+  Demo d = record::empty_demo(domain, {{"source", "human-label"}, {"states", states_path}});
+  long long episode = 0;
+  if (args.has("base")) {
+    const Demo base = read_domain_demo(args.get("base"), domain);
+    d.x = base.x;
+    d.action = base.action;
+    d.line.assign(base.rows(), 0);
+    d.episode = base.has_episode ? base.episode : std::vector<long long>(base.rows(), 0);
+    for (long long e : d.episode) episode = e + 1 > episode ? e + 1 : episode;
+  }
+  const std::size_t before = d.rows();
+  bool exhausted = false;
+  play::label_states(states, domain == "keepaway", keys, out, args.has("show"), interactive, d, episode, exhausted);
+  term.reset();  // restore the terminal before the report
+  if (exhausted)
+    throw Error(keys_path, keys.lines() + 1, 1, "the key file ends after " + std::to_string(keys.used()) + " of " +
+                                                    std::to_string(states.rows()) + " states: nothing written");
+  if (d.rows() == before) throw Error("quit before the first state was labelled: nothing written");
+  write_demo(d, path);
+  out << domain << " human labels: " << d.rows() - before << " of " << states.rows() << " states, " << d.rows()
+      << " rows -> " << path << "\n";
+  (void)err;
+  return 0;
 }
 
 inline int cmd_play(const std::vector<std::string>& argv, std::ostream& out, std::ostream& err) {
   const Args args(argv, play_options());
   if (args.help()) {
-    out << usage_text("chat-train play --domain keepaway|mario --out F [--keys FILE]",
-                      "Records a demonstration played by a human in the terminal (or replayed from a key file).",
+    out << usage_text("chat-train play --domain keepaway|mario --out F [--keys FILE] [--label STATES [--base DEMO]]",
+                      "Records a demonstration played by a human in the terminal (or replayed from a key file); with\n"
+                      "--label, the human's action for each state of STATES instead.",
                       play_options());
     return 0;
   }
@@ -336,6 +440,10 @@ inline int cmd_play(const std::vector<std::string>& argv, std::ostream& out, std
   if (!keepaway && (args.has("seed") || args.has("era")))
     throw Error(std::string("option '--") + (args.has("seed") ? "seed" : "era") + "' applies to --domain keepaway only");
   if (args.has("show") && !args.has("keys")) throw Error("option '--show' needs --keys (interactive play always shows)");
+  if (args.has("base") && !args.has("label")) throw Error("option '--base' needs --label");
+  if (args.has("label"))
+    for (const char* opt : {"episodes", "seed", "era", "level-seed", "speed"})
+      if (args.has(opt)) throw Error(std::string("option '--") + opt + "' does not apply to --label (no game is played)");
   const auto seed = static_cast<std::uint64_t>(args.integer("seed", 1, 0, (1LL << 62)));
   const ka::Era era = parse_era(args.get("era", "v19"));
   const auto level_seed = static_cast<std::uint64_t>(args.integer("level-seed", 0, 0, (1LL << 62)));
@@ -355,6 +463,7 @@ inline int cmd_play(const std::vector<std::string>& argv, std::ostream& out, std
     keys = std::make_unique<play::Keys>(*term);
   }
   const bool interactive = !keys->from_file();
+  if (args.has("label")) return label_command(args, domain, path, *keys, term, keys_path, interactive, out, err);
   std::vector<std::pair<std::string, std::string>> meta = {{"source", "human"}};
   if (keepaway) {
     meta.emplace_back("seed", std::to_string(seed));
