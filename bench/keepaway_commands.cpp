@@ -441,12 +441,13 @@ struct KeepawayEval {
       std::printf("{\"domain\": \"keepaway\", \"policy\": \"%s\", \"era\": \"%s\", \"vision\": \"%s\", \"see\": \"%s\", \"scalar\": \"%s\", "
                   "\"seed\": %llu, \"episodes\": %lld, \"mean_duration_s\": %s, \"std_duration_s\": %s, "
                   "\"stderr_duration_s\": %s, \"median_duration_s\": %s, \"takeover_fraction\": %s, "
-                  "\"simulated_hours_per_s\": %s}\n",
+                  "\"simulated_hours_per_s\": %s%s}\n",
                   o.policy.c_str(), ka::to_string(o.era), o.perception.vision.c_str(), o.perception.see_150ms ? "150ms" : "cycle",
                   o.fixed ? "fixed" : "double",
                   static_cast<unsigned long long>(o.seed), static_cast<long long>(o.episodes), json_number(s.mean).c_str(),
                   json_number(s.std).c_str(), json_number(se).c_str(), json_number(median(r.durations_s)).c_str(),
-                  json_number(take).c_str(), json_number(sim_h_per_s).c_str());
+                  json_number(take).c_str(), json_number(sim_h_per_s).c_str(),
+                  o.policy == "learned-policy" ? (", \"learned_hours\": " + json_number(o.learned_hours)).c_str() : "");
     } else {
       std::printf("keepaway %s (%s rules): %lld episodes, mean %.2f s (sd %.2f, se %.2f, median %.1f), takeover %.1f %%\n",
                   o.policy.c_str(), ka::to_string(o.era), static_cast<long long>(o.episodes), s.mean, s.std, se,

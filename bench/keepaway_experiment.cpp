@@ -299,7 +299,8 @@ void run_job(const Options& o, Job& job) {
     // -more: the demonstrator's next episodes (the recording is sequential), cut to --ask-budget extra rows.
     const std::size_t want = demo.rows() + static_cast<std::size_t>(o.reuse.ask_budget);
     Options more = o;
-    for (; demo.rows() < want; more.demo_episodes *= 2) {
+    while (demo.rows() < want) {
+      more.demo_episodes *= 2;  // the trial's own episodes first, then as many again, and so on
       DemoStats ignored;
       demo = record(more, o.source, seed, ignored);
     }
@@ -661,6 +662,11 @@ struct KeepawayExperiment {
   static void after_jobs(const Options& o, const std::vector<Job>& jobs) {
     for (const Job& j : jobs) {
       if (!logs_asks(o, j)) continue;
+      if (j.asked_log.rows() == 0) {
+        std::fprintf(stderr, "chat-bench: --ask-log: trial %lld's %s asked nothing; %s not written\n",
+                     static_cast<long long>(j.trial), j.method.c_str(), o.ask_log.c_str());
+        continue;
+      }
       chat_train::Demo d = fit_data(j.asked_log).demo;
       d.extra_meta = {{"source", "ask-log"}, {"method", j.method}, {"trial", std::to_string(j.trial)},
                       {"seed", std::to_string(o.seed)}};

@@ -124,6 +124,6 @@ inline constexpr const char* REUSE_HELP =
     "source with probability E; default: the learner's epsilon)] [--drop-optimism C0 (every confidence starts at\n"
     "C0, reward units; default 0)]. Asking: drop-hard-ask asks the demonstrator\n"
     "where no source is trusted and the model is unsure, refitting between episodes; drop-hard-more records the\n"
-    "same number of extra pairs up front [--ask-budget N=500] [--ask-fraction F=0.9].\n";
+    "same number of extra pairs up front (drop-soft-ask / -more: the same on the soft rule) [--ask-budget N=500] [--ask-fraction F=0.9].\n";
 
 }  // namespace chatrl::bench::experiment

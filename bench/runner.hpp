@@ -57,7 +57,7 @@ inline void write_outputs(const MergeOutputs& paths, const MergeOutputs& out) {
 }
 
 /// Whether D writes outputs of its own from the finished jobs (`static void after_jobs(const Options&, const
-/// std::vector<Job>&)`), after every job ran and before the tables.
+/// std::vector<Job>&)`), after the tables are written (a failure there cannot cost the run's results).
 template <class D, class = void>
 struct has_after_jobs : std::false_type {};
 template <class D>
@@ -83,8 +83,8 @@ int experiment(const Args& args) {
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::vector<typename D::Row> rows;
   for (const auto& j : jobs) rows.push_back(D::row_of(o, j));
-  if constexpr (has_after_jobs<D>::value) D::after_jobs(o, jobs);  // a domain's own outputs (Keepaway: --ask-log)
   write_outputs({o.json_path, o.csv_path, o.svg_path, o.md_path}, D::summarize(o, rows, wall));
+  if constexpr (has_after_jobs<D>::value) D::after_jobs(o, jobs);  // a domain's own outputs (Keepaway: --ask-log)
   return 0;
 }
 

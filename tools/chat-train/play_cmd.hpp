@@ -123,6 +123,17 @@ class Keys {
     }
     return k;
   }
+  /// One key, in order (labelling: every key press is one state's answer, none dropped). File: the next key, 0
+  /// when used up. Terminal: blocks for the next valid key; -1 at the end of input; Ctrl-C aborts.
+  int next_one(const char* valid) {
+    if (from_file_) return next_ < file_.size() ? file_[next_++].key : 0;
+    for (;;) {
+      const int c = term_->wait_key();
+      if (c < 0) return -1;
+      if (c == 3) throw Error("interrupted (Ctrl-C): nothing written");
+      if (c != 0 && std::strchr(valid, c) != nullptr) return c;
+    }
+  }
   std::size_t used() const { return next_; }
   std::size_t lines() const { return lines_; }
 
@@ -308,15 +319,6 @@ inline std::vector<double> play_mario(Keys& keys, std::ostream& out, bool show, 
 
 // ---------------------------------------------------------------------------------------------- Labelling
 
-/// The next valid key; a terminal is waited on (20 ms polls), a used-up key file gives 0.
-inline int wait_key(Keys& keys, const char* valid) {
-  for (;;) {
-    const int k = keys.next(valid, 0);
-    if (k != 0 || keys.from_file()) return k;
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-}
-
 /// One state of `states` as text: its variables, three to a line, and the action the file holds.
 inline std::string state_text(const Demo& states, std::size_t r) {
   std::string s;
@@ -345,12 +347,12 @@ inline bool label_states(const Demo& states, bool keepaway, Keys& keys, std::ost
                        : "your action: q w e jump (left/-/right), a s d (left/none/right), z x c fire, u i o jump+fire, Q quit")
           << "\n" << std::flush;
     }
-    const int k = wait_key(keys, valid);
+    const int k = keys.next_one(valid);
     if (k == 0) {
       exhausted = true;
       return false;
     }
-    if (k == (keepaway ? 'q' : 'Q')) return false;
+    if (k < 0 || k == (keepaway ? 'q' : 'Q')) return false;  // a quit, or the terminal's input ended
     const int a = keepaway ? (k == '1' ? 1 : (k == '2' ? 2 : 0)) : mario_action_of(k);
     labelled.x.insert(labelled.x.end(), states.row(r), states.row(r) + states.num_features());
     labelled.action.push_back(a);

@@ -29,7 +29,8 @@
 //   - Known weakness, measured there: every C starts at 0, so in a task whose rewards are positive the source that
 //     acts first earns confidence first and tends to keep the lead (a weak first prior is kept; an early random
 //     pick of the agent's own source can drop a good prior). Optimistic initial confidences
-//     (drop_optimistic_start) were measured against it and made every tuning run worse (bench/README.md).
+//     (drop_optimistic_start) were measured against it: no start improved on zero beyond noise on the tuning
+//     seeds, and the larger ones were clearly worse (bench/README.md).
 //   - The agent's own confidence C_K: its own TD table (learned, as the reimplementation's CQ), or its own value
 //     estimate max_a Q(s, a) (q_value: trained by every step whoever acted, so an agent that has learned to do
 //     better than the prior somewhere takes over there; its table row is then unused).
@@ -42,7 +43,8 @@
 //     sees each decision's confidences before the rule does and may answer with the demonstrator's own action;
 //     that action is executed and credited to the first prior (the demonstrator's model), so C_0 learns the
 //     return of following the demonstrator there. Which states ask, the budget and the refit of the model are the
-//     hook's (host side, bench/asking.hpp); NoAsk, the default, compiles to nothing.
+//     hook's (host side, bench/asking.hpp). With NoAsk, the default, the hook is never called; the selector still
+//     holds a null pointer and a 64-bit counter (cartpole-drop-demo on the M4: +16 B flash, +16 B RAM).
 // Cost per decision: (K + 1) sums of n tile weights for the decision and one (same_source) or K + 1 (best_source)
 // for the bootstrap, one model query when a prior acts, n adds for the update (M4: 3,602 instructions with
 // Cartpole's 16 tiles and a GPHAT prior, cartpole-bench). Draws: hard one (two when exploring sources), soft
