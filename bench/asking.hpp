@@ -51,6 +51,12 @@ struct AskOptions {
   std::int64_t refit_every = 100;  ///< pending pairs that trigger a refit between episodes
 };
 
+/// The options of a run: its budget and fraction; a refit once a fifth of the budget waits (at most five refits a
+/// trial), at least every 20 pairs.
+inline AskOptions ask_options(std::int64_t budget, double fraction) {
+  return {budget, fraction, budget / 5 > 20 ? budget / 5 : 20};
+}
+
 /// The Ask hook of DropSelector over Task's persona (Task::Persona: `std::size_t answer(const Obs&)`;
 /// Task::row(obs, out) appends the observation's features as doubles).
 template <class Task, class Ref>

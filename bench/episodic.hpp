@@ -394,7 +394,7 @@ struct Episodic {
     std::unique_ptr<Ask> asker;
     if (dm.ask) {
       refit = std::make_unique<RefitModel>(std::move(fit.model));
-      asker = std::make_unique<Ask>(AskOptions{o.reuse.ask_budget, o.reuse.ask_fraction, ask_refit_every(o)}, *refit,
+      asker = std::make_unique<Ask>(ask_options(o.reuse.ask_budget, o.reuse.ask_fraction), *refit,
                                     fit.threshold, make_persona(*ctx, seed));
     }
     const HostModel* model = refit ? refit.get() : teachers.empty() ? fit.model.get() : teachers.front();
@@ -414,10 +414,6 @@ struct Episodic {
     if (asker) job.asked = asker->asked();
   }
 
-  /// -ask: a refit once a fifth of the budget waits (at most five refits a trial), at least every 20 pairs.
-  static std::int64_t ask_refit_every(const Options& o) {
-    return o.reuse.ask_budget / 5 > 20 ? o.reuse.ask_budget / 5 : 20;
-  }
   template <class Ctx>
   static typename AskTask<Task>::Persona make_persona(const Ctx& ctx, std::uint64_t seed) {
     if constexpr (has_persona<Task>::value) {

@@ -94,6 +94,13 @@ Demonstration empty_demo() {
   return d;
 }
 
+/// The scripted demonstrator named `source` (simple-response, complex-strategy, novice).
+ka::DemonstratorKind kind_of(const std::string& source) {
+  return source == "simple-response"    ? ka::DemonstratorKind::simple_response
+         : source == "complex-strategy" ? ka::DemonstratorKind::complex_strategy
+                                        : ka::DemonstratorKind::novice;
+}
+
 /// The trial's demonstration: episodes of `source`, played on the fixed-point simulator.
 Demonstration record(const Options& o, const std::string& source, std::uint64_t seed, DemoStats& st) {
   using S = Q16_16;
@@ -112,10 +119,7 @@ Demonstration record(const Options& o, const std::string& source, std::uint64_t 
     spec.hours = o.learned_hours;
     play(*chat_train::record::train_keepers(spec, seed, o.era, nullptr));
   } else {
-    const ka::DemonstratorKind kind = source == "simple-response"    ? ka::DemonstratorKind::simple_response
-                                      : source == "complex-strategy" ? ka::DemonstratorKind::complex_strategy
-                                                                     : ka::DemonstratorKind::novice;
-    ka::Demonstrator<S> demo(kind, seed);
+    ka::Demonstrator<S> demo(kind_of(source), seed);
     play(demo);
   }
   st.mean_duration_s = total / static_cast<double>(o.demo_episodes);
@@ -263,12 +267,6 @@ struct KeepawayAsk {
   }
 };
 
-ka::DemonstratorKind kind_of(const std::string& source) {
-  return source == "simple-response"    ? ka::DemonstratorKind::simple_response
-         : source == "complex-strategy" ? ka::DemonstratorKind::complex_strategy
-                                        : ka::DemonstratorKind::novice;
-}
-
 struct Job {
   std::int64_t trial = 0;
   std::string method;
@@ -338,8 +336,7 @@ void run_job(const Options& o, Job& job) {
     runner::RefitModel refit(std::move(model));
     const Ref ref(&refit);
     using Asker = runner::Asker<KeepawayAsk<S>, Ref>;
-    const std::int64_t every = o.reuse.ask_budget / 5 > 20 ? o.reuse.ask_budget / 5 : 20;
-    Asker asker({o.reuse.ask_budget, o.reuse.ask_fraction, every}, refit, threshold,
+    Asker asker(runner::ask_options(o.reuse.ask_budget, o.reuse.ask_fraction), refit, threshold,
                 {ka::Demonstrator<S>(kind_of(o.source), seed ^ 0x61736b73ULL)});  // "asks"
     job.curve = learn_drop<S, W, Ref, 1>(o, {&ref}, job.method, seed, job.counts, &asker, [&] {
       if (!asker.refit_due()) return;
