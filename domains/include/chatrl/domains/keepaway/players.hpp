@@ -1116,11 +1116,33 @@ class Game {
     return c;
   }
 
+  /// cycle() that also shows `observer` the cycle: observer.cycle(before, commands, after, cause), with `after` the
+  /// world the game log's show line of the new time holds (on an episode end, the next episode's start). The
+  /// one-argument cycle() above stays as it is, so a run without an observer compiles to the same code.
+  template <class Brain, class Observer>
+  EndCause cycle(Brain& brain, Observer& observer) noexcept {
+    Commands<S> cmds{};
+    const World<S> before = sim_.world();
+    Players<S>::decide(before, sim_.rules(), brain, mem_, beliefs_, cmds);
+    const EndCause c = sim_.step(cmds);
+    if (c != EndCause::none) Players<S>::end_episode(sim_.last_episode().end, brain, mem_);
+    observer.cycle(before, cmds, sim_.world(), c);
+    return c;
+  }
+
   /// Runs until the current episode ends (at most max_cycles); returns its record.
   template <class Brain>
   EpisodeRecord episode(Brain& brain, std::int32_t max_cycles = 1000000) noexcept {
     for (std::int32_t n = 0; n < max_cycles; ++n)
       if (cycle(brain) != EndCause::none) return sim_.last_episode();
+    return EpisodeRecord{};
+  }
+
+  /// episode() with an observer (cycle(brain, observer)).
+  template <class Brain, class Observer>
+  EpisodeRecord episode(Brain& brain, Observer& observer, std::int32_t max_cycles = 1000000) noexcept {
+    for (std::int32_t n = 0; n < max_cycles; ++n)
+      if (cycle(brain, observer) != EndCause::none) return sim_.last_episode();
     return EpisodeRecord{};
   }
 
