@@ -18,6 +18,7 @@ int cartpole_experiment(const Args& args);  // cartpole_experiment.cpp
 int keepaway_eval(const Args& args);       // keepaway_commands.cpp
 int keepaway_learn(const Args& args);      // keepaway_commands.cpp
 int keepaway_experiment(const Args& args);  // keepaway_experiment.cpp
+int keepaway_compare(const Args& args);    // keepaway_compare.cpp
 int mario_eval(const Args& args);          // mario_commands.cpp
 int mario_learn(const Args& args);         // mario_commands.cpp
 int mario_experiment(const Args& args);    // mario_experiment.cpp

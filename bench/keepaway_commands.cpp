@@ -3,9 +3,12 @@
 // research notes 3.5 and 6.1) and `chat-bench learn --domain keepaway` (SMDP SARSA keepers, notes 5; the
 // curves of notes 6.1/6.3 and the paper's Table 3 areas). Simulation runs in Q16.16 (the MCU path) by default
 // or in the double reference (--scalar double). Trials run in parallel threads; progress goes to stderr,
-// JSON to stdout; --kwy FILE writes the framework's episode log (first trial) via FILE.tmp and a rename.
+// JSON to stdout; --kwy FILE writes the framework's episode log (first trial) via FILE.tmp and a rename, and
+// --rcg FILE the soccer server's game log of the same run (keepaway_rcg.hpp), streamed the same way.
 #include "commands.hpp"
 #include "io.hpp"
+#include "keepaway_rcg.hpp"
+#include "keepaway_real.hpp"
 #include "report.hpp"
 #include "runner.hpp"
 #include "stats.hpp"
@@ -71,35 +74,44 @@ struct EvalResult {
   std::string kwy;
 };
 
+/// One episode, through an RcgWriter when the run writes a game log.
+template <class S, class Brain>
+ka::EpisodeRecord play_episode(ka::Game<S>& game, Brain& brain, rcg::RcgWriter<S>* log) {
+  return log != nullptr ? game.episode(brain, *log) : game.episode(brain);
+}
+
 template <class S, class Brain>
 EvalResult run_eval_with(Brain& brain, std::int64_t episodes, std::uint64_t seed, ka::Era era, const Perception& pc,
-                         bool want_kwy) {
+                         bool want_kwy, const std::string& rcg_path) {
   ka::Game<S> game(era, seed);
   pc.apply(game.sim().rules_mut());
   EvalResult r;
   if (want_kwy) r.kwy = ka::KWY_HEADER;
+  std::unique_ptr<rcg::RcgWriter<S>> log;
+  if (!rcg_path.empty()) log = std::make_unique<rcg::RcgWriter<S>>(rcg_path, game.world(), game.sim().rules());
   const auto t0 = std::chrono::steady_clock::now();
   for (std::int64_t e = 0; e < episodes; ++e) {
-    const ka::EpisodeRecord rec = game.episode(brain);
+    const ka::EpisodeRecord rec = play_episode(game, brain, log.get());
     r.durations_s.push_back(rec.duration() / 10.0);
     if (rec.cause == ka::EndCause::taken) ++r.taken;
     if (want_kwy) append_kwy(r.kwy, rec);
   }
   r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (log) log->finish();
   return r;
 }
 
 /// Benchmark policies (random, hold, hand) and the scripted Table 1 demonstrators (demonstrators.hpp).
 template <class S>
 EvalResult run_eval(const std::string& policy, std::int64_t episodes, std::uint64_t seed, ka::Era era,
-                    const Perception& pc, bool want_kwy, double learned_hours) {
+                    const Perception& pc, bool want_kwy, double learned_hours, const std::string& rcg_path) {
   if (policy == "learned-policy") {
     if constexpr (std::is_same_v<S, Q16_16>) {
       // chat-train record's learned demonstrator: framework-parameter SARSA, its best checkpoint played greedily.
       chat_train::record::LearnedSpec spec;
       spec.hours = learned_hours;
       auto keepers = chat_train::record::train_keepers(spec, seed, era, &std::cerr);
-      return run_eval_with<S>(*keepers, episodes, seed, era, pc, want_kwy);
+      return run_eval_with<S>(*keepers, episodes, seed, era, pc, want_kwy, rcg_path);
     } else {
       throw UsageError("--policy learned-policy runs on the fixed-point path only (--scalar fixed)");
     }
@@ -109,13 +121,13 @@ EvalResult run_eval(const std::string& policy, std::int64_t episodes, std::uint6
                               : policy == "complex-strategy" ? ka::DemonstratorKind::complex_strategy
                                                              : ka::DemonstratorKind::novice,
                               seed);
-    return run_eval_with<S>(brain, episodes, seed, era, pc, want_kwy);
+    return run_eval_with<S>(brain, episodes, seed, era, pc, want_kwy, rcg_path);
   }
   ka::BenchmarkPolicy<S> brain(policy == "random" ? ka::PolicyKind::random
                                : policy == "hold" ? ka::PolicyKind::hold
                                                   : ka::PolicyKind::hand,
                                seed);
-  return run_eval_with<S>(brain, episodes, seed, era, pc, want_kwy);
+  return run_eval_with<S>(brain, episodes, seed, era, pc, want_kwy, rcg_path);
 }
 
 double median(std::vector<double> v) {
@@ -136,7 +148,9 @@ struct LearnOptions {
   Perception perception;
   bool fixed;
   ka::KeeperTables tables;
-  std::string kwy_path, svg_path;
+  std::string kwy_path, svg_path, rcg_path;
+  std::string real_dir;
+  std::vector<RealHour> real_hours;  ///< --real DIR: the real server's learning run
   bool json;
 };
 
@@ -155,11 +169,14 @@ Trial run_learning_trial_with(const LearnOptions& o, std::int64_t trial, bool wa
   auto keepers = std::make_unique<Keepers>(Keepers::params_of(o.params), seed);  // ~0.9 MB: on the heap
   Trial t;
   if (want_kwy) t.kwy = ka::KWY_HEADER;
+  std::unique_ptr<rcg::RcgWriter<S>> log;
+  if (!o.rcg_path.empty() && trial == 0)
+    log = std::make_unique<rcg::RcgWriter<S>>(o.rcg_path, game->world(), game->sim().rules());
   const auto limit = static_cast<std::int64_t>(o.hours * static_cast<double>(ka::CYCLES_PER_HOUR));
   std::int64_t elapsed = 0;
   const auto t0 = std::chrono::steady_clock::now();
   while (elapsed < limit) {
-    const ka::EpisodeRecord rec = game->episode(*keepers);
+    const ka::EpisodeRecord rec = play_episode(*game, *keepers, log.get());
     t.start_h.push_back(static_cast<double>(elapsed) / static_cast<double>(ka::CYCLES_PER_HOUR));
     t.duration_s.push_back(rec.duration() / 10.0);
     if (rec.cause == ka::EndCause::taken) ++t.taken;
@@ -169,6 +186,7 @@ Trial run_learning_trial_with(const LearnOptions& o, std::int64_t trial, bool wa
   }
   t.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   t.sim_h = static_cast<double>(elapsed) / static_cast<double>(ka::CYCLES_PER_HOUR);
+  if (log) log->finish();
   return t;
 }
 
@@ -230,10 +248,12 @@ struct KeepawayLearn {
         "usage: chat-bench learn --domain keepaway --method no-prior [--hours H=20] [--trials K=5] [--seed S=1]\n"
         "         [--params paper|framework] [--era v19|2003] [--vision quantised|exact|all] [--see cycle|150ms=150ms]\n"
         "         [--scalar fixed|double] [--tables per-keeper|shared=per-keeper]\n"
-        "         [--threads T=2] [--kwy FILE] [--svg FILE] [--json]\n"
+        "         [--threads T=2] [--kwy FILE] [--rcg FILE] [--svg FILE] [--real DIR] [--json]\n"
         "SMDP SARSA keepers (13 variables x 32 tilings); paper: alpha 0.05, epsilon 0.1; framework: alpha 0.125,\n"
         "epsilon 0.01; gamma 1, lambda 0. --tables shared: one weight table for the three keepers (the framework's\n"
-        "hive mind). Curves: mean duration per simulated hour, and the winsum 1000 0.01 curve.\n";
+        "hive mind). Curves: mean duration per simulated hour, and the winsum 1000 0.01 curve. --rcg FILE: the first\n"
+        "trial's soccer-server game log. --real DIR: the real server's learning run (DIR/learning_by_hour.csv) on the\n"
+        "plot and in the JSON.\n";
   }
   static Options parse(const Args& args) {
     (void)args.choice("method", "no-prior", {"no-prior"});
@@ -250,7 +270,10 @@ struct KeepawayLearn {
     o.tables = args.choice("tables", "per-keeper", {"per-keeper", "shared"}) == "shared" ? ka::KeeperTables::shared
                                                                                           : ka::KeeperTables::per_keeper;
     o.kwy_path = args.str("kwy", "");
+    o.rcg_path = args.str("rcg", "");
     o.svg_path = args.str("svg", "");
+    o.real_dir = args.str("real", "");
+    if (!o.real_dir.empty()) o.real_hours = read_real_learning(o.real_dir);  // checked before the run
     o.json = args.flag("json");
     args.reject_unused();
     return o;
@@ -318,7 +341,14 @@ struct KeepawayLearn {
         s.hi.push_back(m + hw);
       }
       plot.series.push_back(s);
-      if (o.params == ka::ParamSet::framework && o.era == ka::Era::v19 && hours >= 20) {
+      if (!o.real_hours.empty()) {
+        Series r{"real server (rcssserver 19, one 32 h run)", {}, {}, {}, {}};
+        for (const RealHour& h : o.real_hours) {
+          r.x.push_back(h.hour + 0.5);
+          r.y.push_back(h.mean_duration_s);
+        }
+        plot.series.push_back(r);
+      } else if (o.params == ka::ParamSet::framework && o.era == ka::Era::v19 && hours >= 20) {
         // The real system's trial L2 (rcssserver 19 + the framework's learner, research notes 6.1), per bin of
         // simulated hours (0, 1, 2, 3-4, 5-6, 7-9, 10-12, 13-15, 16-20) at the bins' centres.
         plot.series.push_back(Series{"real system (L2)",
@@ -368,6 +398,11 @@ struct KeepawayLearn {
                   json_number(s5.mean).c_str());
       std::printf(" \"final_hour_mean_s\": %s, \"final_hour_per_trial_s\": %s,\n", json_number(sf.mean).c_str(),
                   json_array(final_hour).c_str());
+      if (!o.real_hours.empty()) {
+        std::vector<double> rh;
+        for (const RealHour& h : o.real_hours) rh.push_back(h.mean_duration_s);
+        std::printf(" \"real_hourly_duration_s\": %s,\n", json_array(rh).c_str());
+      }
       std::printf(" \"episodes_per_trial\": %s, \"takeover_fraction_per_trial\": %s,\n", json_array(episodes).c_str(),
                   json_array(takeover).c_str());
       std::printf(" \"simulated_hours_per_s_per_core\": %s, \"wall_s\": %s}\n", json_number(speed).c_str(),
@@ -395,7 +430,7 @@ struct KeepawayEval {
     ka::Era era;
     Perception perception;
     bool fixed, json;
-    std::string kwy_path;
+    std::string kwy_path, rcg_path;
   };
   using Result = EvalResult;
   static const char* help() {
@@ -404,8 +439,10 @@ struct KeepawayEval {
         "         learned-policy [--learned-hours H=40]\n"
         "         [--episodes N=2000] [--seed S=1]\n"
         "         [--era v19|2003] [--vision quantised|exact|all] [--see cycle|150ms=150ms] [--scalar fixed|double] [--kwy FILE]\n"
-        "         [--json]\n"
-        "Runs the framework's benchmark keeper policy against the hand-coded takers; reports episode durations.\n";
+        "         [--rcg FILE] [--json]\n"
+        "Runs the framework's benchmark keeper policy against the hand-coded takers; reports episode durations.\n"
+        "--kwy FILE: the episode log; --rcg FILE: the soccer server's game log (every cycle's positions, velocities,\n"
+        "body angles, kick flags and counters; replays in the standard soccer monitor).\n";
   }
   static Options parse(const Args& args) {
     Options o;
@@ -418,14 +455,15 @@ struct KeepawayEval {
     o.perception = parse_perception(args);
     o.fixed = args.choice("scalar", "fixed", {"fixed", "double"}) == "fixed";
     o.kwy_path = args.str("kwy", "");
+    o.rcg_path = args.str("rcg", "");
     o.json = args.flag("json");
     args.reject_unused();
     return o;
   }
   static Result run(const Options& o) {
     const bool kwy = !o.kwy_path.empty();
-    return o.fixed ? run_eval<Q16_16>(o.policy, o.episodes, o.seed, o.era, o.perception, kwy, o.learned_hours)
-                   : run_eval<RealD>(o.policy, o.episodes, o.seed, o.era, o.perception, kwy, o.learned_hours);
+    return o.fixed ? run_eval<Q16_16>(o.policy, o.episodes, o.seed, o.era, o.perception, kwy, o.learned_hours, o.rcg_path)
+                   : run_eval<RealD>(o.policy, o.episodes, o.seed, o.era, o.perception, kwy, o.learned_hours, o.rcg_path);
   }
   static int report(const Options& o, const Result& r, double) {
     if (!o.kwy_path.empty()) write_file_atomic(o.kwy_path, r.kwy);

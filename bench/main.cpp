@@ -96,6 +96,8 @@ const Command COMMANDS[] = {
      chatrl::bench::keepaway_learn},
     {"experiment", "keepaway", "CHAT section 6: no-prior, HAT, GPHAT, NNHAT, DTHAT, ensemble on Keepaway", {},
      chatrl::bench::keepaway_experiment},
+    {"compare", "keepaway", "chatrl's Keepaway beside the real soccer server's logs (--real DIR)", {},
+     chatrl::bench::keepaway_compare},
     {"eval", "mario", "Mario baseline policies (noop, random, forward-jumper)", {"json", "engine-speed"},
      chatrl::bench::mario_eval},
     {"experiment", "mario", "CHAT section 5: no-prior, HAT, GPHAT, NNHAT, DTHAT, ensemble on Mario", {},

@@ -2,9 +2,11 @@
 // stats.hpp: the statistics chat-bench reports over trials (host only): mean, sample std, 95 % confidence
 // interval of the mean (Student t), and Welch's two-sample two-sided t-test (the paper reports "t-tests";
 // chat-method.md spec decision 10 picks Welch). Student's t CDF comes from the regularised incomplete beta
-// function, evaluated by Lentz's continued fraction (Numerical Recipes' betacf scheme, written anew).
+// function, evaluated by Lentz's continued fraction (Numerical Recipes' betacf scheme, written anew). For
+// distributions (chat-bench compare): the two-sample Kolmogorov-Smirnov D with its asymptotic p, and quantiles.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <limits>
@@ -109,6 +111,47 @@ inline WelchResult welch(const std::vector<double>& a, const std::vector<double>
   r.dof = (va + vb) * (va + vb) / (va * va / (na - 1) + vb * vb / (nb - 1));
   r.p = t_two_sided_p(r.t, r.dof);
   return r;
+}
+
+/// Two-sample Kolmogorov-Smirnov statistic D = sup |F_a - F_b| (ties handled by stepping both at once).
+inline double ks_d(std::vector<double> a, std::vector<double> b) {
+  std::sort(a.begin(), a.end());
+  std::sort(b.begin(), b.end());
+  std::size_t i = 0, j = 0;
+  double d = 0;
+  while (i < a.size() && j < b.size()) {
+    const double x = std::min(a[i], b[j]);
+    while (i < a.size() && a[i] == x) ++i;
+    while (j < b.size() && b[j] == x) ++j;
+    d = std::max(d, std::fabs(static_cast<double>(i) / static_cast<double>(a.size()) -
+                              static_cast<double>(j) / static_cast<double>(b.size())));
+  }
+  return d;
+}
+
+/// Asymptotic p-value of D (Kolmogorov's distribution with Stephens' small-sample correction, as in Numerical
+/// Recipes' kstwo). Durations are whole cycles, so ties make it conservative.
+inline double ks_p(double d, std::size_t n, std::size_t m) {
+  const double ne = static_cast<double>(n) * static_cast<double>(m) / static_cast<double>(n + m);
+  const double lambda = (std::sqrt(ne) + 0.12 + 0.11 / std::sqrt(ne)) * d;
+  if (lambda < 1e-3) return 1.0;
+  double sum = 0, sign = 1;
+  for (int k = 1; k <= 100; ++k) {
+    const double term = sign * std::exp(-2.0 * k * k * lambda * lambda);
+    sum += term;
+    if (std::fabs(term) < 1e-12 * std::fabs(sum)) break;
+    sign = -sign;
+  }
+  return std::clamp(2 * sum, 0.0, 1.0);
+}
+
+/// Quantile q of sorted v, linear between order statistics (R type 7).
+inline double quantile(const std::vector<double>& sorted, double q) {
+  if (sorted.empty()) return std::nan("");
+  const double h = (static_cast<double>(sorted.size()) - 1) * q;
+  const auto lo = static_cast<std::size_t>(std::floor(h));
+  const std::size_t hi = std::min(lo + 1, sorted.size() - 1);
+  return sorted[lo] + (h - static_cast<double>(lo)) * (sorted[hi] - sorted[lo]);
 }
 
 }  // namespace chatrl::bench::stats
