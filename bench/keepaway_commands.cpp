@@ -52,11 +52,13 @@ void append_kwy(std::string& log, const ka::EpisodeRecord& r) {
 struct Perception {
   std::string vision = "quantised";  // exact | quantised (the ball) | all (the ball, and the players for the holder)
   bool see_150ms = true;
+  bool held_ball_belief = false;  // --held-ball-belief on: spec.hpp Rules::held_ball_belief
   template <class S>
   void apply(ka::Rules<S>& r) const {
     r.quantised_vision = vision != "exact";
     r.see_players = vision == "all";
     r.see_cadence = see_150ms;
+    r.held_ball_belief = held_ball_belief;
   }
 };
 
@@ -64,6 +66,7 @@ Perception parse_perception(const Args& args) {
   Perception p;
   p.vision = args.choice("vision", "quantised", {"quantised", "exact", "all"});
   p.see_150ms = args.choice("see", "150ms", {"cycle", "150ms"}) == "150ms";
+  p.held_ball_belief = args.choice("held-ball-belief", "off", {"off", "on"}) == "on";
   return p;
 }
 
@@ -247,7 +250,7 @@ struct KeepawayLearn {
     return
         "usage: chat-bench learn --domain keepaway --method no-prior [--hours H=20] [--trials K=5] [--seed S=1]\n"
         "         [--params paper|framework] [--era v19|2003] [--vision quantised|exact|all] [--see cycle|150ms=150ms]\n"
-        "         [--scalar fixed|double] [--tables per-keeper|shared=per-keeper]\n"
+        "         [--held-ball-belief off|on=off] [--scalar fixed|double] [--tables per-keeper|shared=per-keeper]\n"
         "         [--threads T=2] [--kwy FILE] [--rcg FILE] [--svg FILE] [--real DIR] [--json]\n"
         "SMDP SARSA keepers (13 variables x 32 tilings); paper: alpha 0.05, epsilon 0.1; framework: alpha 0.125,\n"
         "epsilon 0.01; gamma 1, lambda 0. --tables shared: one weight table for the three keepers (the framework's\n"
@@ -342,7 +345,7 @@ struct KeepawayLearn {
       }
       plot.series.push_back(s);
       if (!o.real_hours.empty()) {
-        Series r{"real server (rcssserver 19, one 32 h run)", {}, {}, {}, {}};
+        Series r{"real server, 32 h run", {}, {}, {}, {}};
         for (const RealHour& h : o.real_hours) {
           r.x.push_back(h.hour + 0.5);
           r.y.push_back(h.mean_duration_s);
@@ -385,9 +388,10 @@ struct KeepawayLearn {
         takeover.push_back(static_cast<double>(t.taken) / static_cast<double>(t.duration_s.size()));
       }
       std::printf("{\"domain\": \"keepaway\", \"method\": \"no-prior\", \"params\": \"%s\", \"era\": \"%s\", "
-                  "\"vision\": \"%s\", \"see\": \"%s\", \"scalar\": \"%s\", \"tables\": \"%s\", \"hours\": %s, \"trials\": %lld, "
+                  "\"vision\": \"%s\", \"see\": \"%s\",%s \"scalar\": \"%s\", \"tables\": \"%s\", \"hours\": %s, \"trials\": %lld, "
                   "\"seed\": %llu,\n",
                   ka::to_string(o.params), ka::to_string(o.era), o.perception.vision.c_str(), o.perception.see_150ms ? "150ms" : "cycle",
+                  o.perception.held_ball_belief ? " \"held_ball_belief\": \"on\"," : "",
                   o.fixed ? "fixed" : "double", ka::to_string(o.tables), json_number(o.hours).c_str(), static_cast<long long>(o.trials),
                   static_cast<unsigned long long>(o.seed));
       std::printf(" \"curve\": %s,\n \"curve_winsum\": %s,\n", curve.c_str(), winsum.c_str());
@@ -439,7 +443,7 @@ struct KeepawayEval {
         "         learned-policy [--learned-hours H=40]\n"
         "         [--episodes N=2000] [--seed S=1]\n"
         "         [--era v19|2003] [--vision quantised|exact|all] [--see cycle|150ms=150ms] [--scalar fixed|double] [--kwy FILE]\n"
-        "         [--rcg FILE] [--json]\n"
+        "         [--held-ball-belief off|on=off] [--rcg FILE] [--json]\n"
         "Runs the framework's benchmark keeper policy against the hand-coded takers; reports episode durations.\n"
         "--kwy FILE: the episode log; --rcg FILE: the soccer server's game log (every cycle's positions, velocities,\n"
         "body angles, kick flags and counters; replays in the standard soccer monitor).\n";
@@ -476,12 +480,12 @@ struct KeepawayEval {
     std::fprintf(stderr, "keepaway eval: %lld episodes of %s in %.2f s wall (%.1f simulated h/s)\n",
                  static_cast<long long>(o.episodes), o.policy.c_str(), r.wall_s, sim_h_per_s);
     if (o.json) {
-      std::printf("{\"domain\": \"keepaway\", \"policy\": \"%s\", \"era\": \"%s\", \"vision\": \"%s\", \"see\": \"%s\", \"scalar\": \"%s\", "
+      std::printf("{\"domain\": \"keepaway\", \"policy\": \"%s\", \"era\": \"%s\", \"vision\": \"%s\", \"see\": \"%s\",%s \"scalar\": \"%s\", "
                   "\"seed\": %llu, \"episodes\": %lld, \"mean_duration_s\": %s, \"std_duration_s\": %s, "
                   "\"stderr_duration_s\": %s, \"median_duration_s\": %s, \"takeover_fraction\": %s, "
                   "\"simulated_hours_per_s\": %s%s}\n",
                   o.policy.c_str(), ka::to_string(o.era), o.perception.vision.c_str(), o.perception.see_150ms ? "150ms" : "cycle",
-                  o.fixed ? "fixed" : "double",
+                  o.perception.held_ball_belief ? " \"held_ball_belief\": \"on\"," : "", o.fixed ? "fixed" : "double",
                   static_cast<unsigned long long>(o.seed), static_cast<long long>(o.episodes), json_number(s.mean).c_str(),
                   json_number(s.std).c_str(), json_number(se).c_str(), json_number(median(r.durations_s)).c_str(),
                   json_number(take).c_str(), json_number(sim_h_per_s).c_str(),

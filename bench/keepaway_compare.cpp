@@ -188,9 +188,10 @@ struct ChatrlRun {
   double wall_s = 0;
 };
 
-ChatrlRun run_chatrl(const std::string& policy, std::int64_t episodes, std::uint64_t seed) {
+ChatrlRun run_chatrl(const std::string& policy, std::int64_t episodes, std::uint64_t seed, bool held_ball_belief) {
   using S = Q16_16;
   ka::Game<S> game(ka::Era::v19, seed);  // eval's defaults: quantised vision, the 150 ms see cadence
+  game.sim().rules_mut().held_ball_belief = held_ball_belief;
   ka::BenchmarkPolicy<S> brain(policy == "random" ? ka::PolicyKind::random
                                : policy == "hold" ? ka::PolicyKind::hold
                                                   : ka::PolicyKind::hand,
@@ -335,11 +336,13 @@ std::vector<Gate> gates_of(const PolicyComparison& c) {
   return g;
 }
 
-std::string markdown(const std::vector<PolicyComparison>& cs, std::int64_t episodes, std::uint64_t seed) {
+std::string markdown(const std::vector<PolicyComparison>& cs, std::int64_t episodes, std::uint64_t seed,
+                     bool held_ball_belief) {
   std::ostringstream m;
   m << "# Keepaway 3v2: chatrl beside the real soccer server\n\n"
     << "chatrl: " << episodes << " episodes per policy, seed " << seed
-    << ", v19 rules, eval's defaults (fixed point, quantised vision, 150 ms see cadence). Real: rcssserver 19 + the "
+    << ", v19 rules, eval's defaults (fixed point, quantised vision, 150 ms see cadence"
+    << (held_ball_belief ? "; --held-ball-belief on" : "") << "). Real: rcssserver 19 + the "
        "keepaway framework, optimised-build runs, each run's first episode left out, pooled.\n\n"
     << "## Episode durations (s)\n\n"
     << "| policy | system | episodes | mean +- se | sd | q10 | q25 | median | q75 | q90 | takeover |\n"
@@ -411,7 +414,7 @@ std::string markdown(const std::vector<PolicyComparison>& cs, std::int64_t episo
 }
 
 std::string json_of(const std::vector<PolicyComparison>& cs, std::int64_t episodes, std::uint64_t seed,
-                    const std::string& dir, double wall) {
+                    bool held_ball_belief, const std::string& dir, double wall) {
   const auto dur = [](const Durations& d) {
     return "{\"episodes\": " + std::to_string(d.n) + ", \"mean_s\": " + json_number(d.mean) +
            ", \"se_s\": " + json_number(d.se) + ", \"sd_s\": " + json_number(d.sd) + ", \"q10_s\": " + json_number(d.q10) +
@@ -432,7 +435,8 @@ std::string json_of(const std::vector<PolicyComparison>& cs, std::int64_t episod
   };
   std::string o = "{\"domain\": \"keepaway\", \"command\": \"compare\", \"real\": \"" + dir +
                   "\", \"episodes\": " + std::to_string(episodes) + ", \"seed\": " + std::to_string(seed) +
-                  ", \"era\": \"v19\", \"policies\": [";
+                  ", \"era\": \"v19\", \"held_ball_belief\": " + (held_ball_belief ? "true" : "false") +
+                  ", \"policies\": [";
   for (std::size_t i = 0; i < cs.size(); ++i) {
     const auto& c = cs[i];
     o += i ? ",\n  " : "\n  ";
@@ -477,7 +481,7 @@ std::string cdf_svg(const PolicyComparison& c) {
 
 const char* HELP =
     "usage: chat-bench compare --domain keepaway --real DIR [--episodes N=2000] [--seed S=31] [--threads T=2]\n"
-    "         [--md FILE] [--json FILE] [--svg PREFIX]\n"
+    "         [--held-ball-belief off|on=off] [--md FILE] [--json FILE] [--svg PREFIX]\n"
     "chatrl's Keepaway 3v2 beside the real rcssserver 19 + keepaway framework output in DIR (episodes.csv, runs.csv,\n"
     "v19-<policy>-log.rcg[.gz] and .kwy; ../shared/data/keepaway-real): for hand, random and hold, duration\n"
     "distributions (KS D against the pooled real runs and the real runs' own leave-one-out D), takeover shares, and\n"
@@ -494,6 +498,7 @@ int keepaway_compare(const Args& args) {
   const std::int64_t episodes = args.integer("episodes", 2000, 10, 10000000);
   const auto seed = static_cast<std::uint64_t>(args.integer("seed", 31, 0, INT64_MAX));
   const std::int64_t threads = args.integer("threads", 2, 1, 256);
+  const bool held = args.choice("held-ball-belief", "off", {"off", "on"}) == "on";
   const std::string md_path = args.str("md", ""), json_path = args.str("json", ""), svg_prefix = args.str("svg", "");
   args.reject_unused();
   if (dir.empty()) throw UsageError("compare: --real DIR is required (the real server's data folder)");
@@ -527,7 +532,7 @@ int keepaway_compare(const Args& args) {
     for (std::size_t i = b; i < real.size() && i < b + static_cast<std::size_t>(threads); ++i) {
       std::fprintf(stderr, "compare: chatrl %s, %lld episodes, seed %llu\n", real[i].policy.c_str(),
                    static_cast<long long>(episodes), static_cast<unsigned long long>(seed));
-      fs.push_back(std::async(std::launch::async, run_chatrl, real[i].policy, episodes, seed));
+      fs.push_back(std::async(std::launch::async, run_chatrl, real[i].policy, episodes, seed, held));
     }
     for (std::size_t k = 0; k < fs.size(); ++k) ours[b + k] = fs[k].get();
   }
@@ -536,9 +541,9 @@ int keepaway_compare(const Args& args) {
   for (std::size_t i = 0; i < real.size(); ++i) cs.push_back(compare_policy(real[i], real_stats[i], real_contest[i], logged[i], ours[i]));
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
-  const std::string md = markdown(cs, episodes, seed);
+  const std::string md = markdown(cs, episodes, seed, held);
   if (!md_path.empty()) write_file_atomic(md_path, md);
-  if (!json_path.empty()) write_file_atomic(json_path, json_of(cs, episodes, seed, dir, wall));
+  if (!json_path.empty()) write_file_atomic(json_path, json_of(cs, episodes, seed, held, dir, wall));
   if (!svg_prefix.empty())
     for (const auto& c : cs) write_file_atomic(svg_prefix + "_" + c.policy + ".svg", cdf_svg(c));
   std::fputs(md.c_str(), stdout);

@@ -98,3 +98,44 @@ TEST_CASE("perception: see_players is off by default and on gives another determ
   CHECK(kwy_of(7, true, 40) == kwy_of(7, true, 40));
   CHECK(kwy_of(7, true, 40) != off);
 }
+
+TEST_CASE("perception: held_ball_belief stills a taker's belief of a ball another player can kick", "[keepaway][perception]") {
+  // A keeper at (0, 0) with the ball 0.8 m ahead, rolling at 0.5 m/cycle; taker 3 at (4, 0), taker 4 far away.
+  World<S> w{};
+  for (std::size_t j = 0; j < NUM_PLAYERS; ++j) w.players[j].pos = {S::from_int(-9), S::from_int(-9 + 3 * static_cast<int>(j))};
+  w.players[0].pos = {S{}, S{}};
+  w.players[3].pos = {S::from_int(4), S{}};
+  w.ball.pos = {S::from_double(0.8), S{}};
+  w.ball.vel = {S{}, S::from_double(0.5)};
+  w.time = 0;  // taker 3 sees at time 0 (sees(0, 3): (0 + 3) % 3 != 2)
+  REQUIRE(Players<S>::sees(0, 3));
+  Rules<S> rules = Rules<S>::make(Era::v19);
+  REQUIRE_FALSE(rules.held_ball_belief);  // off by default
+  BallBelief<S> off{}, on{}, keeper{};
+  Players<S>::update_belief(w, 3, rules, off);
+  CHECK(off.ball.vel.y.to_double() == Approx(0.5).margin(0.05));  // the perceived velocity
+  rules.held_ball_belief = true;
+  Players<S>::update_belief(w, 3, rules, on);
+  CHECK(on.ball.vel.x == S{});
+  CHECK(on.ball.vel.y == S{});
+  CHECK(on.ball.pos.x == off.ball.pos.x);  // only the velocity changes
+  // Taker 3's next unseen cycle is time 2 ((2 + 3) % 3 = 2): the belief rolls on, or stays with the rule on.
+  World<S> w2 = w;
+  w2.time = 2;
+  REQUIRE_FALSE(Players<S>::sees(2, 3));
+  BallBelief<S> rolled = off, still = on;
+  rules.held_ball_belief = false;
+  Players<S>::update_belief(w2, 3, rules, rolled);
+  rules.held_ball_belief = true;
+  Players<S>::update_belief(w2, 3, rules, still);
+  CHECK(rolled.ball.pos.y.to_double() == Approx(off.ball.pos.y.to_double() + 0.5).margin(0.05));  // rolled on
+  CHECK(still.ball.pos.y == on.ball.pos.y);  // believed where it was
+  // Keepers keep the rolling belief; nor does a taker still a ball nobody else can reach.
+  Players<S>::update_belief(w, 1, rules, keeper);
+  CHECK(keeper.ball.vel.y.to_double() == Approx(0.5).margin(0.05));
+  World<S> free_ball = w;
+  free_ball.players[0].pos = {S::from_int(-5), S{}};
+  BallBelief<S> free_belief{};
+  Players<S>::update_belief(free_ball, 3, rules, free_belief);
+  CHECK(free_belief.ball.vel.y.to_double() == Approx(0.5).margin(0.05));
+}

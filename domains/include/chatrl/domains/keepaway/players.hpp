@@ -972,6 +972,10 @@ class Players {
     }
     b.own_kick = {};
     b.valid = true;
+    if (rules.held_ball_belief && i >= static_cast<std::size_t>(NUM_KEEPERS)) {
+      for (std::size_t j = 0; j < NUM_PLAYERS; ++j)
+        if (j != i && norm2(w.players[j].pos - b.ball.pos) <= P::KICKABLE_AREA_M * P::KICKABLE_AREA_M) b.ball.vel = {};
+    }
   }
 
   /// KA makeSayMessage: a player whose kick sends the ball more than 0.2 m beyond its kickable area (a pass)
