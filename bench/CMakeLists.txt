@@ -27,6 +27,12 @@ if(CHATRL_BUILD_TESTS)
            COMMAND ${CMAKE_COMMAND} -E env sh -c "rm -rf merge-check && mkdir merge-check && cd merge-check && sh '${CMAKE_CURRENT_SOURCE_DIR}/merge_check.sh' '$<TARGET_FILE:chat-bench>'"
            WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(bench:merge PROPERTIES TIMEOUT 120 LABELS bench)
+  # `chat-bench compare` on the miniature of the real server's data: its outputs, and bad input refused (exit 2,
+  # one line, no output).
+  add_test(NAME bench:compare
+           COMMAND ${CMAKE_COMMAND} -E env sh -c "rm -rf compare-check && mkdir compare-check && cd compare-check && sh '${CMAKE_CURRENT_SOURCE_DIR}/compare_check.sh' '$<TARGET_FILE:chat-bench>' '${PROJECT_SOURCE_DIR}/tests/bench/data/keepaway-real-mini'"
+           WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(bench:compare PROPERTIES TIMEOUT 120 LABELS bench FAIL_REGULAR_EXPRESSION "FAIL:")
   # `chat-bench soak` on 1e5 cycles (about 1 s): no weight saturates, the report is written.
   add_test(NAME bench:soak-small
            COMMAND ${CMAKE_COMMAND} -E env sh -c "'$<TARGET_FILE:chat-bench>' soak --domain keepaway --steps 100000 --json soak-small.json && grep -q '\"ok\": true' soak-small.json"

@@ -2,7 +2,7 @@
 // Tests for bench/keepaway_rcg.hpp (the soccer server's game log and the data README's per-episode statistics)
 // and the KS statistics of bench/stats.hpp that `chat-bench compare` reports:
 //   - the statistics of the real server's game log reproduce episode_stats.csv, column for column, on two
-//     fixtures cut from the shared data (the first 3 hand and 7 hold episodes) and, when the shared data folder is
+//     fixtures cut from the shared data (the first 3 hand and 7 hold episodes, tests/bench/data/keepaway-real-mini) and, when the shared data folder is
 //     there, on all 908 episodes of the four published logs;
 //   - chatrl's shows survive format -> parse (the server's rounding), its kick counters and flags agree with the
 //     kick commands, and --rcg's file reads back as the run's episodes;
@@ -34,7 +34,7 @@ using chatrl::Q16_16;
 using chatrl::bench::UsageError;
 
 std::string fixture(const std::string& name) {
-  return (std::filesystem::path(__FILE__).parent_path() / "data" / "keepaway-real-head" / name).string();
+  return (std::filesystem::path(__FILE__).parent_path() / "data" / "keepaway-real-mini" / name).string();
 }
 
 /// The shared data folder (../shared/data/keepaway-real beside the repository, or $CHATRL_KEEPAWAY_REAL), or "".
@@ -104,15 +104,14 @@ std::string error_of(const std::string& path) {
 
 TEST_CASE("rcg: the real server's game log gives episode_stats.csv's every column (fixtures)", "[rcg]") {
   for (const char* name : {"hand", "hold"}) {
-    const std::string base = std::string(name) + "-head";
+    const std::string base = std::string("v19-") + name + "-log";
     const auto shows = rcg::read_rcg(fixture(base + ".rcg.gz"));
     const auto eps = rcg::read_kwy(fixture(base + ".kwy"));
     CHECK(shows.front().time == 0);
     CHECK(shows.back().time == eps.back().end);
     for (const auto& s : shows) CHECK(s.players.size() == 5);  // 3 keepers, 2 takers active
     const auto stats = rcg::log_stats(shows, eps, true, base);
-    CHECK(check_against_csv(stats, fixture(base + "-stats.csv"), std::string("v19-") + name + "-log") ==
-          eps.size() - 1);
+    CHECK(check_against_csv(stats, fixture("episode_stats.csv"), base) == eps.size() - 1);
   }
 }
 
@@ -231,7 +230,7 @@ TEST_CASE("rcg: a streamed chatrl log reads back as its run, statistics included
 
 TEST_CASE("rcg: malformed and truncated logs give file:line errors", "[rcg]") {
   Scratch s("bad");
-  const std::string good = chatrl::bench::read_file_maybe_gzip(fixture("hold-head.rcg.gz"));
+  const std::string good = chatrl::bench::read_file_maybe_gzip(fixture("v19-hold-log.rcg.gz"));
   // Header (23 lines) and the first shows.
   std::size_t cut = 0;
   for (int i = 0; i < 26; ++i) cut = good.find('\n', cut) + 1;
