@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: MIT
 // keepaway/agent.hpp: the learning keepers, the framework's LinearSarsaAgent (KA; research notes 5.2-5.3), as
-// three chatrl::Agent instances: each keeper is one agent (SMDP SARSA(lambda) over the 13 state variables x 32
-// tilings, 416 active tiles, the framework's widths), reward = cycles since the keeper's last decision,
-// gamma = 1, all three drawing from one generator (seed, AGENT_STREAM). Keepers<W, Memory, Tables, Selector> is a
+// N chatrl::Agent instances (a Team: 3v2 by default): each keeper is one agent (SMDP SARSA(lambda) over the
+// 4 N + 2 M - 3 state variables x 32 tilings, 416 active tiles for 3v2, the framework's widths), reward = cycles
+// since the keeper's last decision, gamma = 1, all drawing from one generator (seed, AGENT_STREAM). Keepers<W, Memory, Tables, Selector> is a
 // Brain for Players::decide (start / step / end by keeper index); the selector is epsilon-greedy with random ties
 // (LearningKeepers: no prior) or PPR over a model (ChatKeepers, chat_agent.hpp).
 // RAM: NUM_KEEPERS x (3 x Memory x sizeof(W) weights + 3 x Memory x 2 B trace index + TRACE_CAPACITY x 8 B
@@ -25,6 +25,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <type_traits>
+#include <utility>
 
 namespace chatrl::domains::keepaway {
 
@@ -55,12 +56,13 @@ constexpr const char* to_string(ParamSet p) noexcept {
   return "invalid params";
 }
 
-/// A keeper's agent spec: SARSA on the Keepaway CMAC, weights in W.
-template <class W, std::size_t Memory>
+/// A keeper's agent spec: SARSA on team T's Keepaway CMAC, weights in W.
+template <class W, std::size_t Memory, class T = Team3v2>
 struct KeeperSpec {
   using Weight = W;
-  using Coder = TileCoder<KeepawayCmac<Memory>>;
-  static constexpr std::size_t NUM_ACTIONS = keepaway::NUM_ACTIONS;
+  using Coder = TileCoder<KeepawayCmac<Memory, T>>;
+  static constexpr std::size_t NUM_ACTIONS = T::NUM_ACTIONS;
+  static_assert(Coder::NUM_ACTIVE <= keepaway::TRACE_CAPACITY, "lambda = 0 traces hold one state's active tiles");
   static constexpr LearnerKind LEARNER = LearnerKind::sarsa;
   static constexpr std::size_t TRACE_CAPACITY = keepaway::TRACE_CAPACITY;
 };
@@ -89,33 +91,37 @@ template <class Table>
 struct HiveTable<Table, KeeperTables::shared> {
   Table hive{};
 };
-template <class W, std::size_t Memory, KeeperTables Tables>
-using keeper_table_t = std::conditional_t<Tables == KeeperTables::shared, SharedQ<QFunction<W, NUM_ACTIONS, Memory>>,
-                                          QFunction<W, NUM_ACTIONS, Memory>>;
+template <class W, std::size_t Memory, KeeperTables Tables, class T = Team3v2>
+using keeper_table_t = std::conditional_t<Tables == KeeperTables::shared, SharedQ<QFunction<W, T::NUM_ACTIONS, Memory>>,
+                                          QFunction<W, T::NUM_ACTIONS, Memory>>;
 }  // namespace detail
 
-/// The three keepers as a Brain: keeper k's decisions go to agent k. When learning is off, each decision is the
+/// The team's keepers as a Brain: keeper k's decisions go to agent k. When learning is off, each decision is the
 /// agent's greedy action (random ties) and nothing is learned (the framework's "learned" policy).
-template <class W, std::size_t Memory, KeeperTables Tables, class Selector>
-class Keepers : private detail::HiveTable<QFunction<W, NUM_ACTIONS, Memory>, Tables> {
+template <class W, std::size_t Memory, KeeperTables Tables, class Selector, class T = Team3v2>
+class Keepers : private detail::HiveTable<QFunction<W, T::NUM_ACTIONS, Memory>, Tables> {
+  static constexpr int NUM_KEEPERS = T::NUM_KEEPERS;
+
  public:
-  using Spec = KeeperSpec<W, Memory>;
-  using Table = QFunction<W, NUM_ACTIONS, Memory>;
-  using Agent = chatrl::Agent<Spec, Selector, detail::keeper_table_t<W, Memory, Tables>>;
-  using Cmac = KeepawayCmac<Memory>;
+  using Team = T;
+  using Spec = KeeperSpec<W, Memory, T>;
+  using Table = QFunction<W, T::NUM_ACTIONS, Memory>;
+  using Agent = chatrl::Agent<Spec, Selector, detail::keeper_table_t<W, Memory, Tables, T>>;
+  using Cmac = KeepawayCmac<Memory, T>;
   using Coder = typename Agent::Coder;
   using Learner = typename Agent::Learner;
   using Unit = typename Agent::Unit;
   using Tiles = typename Agent::Tiles;
   static constexpr KeeperTables TABLES = Tables;
 
+  using Selectors = std::array<Selector, static_cast<std::size_t>(T::NUM_KEEPERS)>;
+
   /// Every keeper starts with the same parameters and selector; all draw from Pcg32(seed, AGENT_STREAM).
   Keepers(const LearnerParams<Unit>& lp, const Selector& selector, std::uint64_t seed) noexcept
-      : rng_(seed, AGENT_STREAM), agents_{make_agent(lp, selector), make_agent(lp, selector), make_agent(lp, selector)} {}
+      : rng_(seed, AGENT_STREAM), agents_(make_agents(lp, &selector, 0, KeeperIndices{})) {}
   /// Each keeper with a selector of its own (DRoP: each keeper's confidence tables).
-  Keepers(const LearnerParams<Unit>& lp, const std::array<Selector, NUM_KEEPERS>& selectors, std::uint64_t seed) noexcept
-      : rng_(seed, AGENT_STREAM),
-        agents_{make_agent(lp, selectors[0]), make_agent(lp, selectors[1]), make_agent(lp, selectors[2])} {}
+  Keepers(const LearnerParams<Unit>& lp, const Selectors& selectors, std::uint64_t seed) noexcept
+      : rng_(seed, AGENT_STREAM), agents_(make_agents(lp, selectors.data(), 1, KeeperIndices{})) {}
   // The agents point at this object's generator (and hive table): a copy would share the original's.
   Keepers(const Keepers&) = delete;
   Keepers& operator=(const Keepers&) = delete;
@@ -134,12 +140,12 @@ class Keepers : private detail::HiveTable<QFunction<W, NUM_ACTIONS, Memory>, Tab
   }
 
   template <class S>
-  std::size_t start(int keeper, const Features<S>& f) noexcept {
+  std::size_t start(int keeper, const Features<S, T>& f) noexcept {
     ++decisions_;
     return learning_ ? agent(keeper).start(f) : agent(keeper).act(f);
   }
   template <class S>
-  std::size_t step(int keeper, std::int32_t reward_cycles, const Features<S>& f) noexcept {
+  std::size_t step(int keeper, std::int32_t reward_cycles, const Features<S, T>& f) noexcept {
     ++decisions_;
     if (!learning_) return agent(keeper).act(f);
     const auto cycles = static_cast<std::uint32_t>(reward_cycles > 0 ? reward_cycles : 0);
@@ -166,6 +172,13 @@ class Keepers : private detail::HiveTable<QFunction<W, NUM_ACTIONS, Memory>, Tab
   }
 
  private:
+  using KeeperIndices = std::make_index_sequence<static_cast<std::size_t>(T::NUM_KEEPERS)>;
+  /// The agents in keeper order (a braced list: constructed left to right), keeper k with selectors[k x stride].
+  template <std::size_t... I>
+  std::array<Agent, sizeof...(I)> make_agents(const LearnerParams<Unit>& lp, const Selector* selectors,
+                                              std::size_t stride, std::index_sequence<I...>) noexcept {
+    return {make_agent(lp, selectors[I * stride])...};
+  }
   Agent make_agent(const LearnerParams<Unit>& lp, const Selector& selector) noexcept {
     if constexpr (Tables == KeeperTables::shared) {
       return Agent(lp, selector, rng_, SharedQ<Table>(this->hive));  // the base, constructed before agents_
@@ -179,16 +192,17 @@ class Keepers : private detail::HiveTable<QFunction<W, NUM_ACTIONS, Memory>, Tab
   Agent& agent(int k) noexcept { return agents_[index(k)]; }
 
   Pcg32 rng_;  // before agents_: they hold its address
-  std::array<Agent, NUM_KEEPERS> agents_;
+  std::array<Agent, static_cast<std::size_t>(T::NUM_KEEPERS)> agents_;
   bool learning_ = true;
   std::uint64_t decisions_ = 0;
 };
 
 /// Learning with no prior: epsilon-greedy keepers. W: weight and Q format (Q16.16 on the MCU path, Real<double>
 /// as reference); Tables: per keeper or shared.
-template <class W, std::size_t Memory = DEFAULT_MEMORY, KeeperTables Tables = KeeperTables::per_keeper>
-class LearningKeepers : public Keepers<W, Memory, Tables, EpsilonGreedy<unit_t<W>>> {
-  using Base = Keepers<W, Memory, Tables, EpsilonGreedy<unit_t<W>>>;
+template <class W, std::size_t Memory = DEFAULT_MEMORY, KeeperTables Tables = KeeperTables::per_keeper,
+          class T = Team3v2>
+class LearningKeepers : public Keepers<W, Memory, Tables, EpsilonGreedy<unit_t<W>>, T> {
+  using Base = Keepers<W, Memory, Tables, EpsilonGreedy<unit_t<W>>, T>;
 
  public:
   using Unit = typename Base::Unit;

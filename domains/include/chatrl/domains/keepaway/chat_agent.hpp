@@ -25,17 +25,18 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <utility>
 
 namespace chatrl::domains::keepaway {
 
 inline constexpr std::size_t HOLD = 0;
 
 /// A model that is never confident: with it (or with phi0 = 0) ChatKeepers learn with no prior.
-template <class Conf>
+template <class Conf, class T = Team3v2>
 struct NoModel {
   using Confidence = Conf;
-  static constexpr std::size_t NUM_FEATURES = NUM_STATE_VARS;
-  static constexpr std::size_t NUM_ACTIONS = keepaway::NUM_ACTIONS;
+  static constexpr std::size_t NUM_FEATURES = T::NUM_STATE_VARS;
+  static constexpr std::size_t NUM_ACTIONS = T::NUM_ACTIONS;
   template <class S>
   constexpr confidence::Prediction<Conf> predict(const std::array<S, NUM_FEATURES>&) const noexcept {
     return {HOLD, Conf{}};
@@ -43,18 +44,18 @@ struct NoModel {
 };
 
 /// CHAT keepers: W the weight format, Model the confidence model (held by pointer: it must outlive them).
-template <class W, class Model, std::size_t Memory = DEFAULT_MEMORY>
-class ChatKeepers : public Keepers<W, Memory, KeeperTables::per_keeper, PprSelector<Model, probability_t<W>>> {
+template <class W, class Model, std::size_t Memory = DEFAULT_MEMORY, class T = Team3v2>
+class ChatKeepers : public Keepers<W, Memory, KeeperTables::per_keeper, PprSelector<Model, probability_t<W>>, T> {
   using P_ = probability_t<W>;
-  using Base = Keepers<W, Memory, KeeperTables::per_keeper, PprSelector<Model, P_>>;
+  using Base = Keepers<W, Memory, KeeperTables::per_keeper, PprSelector<Model, P_>, T>;
 
  public:
   using Unit = typename Base::Unit;
   using Params = KeeperParams<Unit>;
   using P = P_;
   using Confidence = typename Model::Confidence;
-  static_assert(Model::NUM_FEATURES == NUM_STATE_VARS, "a Keepaway model reads the 13 state variables");
-  static_assert(Model::NUM_ACTIONS == keepaway::NUM_ACTIONS, "a Keepaway model answers Hold, Pass1 or Pass2");
+  static_assert(Model::NUM_FEATURES == T::NUM_STATE_VARS, "a Keepaway model reads the team's state variables");
+  static_assert(Model::NUM_ACTIONS == T::NUM_ACTIONS, "a Keepaway model answers Hold or one of the N - 1 passes");
 
   static constexpr Params params_of(ParamSet p) noexcept { return keeper_params<Unit>(p); }
   /// CHAT's Keepaway settings: phi0 = PhiD = 0.999, a0 = Hold, epsilon from the learner's parameters.
@@ -73,14 +74,14 @@ class ChatKeepers : public Keepers<W, Memory, KeeperTables::per_keeper, PprSelec
 
 namespace detail {
 /// DropKeepers' confidence tables, a base so that they exist before the keepers that point at them.
-template <class W, std::size_t K, std::size_t Memory>
+template <class W, std::size_t K, std::size_t Memory, class T = Team3v2>
 struct DropTables {
   using Table = DropTable<W, K + 1, Memory>;
-  std::array<Table, NUM_KEEPERS> drop_tables{};
+  std::array<Table, static_cast<std::size_t>(T::NUM_KEEPERS)> drop_tables{};
 };
-template <class W, class Model, std::size_t K, std::size_t Memory, class Ask = NoAsk>
-using drop_selector_t = DropSelector<Model, K, DropTable<W, K + 1, Memory>, TileCoder<KeepawayCmac<Memory>>::NUM_ACTIVE,
-                                     probability_t<W>, Ask>;
+template <class W, class Model, std::size_t K, std::size_t Memory, class Ask = NoAsk, class T = Team3v2>
+using drop_selector_t = DropSelector<Model, K, DropTable<W, K + 1, Memory>,
+                                     TileCoder<KeepawayCmac<Memory, T>>::NUM_ACTIVE, probability_t<W>, Ask>;
 }  // namespace detail
 
 /// DRoP keepers over K priors: W the weight format, Model the priors' confidence model type (held by pointer: they
@@ -88,20 +89,22 @@ using drop_selector_t = DropSelector<Model, K, DropTable<W, K + 1, Memory>, Tile
 /// (3 x 128 KiB for one prior at 2^14, Q16.16).
 /// Ask: drop.hpp's demonstration-request hook (NoAsk: none), one for the three keepers (one demonstrator, one
 /// budget).
-template <class W, class Model, std::size_t K = 1, std::size_t Memory = DEFAULT_MEMORY, class Ask = NoAsk>
+template <class W, class Model, std::size_t K = 1, std::size_t Memory = DEFAULT_MEMORY, class Ask = NoAsk,
+          class T = Team3v2>
 class DropKeepers
-    : private detail::DropTables<W, K, Memory>,
-      public Keepers<W, Memory, KeeperTables::per_keeper, detail::drop_selector_t<W, Model, K, Memory, Ask>> {
-  using Tables = detail::DropTables<W, K, Memory>;
-  using Selector = detail::drop_selector_t<W, Model, K, Memory, Ask>;
-  using Base = Keepers<W, Memory, KeeperTables::per_keeper, Selector>;
+    : private detail::DropTables<W, K, Memory, T>,
+      public Keepers<W, Memory, KeeperTables::per_keeper, detail::drop_selector_t<W, Model, K, Memory, Ask, T>, T> {
+  using Tables = detail::DropTables<W, K, Memory, T>;
+  using Selector = detail::drop_selector_t<W, Model, K, Memory, Ask, T>;
+  using Base = Keepers<W, Memory, KeeperTables::per_keeper, Selector, T>;
+  using Coder = TileCoder<KeepawayCmac<Memory, T>>;
 
  public:
   using Unit = typename Base::Unit;
   using Params = KeeperParams<Unit>;
   using DropParamsType = DropParams<Unit>;
   using Priors = std::array<const Model*, K>;
-  static_assert(Model::NUM_FEATURES == NUM_STATE_VARS, "a Keepaway model reads the 13 state variables");
+  static_assert(Model::NUM_FEATURES == T::NUM_STATE_VARS, "a Keepaway model reads the team's state variables");
 
   static constexpr Params params_of(ParamSet p) noexcept { return keeper_params<Unit>(p); }
   /// DRoP's Keepaway settings: beta = the learner's alpha, epsilon the learner's, the confidences bootstrapped on
@@ -119,17 +122,20 @@ class DropKeepers
 
   /// Every keeper's confidences start at c0 (drop_optimistic_start); call before the first episode.
   void optimistic_start(W c0) noexcept {
-    for (auto& t : this->drop_tables) drop_optimistic_start<TileCoder<KeepawayCmac<Memory>>::NUM_ACTIVE>(t, c0);
+    for (auto& t : this->drop_tables) drop_optimistic_start<Coder::NUM_ACTIVE>(t, c0);
   }
 
   /// Keeper k's selector: its confidence tables and the decisions each source took.
   const Selector& selector_of(int keeper) const noexcept { return this->agent_of(keeper).selector(); }
 
  private:
-  static std::array<Selector, NUM_KEEPERS> selectors(const DropParamsType& d, const Priors& m, Tables& t,
-                                                      Ask* ask) noexcept {
-    return {Selector(d, m, t.drop_tables[0], ask), Selector(d, m, t.drop_tables[1], ask),
-            Selector(d, m, t.drop_tables[2], ask)};
+  static typename Base::Selectors selectors(const DropParamsType& d, const Priors& m, Tables& t, Ask* ask) noexcept {
+    return selectors(d, m, t, ask, std::make_index_sequence<static_cast<std::size_t>(T::NUM_KEEPERS)>{});
+  }
+  template <std::size_t... I>
+  static typename Base::Selectors selectors(const DropParamsType& d, const Priors& m, Tables& t, Ask* ask,
+                                            std::index_sequence<I...>) noexcept {
+    return {Selector(d, m, t.drop_tables[I], ask)...};
   }
 };
 

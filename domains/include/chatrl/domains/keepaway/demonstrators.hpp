@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // keepaway/demonstrators.hpp: scripted stand-ins for the human demonstrators of CHAT's Table 1, each a Brain
-// for Players::decide over the 13 state variables, each with its own Pcg32 stream:
+// for Players::decide over the team's state variables (13 for 3v2), each with its own Pcg32 stream:
 //   simple-response   holds until the nearest taker is within simple_close_m, then passes to the more open
 //                     teammate (the hand-coded pass score: 4 x teammate-to-taker distance + open angle);
 //   complex-strategy  passes more often: it reacts from complex_close_m, and picks uniformly among every
@@ -49,18 +49,20 @@ struct DemonstratorParams {
   std::uint32_t novice_random_per_mille = 70;
 };
 
-template <class S>
+template <class S, class T = Team3v2>
 class Demonstrator {
+  static constexpr std::size_t NUM_ACTIONS = T::NUM_ACTIONS;
+
  public:
   constexpr Demonstrator(DemonstratorKind kind, std::uint64_t seed,
                          DemonstratorParams<S> params = DemonstratorParams<S>{}) noexcept
       : kind_(kind), p_(params), rng_(seed, DEMONSTRATOR_STREAM) {}
 
-  std::size_t start(int, const Features<S>& f) noexcept { return act(f); }
-  std::size_t step(int, std::int32_t, const Features<S>& f) noexcept { return act(f); }
+  std::size_t start(int, const Features<S, T>& f) noexcept { return act(f); }
+  std::size_t step(int, std::int32_t, const Features<S, T>& f) noexcept { return act(f); }
   void end(int, std::int32_t) noexcept {}
 
-  std::size_t act(const Features<S>& f) noexcept {
+  std::size_t act(const Features<S, T>& f) noexcept {
     switch (kind_) {
       case DemonstratorKind::simple_response: return simple(f);
       case DemonstratorKind::complex_strategy: return complex(f);
@@ -73,18 +75,25 @@ class Demonstrator {
 
  private:
   /// The hand-coded rule's score of each action: Hold 90, Pass k 4 x dist(K_k+1, nearest taker) + open angle.
-  static constexpr std::array<S, NUM_ACTIONS> scores(const Features<S>& f) noexcept {
+  static constexpr std::array<S, NUM_ACTIONS> scores(const Features<S, T>& f) noexcept {
     using K = Skill<S>;
-    return {K::HAND_HOLD_SCORE, f[K2_T_MIN] * K::HAND_DIST_WEIGHT + f[K2_ANG_MIN],
-            f[K3_T_MIN] * K::HAND_DIST_WEIGHT + f[K3_ANG_MIN]};
+    std::array<S, NUM_ACTIONS> s{};
+    s[0] = K::HAND_HOLD_SCORE;
+    for (std::size_t k = 1; k < NUM_ACTIONS; ++k)
+      s[k] = f[T::K_T_MIN_AT + (k - 1)] * K::HAND_DIST_WEIGHT + f[T::K_ANG_MIN_AT + (k - 1)];
+    return s;
   }
-  constexpr std::size_t simple(const Features<S>& f) const noexcept {
-    if (f[K1_T1] > p_.simple_close_m) return 0;
+  /// The best-scored pass (ties: the nearer teammate).
+  constexpr std::size_t simple(const Features<S, T>& f) const noexcept {
+    if (f[T::K1_T_AT] > p_.simple_close_m) return 0;
     const auto s = scores(f);
-    return s[2] > s[1] ? 2 : 1;
+    std::size_t best = 1;
+    for (std::size_t k = 2; k < NUM_ACTIONS; ++k)
+      if (s[k] > s[best]) best = k;
+    return best;
   }
-  std::size_t complex(const Features<S>& f) noexcept {
-    if (f[K1_T1] > p_.complex_close_m) return 0;
+  std::size_t complex(const Features<S, T>& f) noexcept {
+    if (f[T::K1_T_AT] > p_.complex_close_m) return 0;
     const auto s = scores(f);
     S best = s[0];
     for (const S& v : s) best = max(best, v);

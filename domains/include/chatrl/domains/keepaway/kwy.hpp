@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // keepaway/kwy.hpp: the framework's episode log (.kwy; rcssserver logger.cpp writeKeepawayLog, KA
-// tools/example.kwy): a '#' header, then one line per episode "episode\tstart\tend\tduration\t{o|t}\n" in
+// tools/example.kwy): a '#' header naming the team and region sizes, then one line per episode "episode\tstart\tend\tduration\t{o|t}\n" in
 // cycles, so the framework's winsum/hist tools read chatrl's logs. Formatting writes into a caller buffer
 // (no heap, no stdio): same records -> byte-identical text on every target.
 #pragma once
@@ -8,6 +8,7 @@
 #include "chatrl/domains/keepaway/sim.hpp"
 #include "chatrl/domains/keepaway/state.hpp"
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 
@@ -16,18 +17,59 @@ namespace chatrl::domains::keepaway {
 /// Longest line: four 10-digit numbers (plus signs), four tabs, the cause and a newline.
 inline constexpr std::size_t KWY_LINE_MAX = 64;
 
-inline constexpr const char KWY_HEADER[] =
-    "# Keepers: 3\n"
-    "# Takers:  2\n"
-    "# Region:  20 x 20\n"
-    "#\n"
-    "# Description of Fields:\n"
-    "# 1) Episode number\n"
-    "# 2) Start time in simulator steps (100ms)\n"
-    "# 3) End time in simulator steps (100ms)\n"
-    "# 4) Duration in simulator steps (100ms)\n"
-    "# 5) (o)ut of bounds / (t)aken away\n"
-    "#\n";
+namespace detail {
+/// The .kwy header of team T: "# Keepers: N", "# Takers:  M", "# Region:  L x L", then the field descriptions.
+template <class T>
+struct KwyHeader {
+  static constexpr const char FIELDS[] =
+      "#\n"
+      "# Description of Fields:\n"
+      "# 1) Episode number\n"
+      "# 2) Start time in simulator steps (100ms)\n"
+      "# 3) End time in simulator steps (100ms)\n"
+      "# 4) Duration in simulator steps (100ms)\n"
+      "# 5) (o)ut of bounds / (t)aken away\n"
+      "#\n";
+  static constexpr std::size_t CAPACITY = 64 + sizeof FIELDS;
+  static constexpr std::array<char, CAPACITY> make() noexcept {
+    std::array<char, CAPACITY> out{};
+    std::size_t n = 0;
+    auto put = [&](const char* text) {
+      for (std::size_t i = 0; text[i] != '\0' && n + 1 < CAPACITY; ++i) out[n++] = text[i];
+    };
+    auto put_num = [&](int v) {
+      char digits[4] = {};
+      std::size_t k = 0;
+      do {
+        digits[k++] = static_cast<char>('0' + v % 10);
+        v /= 10;
+      } while (v != 0 && k < sizeof digits);
+      while (k > 0 && n + 1 < CAPACITY) out[n++] = digits[--k];
+    };
+    put("# Keepers: ");
+    put_num(T::NUM_KEEPERS);
+    put("\n# Takers:  ");
+    put_num(T::NUM_TAKERS);
+    put("\n# Region:  ");
+    put_num(T::REGION_M);
+    put(" x ");
+    put_num(T::REGION_M);
+    put("\n");
+    put(FIELDS);
+    return out;
+  }
+  static constexpr std::array<char, CAPACITY> TEXT = make();
+};
+}  // namespace detail
+
+/// The .kwy header of team T as a NUL-terminated string (rcssserver writeKeepawayLog's header).
+template <class T = Team3v2>
+constexpr const char* kwy_header() noexcept {
+  return detail::KwyHeader<T>::TEXT.data();
+}
+
+/// The 3v2 header.
+inline constexpr const char* KWY_HEADER = detail::KwyHeader<Team3v2>::TEXT.data();
 
 namespace detail {
 /// Appends the decimal digits of v at out[n..]; returns the new length (bounded by cap).

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // keepaway/players.hpp: the keepers' and takers' skills and per-cycle behaviour of the keepaway framework
-// (KA KeepawayPlayer.cc, BasicPlayer.cc, WorldModel*.cc; research notes 3-4), on the exact state.
+// (KA KeepawayPlayer.cc, BasicPlayer.cc, WorldModel*.cc; research notes 3-4), on the exact state, for a Team
+// (spec.hpp; 3v2 by default).
 // Every cycle each player picks one body command from the pre-move world:
 //   keeper: ball kickable -> SMDP decision (Hold / Pass k, with follow-through of multi-kick passes);
 //           else fastest keeper to the ball -> intercept; else GetOpen (5 x 5 grid, congestion, pass cone).
@@ -84,8 +85,9 @@ struct Intercept {
 };
 
 /// Shared facts of one cycle, computed once from the pre-move world.
-template <class S>
+template <class S, class T = Team3v2>
 struct CycleInfo {
+  static constexpr std::size_t NUM_PLAYERS = static_cast<std::size_t>(T::NUM_PLAYERS);
   /// Interception estimates: exact for the fastest keeper and (when asked for) the takers; another keeper's
   /// search stops once it cannot be the fastest, and its entry then says only that (cycles = NOT_FASTEST).
   std::array<Intercept<S>, NUM_PLAYERS> icpt{};
@@ -110,21 +112,28 @@ struct BallBelief {
   Body<S> heard{};              ///< a teammate's announced ball for cycle heard_time (its pass, said the cycle before)
   std::int32_t heard_time = -1;
 };
-template <class S>
-using Beliefs = std::array<BallBelief<S>, NUM_PLAYERS>;
+template <class S, class T = Team3v2>
+using Beliefs = std::array<BallBelief<S>, static_cast<std::size_t>(T::NUM_PLAYERS)>;
 
-template <class S>
+/// The keepers' SMDP bookkeeping of team T, one per keeper.
+template <class T = Team3v2>
+using KeeperMemories = std::array<KeeperMemory, static_cast<std::size_t>(T::NUM_KEEPERS)>;
+
+template <class S, class T = Team3v2>
 class Players {
   using P = Phys<S>;
   using K = Skill<S>;
   using Kin = Kinematics<S>;
+  // The team's counts: inside Players these names are T's, not the 3v2 ones of spec.hpp.
+  static constexpr std::size_t NUM_KEEPERS = static_cast<std::size_t>(T::NUM_KEEPERS);
+  static constexpr std::size_t NUM_PLAYERS = static_cast<std::size_t>(T::NUM_PLAYERS);
 
  public:
   /// The ball as player i sees it (rcssserver visual sensor, quantize_step 0.1): distance
   /// exp(round(ln d / 0.1) x 0.1) rounded to 0.1 m, direction rounded to 1 deg; relative velocity from
   /// dist_change quantised to 0.02 d and dir_change to 0.1 deg. Deterministic given the true state.
-  static World<S> perceive(const World<S>& w, std::size_t i, const Rules<S>& rules) noexcept {
-    World<S> v = w;
+  static World<S, T> perceive(const World<S, T>& w, std::size_t i, const Rules<S>& rules) noexcept {
+    World<S, T> v = w;
     if (!rules.quantised_vision) return v;
     const Body<S>& p = w.players[i];
     const Vec2<S> rel = w.ball.pos - p.pos;
@@ -146,7 +155,7 @@ class Players {
 
   /// `view` with the other players' positions replaced by what player i sees (Rules::see_players): the
   /// quantised distance and direction of perceive's ball; velocities and bodies stay exact.
-  static void perceive_players(const World<S>& w, std::size_t i, World<S>& view) noexcept {
+  static void perceive_players(const World<S, T>& w, std::size_t i, World<S, T>& view) noexcept {
     for (std::size_t j = 0; j < NUM_PLAYERS; ++j) {
       if (j == i) continue;
       const Vec2<S> rel = w.players[j].pos - w.players[i].pos;
@@ -215,7 +224,7 @@ class Players {
   /// few t at which t full dashes would already arrive (the turn count can only lower the dashes left). For
   /// Fixed, when rollout_fits() the roll-out runs on raw integers (4 multiplies a step, no narrowing).
   /// `last_t` < the horizon ends the search there: no arrival by then gives {NOT_FASTEST, ball position}.
-  static Intercept<S> intercept_of(const World<S>& w, std::size_t i, int last_t = K::INTERCEPT_HORIZON) noexcept {
+  static Intercept<S> intercept_of(const World<S, T>& w, std::size_t i, int last_t = K::INTERCEPT_HORIZON) noexcept {
     if (last_t > K::INTERCEPT_HORIZON) last_t = K::INTERCEPT_HORIZON;  // the tables end at the horizon
     if (last_t < 0) return {NOT_FASTEST, w.ball.pos};                  // nothing to search
     const Body<S>& p = w.players[i];
@@ -295,12 +304,12 @@ class Players {
 
   /// intercept_of's answer when no t <= last_t arrives: NOT_FASTEST for a search stopped before the horizon, else
   /// beyond_horizon.
-  static Intercept<S> no_arrival(const World<S>& w, const Body<S>& p, Vec2<S> ball_vel, int last_t) noexcept {
+  static Intercept<S> no_arrival(const World<S, T>& w, const Body<S>& p, Vec2<S> ball_vel, int last_t) noexcept {
     return last_t < K::INTERCEPT_HORIZON ? Intercept<S>{NOT_FASTEST, w.ball.pos} : beyond_horizon(w, p, ball_vel);
   }
 
   /// intercept_of's answer when no t <= 30 arrives: the ball at the horizon, 31 + its distance in cycles.
-  static Intercept<S> beyond_horizon(const World<S>& w, const Body<S>& p, Vec2<S> ball_vel) noexcept {
+  static Intercept<S> beyond_horizon(const World<S, T>& w, const Body<S>& p, Vec2<S> ball_vel) noexcept {
     const auto h = static_cast<std::size_t>(K::INTERCEPT_HORIZON);
     const Vec2<S> b = w.ball.pos + ball_vel * Kin::BALL_ROLL[h];
     Intercept<S> r{};
@@ -369,8 +378,8 @@ class Players {
   /// The fastest keeper is the one with the fewest cycles, ties to the one nearer the ball: a keeper after
   /// the first is searched only up to the cycles that would still make it the fastest (the same choice as
   /// comparing full estimates; a search beyond the horizon compares full estimates).
-  static CycleInfo<S> cycle_info(const World<S>& w, bool takers = true) noexcept {
-    CycleInfo<S> c{};
+  static CycleInfo<S, T> cycle_info(const World<S, T>& w, bool takers = true) noexcept {
+    CycleInfo<S, T> c{};
     for (std::size_t i = 0; i < NUM_PLAYERS; ++i) c.ball_d2[i] = norm2(w.players[i].pos - w.ball.pos);
     c.icpt[0] = intercept_of(w, 0);
     std::size_t best = 0;
@@ -387,7 +396,7 @@ class Players {
     return c;
   }
 
-  static bool kickable(const World<S>& w, std::size_t i) noexcept {
+  static bool kickable(const World<S, T>& w, std::size_t i) noexcept {
     return norm_within(w.players[i].pos - w.ball.pos, P::KICKABLE_AREA_M);
   }
 
@@ -447,7 +456,7 @@ class Players {
   /// move (predictCommandToInterceptBall returns CMD_ILLEGAL and intercept turns the body to the player's own
   /// angle 0); else the move toward the interception point. The takers' own angle 0 is global 180 deg (the right
   /// side's world model is mirrored). `w` is the world as player i believes it.
-  static Command<S> intercept_cmd(const World<S>& w, std::size_t i, const Intercept<S>& ic,
+  static Command<S> intercept_cmd(const World<S, T>& w, std::size_t i, const Intercept<S>& ic,
                                   const Rules<S>& rules) noexcept {
     const Body<S>& p = w.players[i];
     const bool taker = i >= static_cast<std::size_t>(NUM_KEEPERS);
@@ -482,7 +491,7 @@ class Players {
   /// within 0.8 x 1.085 m after one (or two) turns and the body then lies within 25 deg of it; else, facing more
   /// than 25 deg off, collide with the ball on purpose (collideWithBall) or stop with a dash if the ball comes
   /// within 0.8 x 1.085 m; else the possible turn; else dash1.
-  static Command<S> intercept_close(const World<S>& w, std::size_t i, S own0, bool taker,
+  static Command<S> intercept_close(const World<S, T>& w, std::size_t i, S own0, bool taker,
                                     const Rules<S>& rules) noexcept {
     const Body<S>& p = w.players[i];
     const S kick_d = P::KICKABLE_AREA_M;
@@ -585,7 +594,7 @@ class Players {
   /// holdBall(ratio): keep the ball at 0.385 + 0.7 ratio m from the body, on the side away from the nearest
   /// opponent (rotated 45 deg away from where it faces) when it is within 5 m of the ball; turn toward the
   /// far goal instead when the ball already sits there and stays in reach.
-  static Command<S> hold_ball(const World<S>& w, std::size_t i, S ratio) noexcept {
+  static Command<S> hold_ball(const World<S, T>& w, std::size_t i, S ratio) noexcept {
     const Body<S>& h = w.players[i];
     const Body<S>& ball = w.ball;
     const bool keeper = i < NUM_KEEPERS;
@@ -628,7 +637,7 @@ class Players {
   /// pass line. An unreachable speed: full power along the line if that gives > 0.85 x 2.7 m/cycle, else freeze
   /// the ball when it lies well (kick rate > 0.85), else a repositioning kick puts it 0.497 m in front of the body.
   /// A pass whose first step would hit the kicker's own body is shortened or lengthened around it.
-  static Command<S> pass_to(const World<S>& w, std::size_t i, Vec2<S> target, const Rules<S>& rules) noexcept {
+  static Command<S> pass_to(const World<S, T>& w, std::size_t i, Vec2<S> target, const Rules<S>& rules) noexcept {
     const Body<S>& k = w.players[i];
     const Body<S>& ball = w.ball;
     const Vec2<S> to = target - ball.pos;
@@ -689,7 +698,7 @@ class Players {
     std::array<std::array<S, NUM_PLAYERS>, POINTS> inv_dist{};
   };
 
-  static OpenGrid open_grid(const World<S>& w, Vec2<S> from) noexcept {
+  static OpenGrid open_grid(const World<S, T>& w, Vec2<S> from) noexcept {
     OpenGrid g{};
     for (std::size_t k = 0; k < OpenGrid::POINTS; ++k) {
       g.point[k] = grid_point(k);
@@ -703,12 +712,13 @@ class Players {
   /// Grid point k (row-major over gx, gy in -2..2).
   static constexpr Vec2<S> grid_point(std::size_t k) noexcept {
     const int gx = static_cast<int>(k / 5) - 2, gy = static_cast<int>(k % 5) - 2;
-    return {K::GETOPEN_GRID_M * gx, K::GETOPEN_GRID_M * gy};
+    constexpr S STEP = T::template getopen_grid_m<S>();
+    return {STEP * gx, STEP * gy};
   }
 
   /// No taker inside the pass cone from `from` to point c. For Fixed, when open_fits() the same tests run on raw
   /// integers: the same products and shift_round as the Fixed operators, whose narrowing is then the identity.
-  static bool point_open(const World<S>& w, Vec2<S> from, Vec2<S> c) noexcept {
+  static bool point_open(const World<S, T>& w, Vec2<S> from, Vec2<S> c) noexcept {
     if constexpr (is_fixed_v<S>) {
       if (open_fits(w, from, c)) {
         using Rd = typename S::rounding;
@@ -731,7 +741,7 @@ class Players {
     return point_open_fixed(w, from, c);
   }
   /// point_open on the Fixed operators (also the reference of its raw-integer path).
-  static bool point_open_fixed(const World<S>& w, Vec2<S> from, Vec2<S> c) noexcept {
+  static bool point_open_fixed(const World<S, T>& w, Vec2<S> from, Vec2<S> c) noexcept {
     const Vec2<S> v = c - from;
     const S vv = norm2(v);
     for (std::size_t j = NUM_KEEPERS; j < NUM_PLAYERS; ++j) {
@@ -748,15 +758,17 @@ class Players {
   /// difference is below 96 m, every product and two-term sum of point_open below 2 x 96^2 = 18,432 m^2 + 2 LSB
   /// and the cone product below 0.3 x that, all inside the 32,768 of a format with 15 integer bits or more:
   /// nothing narrows (formats with fewer integer bits take the Fixed path).
-  static constexpr bool open_fits(const World<S>& w, Vec2<S> from, Vec2<S> c) noexcept {
+  static constexpr bool open_fits(const World<S, T>& w, Vec2<S> from, Vec2<S> c) noexcept {
     if constexpr (S::INT_BITS < 15) return false;
     constexpr std::int64_t LIM = std::int64_t{48} << S::FRAC_BITS;
     auto in = [](Vec2<S> p) {
       return p.x.raw() <= LIM && p.x.raw() >= -LIM && p.y.raw() <= LIM && p.y.raw() >= -LIM;
     };
     static_assert(K::GETOPEN_CONE_RATIO.raw() >= 0 && K::GETOPEN_CONE_RATIO < S::one(), "open_fits assumes a ratio in [0, 1)");
-    static_assert(NUM_PLAYERS == NUM_KEEPERS + 2, "open_fits checks the two takers point_open tests");
-    return in(from) && in(c) && in(w.players[NUM_KEEPERS].pos) && in(w.players[NUM_KEEPERS + 1].pos);
+    if (!in(from) || !in(c)) return false;
+    for (std::size_t j = NUM_KEEPERS; j < NUM_PLAYERS; ++j)  // every taker point_open tests
+      if (!in(w.players[j].pos)) return false;
+    return true;
   }
 
   /// The congestion term of a player at offset d from a grid point: 1 / max(|d|, 0.01 m).
@@ -787,7 +799,7 @@ class Players {
   }
 
   /// getOpenForPassFromInRectangle for keeper i alone: the least congested open grid point.
-  static Vec2<S> get_open_point(const World<S>& w, std::size_t i, Vec2<S> from) noexcept {
+  static Vec2<S> get_open_point(const World<S, T>& w, std::size_t i, Vec2<S> from) noexcept {
     return least_congested(open_grid(w, from), i);
   }
 
@@ -798,7 +810,7 @@ class Players {
   /// (below max(), so that point's sum is unsaturated) has a strictly larger sum than the minimum and can be
   /// neither the least congested point nor a tie. The exact sums, in least_congested's order, are formed for
   /// the others only: about 20 norms and divisions a cycle instead of about 110.
-  static std::array<Vec2<S>, NUM_KEEPERS> open_targets(const World<S>& w, Vec2<S> from, std::size_t skip) noexcept {
+  static std::array<Vec2<S>, NUM_KEEPERS> open_targets(const World<S, T>& w, Vec2<S> from, std::size_t skip) noexcept {
     std::array<Vec2<S>, NUM_KEEPERS> target{};
     if constexpr (!prunes_open_grid()) {
       const OpenGrid g = open_grid(w, from);
@@ -904,42 +916,40 @@ class Players {
   }();
 
   /// GetOpen: go to the least congested open point, or face the ball when within 1.5 m of it.
-  static Command<S> get_open(const World<S>& w, std::size_t i, const OpenGrid& g) noexcept {
+  static Command<S> get_open(const World<S, T>& w, std::size_t i, const OpenGrid& g) noexcept {
     return go_to_open(w, i, least_congested(g, i));
   }
-  static Command<S> go_to_open(const World<S>& w, std::size_t i, Vec2<S> target) noexcept {
+  static Command<S> go_to_open(const World<S, T>& w, std::size_t i, Vec2<S> target) noexcept {
     const Body<S>& p = w.players[i];
     if (norm2(target - p.pos) < K::GETOPEN_DEADBAND_M * K::GETOPEN_DEADBAND_M) return turn_to(p, w.ball.pos);
     return move_to(p, target);
   }
-  static Command<S> get_open(const World<S>& w, std::size_t i, const CycleInfo<S>& ci) noexcept {
+  static Command<S> get_open(const World<S, T>& w, std::size_t i, const CycleInfo<S, T>& ci) noexcept {
     return get_open(w, i, open_grid(w, ci.icpt[static_cast<std::size_t>(ci.fastest_keeper)].point));
   }
 
-  /// Teammate receiving Pass k (k = 1, 2): the k-th closest other keeper to keeper i.
-  static std::size_t pass_receiver(const World<S>& w, std::size_t i, int k) noexcept {
-    std::array<std::size_t, 2> o{};
+  /// Teammate receiving Pass k (k = 1..N-1): the k-th closest other keeper to keeper i (ties: index order).
+  static std::size_t pass_receiver(const World<S, T>& w, std::size_t i, int k) noexcept {
+    std::array<int, NUM_KEEPERS - 1> o{};
     std::size_t n = 0;
     for (std::size_t j = 0; j < NUM_KEEPERS; ++j)
-      if (j != i) o[n++] = j;
+      if (j != i && n < o.size()) o[n++] = static_cast<int>(j);
     const Vec2<S> p = w.players[i].pos;
-    if (norm2(w.players[o[1]].pos - p) < norm2(w.players[o[0]].pos - p)) {
-      const std::size_t t = o[0];
-      o[0] = o[1];
-      o[1] = t;
-    }
-    return o[k >= 2 ? 1 : 0];
+    detail::sort_by(o, 0, [&](int j) { return norm2(w.players[static_cast<std::size_t>(j)].pos - p); });
+    const std::size_t r = k < 1 ? 0 : (static_cast<std::size_t>(k) > o.size() ? o.size() - 1 : static_cast<std::size_t>(k) - 1);
+    return static_cast<std::size_t>(o[r]);
   }
 
-  /// Executes macro action a (0 Hold, 1-2 Pass) for keeper i.
-  static Command<S> keeper_action(const World<S>& w, std::size_t i, int a, const Rules<S>& rules) noexcept {
+  /// Executes macro action a (0 Hold, 1..N-1 Pass) for keeper i.
+  static Command<S> keeper_action(const World<S, T>& w, std::size_t i, int a, const Rules<S>& rules) noexcept {
     if (a <= 0) return hold_ball(w, i, K::KEEPER_HOLD_RATIO);
     return pass_to(w, i, w.players[pass_receiver(w, i, a)].pos, rules);
   }
 
   /// Taker policy "hand" (KA KeepawayPlayer::taker) for 3v2; `view` is the world as this taker believes it.
-  static Command<S> taker(const World<S>& w, const World<S>& view, std::size_t i, const CycleInfo<S>& ci,
+  static Command<S> taker(const World<S, T>& w, const World<S, T>& view, std::size_t i, const CycleInfo<S, T>& ci,
                           const Rules<S>& rules) noexcept {
+    static_assert(T::NUM_TAKERS == 2, "TODO(#20): takers beyond the two nearest the ball (markMostOpenOpponent)");
     const std::size_t other = i == NUM_KEEPERS ? NUM_KEEPERS + 1 : NUM_KEEPERS;
     const bool closest_taker = !(ci.ball_d2[other] < ci.ball_d2[i]);
     if (kickable(view, i) && closest_taker) return hold_ball(view, i, K::TAKER_HOLD_RATIO);
@@ -949,7 +959,7 @@ class Players {
     if (closest == other && kickable(w, other)) return turn_to(w.players[i], view.ball.pos);
     return intercept_cmd(view, i, rules.quantised_vision || rules.see_cadence ? intercept_of(view, i) : ci.icpt[i], rules);
   }
-  static Command<S> taker(const World<S>& w, std::size_t i, const CycleInfo<S>& ci, const Rules<S>& rules) noexcept {
+  static Command<S> taker(const World<S, T>& w, std::size_t i, const CycleInfo<S, T>& ci, const Rules<S>& rules) noexcept {
     return taker(w, perceive(w, i, rules), i, ci, rules);
   }
 
@@ -960,7 +970,7 @@ class Players {
 
   /// The ball player i believes in this cycle: seen (perceive) on a see cycle, else the last belief rolled on
   /// one cycle with the player's own kick added (the server's ball update without noise, others' kicks unknown).
-  static void update_belief(const World<S>& w, std::size_t i, const Rules<S>& rules, BallBelief<S>& b) noexcept {
+  static void update_belief(const World<S, T>& w, std::size_t i, const Rules<S>& rules, BallBelief<S>& b) noexcept {
     if (!rules.see_cadence || !b.valid || sees(w.time, i)) {
       b.ball = perceive(w, i, rules).ball;
     } else if (b.heard_time == w.time) {
@@ -976,7 +986,7 @@ class Players {
 
   /// KA makeSayMessage: a player whose kick sends the ball more than 0.2 m beyond its kickable area (a pass)
   /// says the ball it predicts after the kick; its teammates hear it next cycle (hear_decay 1).
-  static void announce(const World<S>& w, std::size_t i, const Rules<S>& rules, Beliefs<S>& beliefs) noexcept {
+  static void announce(const World<S, T>& w, std::size_t i, const Rules<S>& rules, Beliefs<S, T>& beliefs) noexcept {
     const BallBelief<S>& b = beliefs[i];
     if (b.own_kick == Vec2<S>{}) return;
     const Body<S>& p = w.players[i];
@@ -1007,17 +1017,17 @@ class Players {
   /// memories hold each keeper's SMDP bookkeeping; follow-through cycles of a pass call no brain; `beliefs`
   /// carry each player's ball between see messages (rules.see_cadence).
   template <class Brain>
-  static void decide(const World<S>& w, const Rules<S>& rules, Brain& brain, std::array<KeeperMemory, NUM_KEEPERS>& mem,
-                     Beliefs<S>& beliefs, Commands<S>& out) noexcept {
+  static void decide(const World<S, T>& w, const Rules<S>& rules, Brain& brain, KeeperMemories<T>& mem,
+                     Beliefs<S, T>& beliefs, Commands<S, T>& out) noexcept {
     const bool own_view = rules.quantised_vision || rules.see_cadence;
-    const CycleInfo<S> ci = cycle_info(w, !own_view);
+    const CycleInfo<S, T> ci = cycle_info(w, !own_view);
     bool have_features = false, have_targets = false;
-    Features<S> f{};
+    Features<S, T> f{};
     std::array<Vec2<S>, NUM_KEEPERS> open_target{};
     for (std::size_t i = 0; i < NUM_KEEPERS; ++i) {
       KeeperMemory& m = mem[i];
       const bool fastest = static_cast<int>(i) == ci.fastest_keeper;
-      World<S> view = w;
+      World<S, T> view = w;
       bool near = true;
       if (rules.see_cadence) {
         update_belief(w, i, rules, beliefs[i]);
@@ -1066,7 +1076,7 @@ class Players {
       }
     }
     for (std::size_t i = NUM_KEEPERS; i < NUM_PLAYERS; ++i) {
-      World<S> view = w;
+      World<S, T> view = w;
       if (rules.see_cadence) {
         update_belief(w, i, rules, beliefs[i]);
         view.ball = beliefs[i].ball;
@@ -1083,9 +1093,9 @@ class Players {
 
   /// decide() with every player seeing every cycle (no beliefs carried between cycles).
   template <class Brain>
-  static void decide(const World<S>& w, const Rules<S>& rules, Brain& brain, std::array<KeeperMemory, NUM_KEEPERS>& mem,
-                     Commands<S>& out) noexcept {
-    Beliefs<S> fresh{};
+  static void decide(const World<S, T>& w, const Rules<S>& rules, Brain& brain, KeeperMemories<T>& mem,
+                     Commands<S, T>& out) noexcept {
+    Beliefs<S, T> fresh{};
     Rules<S> every = rules;
     every.see_cadence = false;
     decide(w, every, brain, mem, fresh, out);
@@ -1093,7 +1103,7 @@ class Players {
 
   /// Episode end: each keeper that acted gets its last SMDP reward (cycles since its last action).
   template <class Brain>
-  static void end_episode(std::int32_t end_time, Brain& brain, std::array<KeeperMemory, NUM_KEEPERS>& mem) noexcept {
+  static void end_episode(std::int32_t end_time, Brain& brain, KeeperMemories<T>& mem) noexcept {
     for (std::size_t i = 0; i < NUM_KEEPERS; ++i) {
       if (mem[i].acted) brain.end(static_cast<int>(i), end_time - mem[i].last_action_time);
       mem[i] = KeeperMemory{};
@@ -1102,17 +1112,18 @@ class Players {
 };
 
 /// A run: simulator + keeper bookkeeping. cycle() advances one 100 ms step with `brain` deciding for the keepers.
-template <class S>
+template <class S, class T = Team3v2>
 class Game {
  public:
+  using Team = T;
   Game(Era era, std::uint64_t seed) noexcept : sim_(era, seed) {}
 
   template <class Brain>
   EndCause cycle(Brain& brain) noexcept {
-    Commands<S> cmds{};
-    Players<S>::decide(sim_.world(), sim_.rules(), brain, mem_, beliefs_, cmds);
+    Commands<S, T> cmds{};
+    Players<S, T>::decide(sim_.world(), sim_.rules(), brain, mem_, beliefs_, cmds);
     const EndCause c = sim_.step(cmds);
-    if (c != EndCause::none) Players<S>::end_episode(sim_.last_episode().end, brain, mem_);
+    if (c != EndCause::none) Players<S, T>::end_episode(sim_.last_episode().end, brain, mem_);
     return c;
   }
 
@@ -1121,11 +1132,11 @@ class Game {
   /// one-argument cycle() above stays as it is, so a run without an observer compiles to the same code.
   template <class Brain, class Observer>
   EndCause cycle(Brain& brain, Observer& observer) noexcept {
-    Commands<S> cmds{};
-    const World<S> before = sim_.world();
-    Players<S>::decide(before, sim_.rules(), brain, mem_, beliefs_, cmds);
+    Commands<S, T> cmds{};
+    const World<S, T> before = sim_.world();
+    Players<S, T>::decide(before, sim_.rules(), brain, mem_, beliefs_, cmds);
     const EndCause c = sim_.step(cmds);
-    if (c != EndCause::none) Players<S>::end_episode(sim_.last_episode().end, brain, mem_);
+    if (c != EndCause::none) Players<S, T>::end_episode(sim_.last_episode().end, brain, mem_);
     observer.cycle(before, cmds, sim_.world(), c);
     return c;
   }
@@ -1146,14 +1157,14 @@ class Game {
     return EpisodeRecord{};
   }
 
-  const Sim<S>& sim() const noexcept { return sim_; }
-  Sim<S>& sim() noexcept { return sim_; }
-  const World<S>& world() const noexcept { return sim_.world(); }
+  const Sim<S, T>& sim() const noexcept { return sim_; }
+  Sim<S, T>& sim() noexcept { return sim_; }
+  const World<S, T>& world() const noexcept { return sim_.world(); }
 
  private:
-  Sim<S> sim_;
-  std::array<KeeperMemory, NUM_KEEPERS> mem_{};
-  Beliefs<S> beliefs_{};
+  Sim<S, T> sim_;
+  KeeperMemories<T> mem_{};
+  Beliefs<S, T> beliefs_{};
 };
 
 }  // namespace chatrl::domains::keepaway

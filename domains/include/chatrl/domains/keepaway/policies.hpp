@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // keepaway/policies.hpp: the benchmark keeper policies of the framework (KA HandCodedAgent.cc; research notes
-// 3.5): random (uniform over Hold, Pass1, Pass2 at every decision), hold (always Hold) and hand (Hold while the
-// nearest taker is over 5 m away; else the best of Hold = 90 and Pass k = 4 x (teammate's distance to its
+// 3.5): random (uniform over Hold and the N - 1 passes at every decision), hold (always Hold) and hand (Hold while
+// the nearest taker is over 5 m away; else the best of Hold = 90 and Pass k = 4 x (teammate's distance to its
 // nearest taker) + (smallest angle at K1 between teammate and a taker, degrees); ties go to the lower action).
 // Each is a Brain for Players::decide: start / step / end, ignoring rewards. No heap; random keeps a Pcg32.
 #pragma once
@@ -28,15 +28,15 @@ constexpr const char* to_string(PolicyKind p) noexcept {
   return "invalid policy";
 }
 
-/// The hand-coded rule of the 2005 benchmark on the 13 state variables.
-template <class S>
-constexpr std::size_t hand_action(const Features<S>& f) noexcept {
+/// The hand-coded rule of the 2005 benchmark (HandCodedAgent) on team T's state variables.
+template <class T = Team3v2, class S>
+constexpr std::size_t hand_action(const Features<S, T>& f) noexcept {
   using K = Skill<S>;
-  if (f[K1_T1] > K::HAND_HOLD_DIST_M) return 0;
+  if (f[T::K1_T_AT] > K::HAND_HOLD_DIST_M) return 0;
   std::size_t best = 0;
   S best_score = K::HAND_HOLD_SCORE;
-  for (std::size_t k = 1; k <= 2; ++k) {
-    const S score = f[K2_T_MIN + (k - 1)] * K::HAND_DIST_WEIGHT + f[K2_ANG_MIN + (k - 1)];
+  for (std::size_t k = 1; k < T::NUM_ACTIONS; ++k) {
+    const S score = f[T::K_T_MIN_AT + (k - 1)] * K::HAND_DIST_WEIGHT + f[T::K_ANG_MIN_AT + (k - 1)];
     if (score > best_score) {
       best_score = score;
       best = k;
@@ -45,20 +45,20 @@ constexpr std::size_t hand_action(const Features<S>& f) noexcept {
   return best;
 }
 
-template <class S>
+template <class S, class T = Team3v2>
 class BenchmarkPolicy {
  public:
   constexpr BenchmarkPolicy(PolicyKind kind, std::uint64_t seed) noexcept : kind_(kind), rng_(seed, AGENT_STREAM) {}
 
-  std::size_t start(int, const Features<S>& f) noexcept { return act(f); }
-  std::size_t step(int, std::int32_t, const Features<S>& f) noexcept { return act(f); }
+  std::size_t start(int, const Features<S, T>& f) noexcept { return act(f); }
+  std::size_t step(int, std::int32_t, const Features<S, T>& f) noexcept { return act(f); }
   void end(int, std::int32_t) noexcept {}
 
-  std::size_t act(const Features<S>& f) noexcept {
+  std::size_t act(const Features<S, T>& f) noexcept {
     switch (kind_) {
-      case PolicyKind::random: return rng_.below(static_cast<std::uint32_t>(NUM_ACTIONS));
+      case PolicyKind::random: return rng_.below(static_cast<std::uint32_t>(T::NUM_ACTIONS));
       case PolicyKind::hold: return 0;
-      case PolicyKind::hand: return hand_action(f);
+      case PolicyKind::hand: return hand_action<T>(f);
     }
     return 0;
   }

@@ -27,10 +27,12 @@ struct RcgCounters {
 };
 
 /// Game::cycle observer: the flags and counters of every player after each cycle.
-template <class S>
+template <class S, class T = Team3v2>
 class ShowCounters {
+  static constexpr std::size_t NUM_PLAYERS = static_cast<std::size_t>(T::NUM_PLAYERS);
+
  public:
-  void cycle(const World<S>& before, const Commands<S>& cmds, const World<S>&, EndCause) noexcept {
+  void cycle(const World<S, T>& before, const Commands<S, T>& cmds, const World<S, T>&, EndCause) noexcept {
     for (std::size_t i = 0; i < NUM_PLAYERS; ++i) {
       RcgCounters& c = counters_[i];
       c.flags = RCG_ACTIVE;

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// keepaway/sim.hpp: soccer-server kinematics and the KeepawayRef referee for 3v2 Keepaway (research notes 1-2;
+// keepaway/sim.hpp: soccer-server kinematics and the KeepawayRef referee for N v M Keepaway (Team, 3v2 default) (research notes 1-2;
 // rcssserver object.cpp MPObject::_inc, player.cpp dash/turn/kick, stadium collisions, referee.cpp KeepawayRef).
 // One step() is one 100 ms cycle, in the server's order: apply every body command (turns at once, dashes and
 // kicks as accelerations; kick legality on pre-move positions; kicks add up), move every object (accel and
@@ -14,6 +14,7 @@
 #include "chatrl/rng.hpp"
 
 #include <array>
+#include <cstddef>
 #include <cstdint>
 
 namespace chatrl::domains::keepaway {
@@ -35,8 +36,9 @@ struct Command {
   static constexpr Command kick(S p, S d) noexcept { return {CommandType::kick, p, d}; }
 };
 
-template <class S>
-using Commands = std::array<Command<S>, NUM_PLAYERS>;
+/// One command per player of team T.
+template <class S, class T = Team3v2>
+using Commands = std::array<Command<S>, static_cast<std::size_t>(T::NUM_PLAYERS)>;
 
 /// A finished episode, as a .kwy line holds it.
 struct EpisodeRecord {
@@ -97,11 +99,17 @@ constexpr S kick_effectiveness(Vec2<S> pos, S angle, Vec2<S> ball) noexcept {
   return S::one() - quarter * (dir_diff / P::PI) - quarter * (gap / P::KICKABLE_MARGIN_M);
 }
 
-template <class S>
+template <class S, class T = Team3v2>
 class Sim {
   using P = Phys<S>;
+  static constexpr int NUM_KEEPERS = T::NUM_KEEPERS;
+  static constexpr int NUM_PLAYERS = T::NUM_PLAYERS;
 
  public:
+  using Team = T;
+  using WorldT = World<S, T>;
+  using CommandsT = Commands<S, T>;
+
   Sim(Era era, std::uint64_t seed) noexcept
       : rules_(Rules<S>::make(era)), noise_(seed, PHYSICS_STREAM), reset_rng_(seed, RESET_STREAM) {
     reset_field();
@@ -109,8 +117,8 @@ class Sim {
     for (auto& p : world_.players) p.angle = heading(-p.pos);
   }
 
-  const World<S>& world() const noexcept { return world_; }
-  World<S>& world_mut() noexcept { return world_; }
+  const WorldT& world() const noexcept { return world_; }
+  WorldT& world_mut() noexcept { return world_; }
   const Rules<S>& rules() const noexcept { return rules_; }
   /// Rule switches (e.g. quantised_vision) may be changed between cycles.
   Rules<S>& rules_mut() noexcept { return rules_; }
@@ -118,7 +126,7 @@ class Sim {
 
   /// One cycle. Returns the end cause of the episode that ended this cycle (none if play goes on); on an end
   /// the record is in last_episode() and the field has already been reset for the next episode.
-  EndCause step(const Commands<S>& cmds) noexcept {
+  EndCause step(const CommandsT& cmds) noexcept {
     apply_commands(cmds);
     move(world_.ball, P::BALL_ACCEL_MAX, rules_.ball_speed_max, P::BALL_RAND, P::BALL_DECAY);
     for (auto& p : world_.players) move(p, P::PLAYER_ACCEL_MAX, rules_.player_speed_max, P::PLAYER_RAND, P::PLAYER_DECAY);
@@ -134,25 +142,32 @@ class Sim {
     return c;
   }
 
-  /// KeepawayRef::resetField: keepers to three corner boxes in a random rotation, both takers to the fourth,
-  /// ball at (-6, -6) at rest; velocities zeroed, body angles kept; take_time zeroed.
+  /// KeepawayRef::resetField: keepers to positions k0, k0 + 1, ... mod N (k0 uniform): positions 0-2 are three
+  /// corner boxes, 3 and up U[-1, 1]^2 at the centre; every taker to the fourth corner; the ball at
+  /// (-L/2 + 4, -L/2 + 4) at rest; velocities zeroed, body angles kept; take_time zeroed.
   void reset_field() noexcept {
-    const S three = S::from_int(3), ten = P::HALF_REGION_M;
+    const S three = S::from_int(3), half = T::template half_region_m<S>();
     const auto k0 = static_cast<int>(reset_rng_.below(NUM_KEEPERS));
     for (int i = 0; i < NUM_KEEPERS; ++i) {
       const int corner = (k0 + i) % NUM_KEEPERS;
-      const S ux = reset_rng_.uniform(S{}, three), uy = reset_rng_.uniform(S{}, three);
       Vec2<S> p{};
-      if (corner == 0) p = {-ten + ux, -ten + uy};
-      if (corner == 1) p = {ten - ux, -ten + uy};
-      if (corner == 2) p = {ten - ux, ten - uy};
+      if (corner < 3) {
+        const S ux = reset_rng_.uniform(S{}, three), uy = reset_rng_.uniform(S{}, three);
+        if (corner == 0) p = {-half + ux, -half + uy};
+        if (corner == 1) p = {half - ux, -half + uy};
+        if (corner == 2) p = {half - ux, half - uy};
+      } else {
+        const S ux = reset_rng_.uniform(-S::one(), S::one()), uy = reset_rng_.uniform(-S::one(), S::one());
+        p = {ux, uy};
+      }
       place(world_.players[static_cast<std::size_t>(i)], p);
     }
     for (int i = NUM_KEEPERS; i < NUM_PLAYERS; ++i) {
       const S ux = reset_rng_.uniform(S{}, three), uy = reset_rng_.uniform(S{}, three);
-      place(world_.players[static_cast<std::size_t>(i)], {-ten + ux, ten - uy});
+      place(world_.players[static_cast<std::size_t>(i)], {-half + ux, half - uy});
     }
-    world_.ball.pos = {S::from_int(-6), S::from_int(-6)};
+    const S ball0 = S::from_int(4) - half;
+    world_.ball.pos = {ball0, ball0};
     world_.ball.vel = {};
     world_.ball.acc = {};
     world_.take_time = 0;
@@ -165,9 +180,9 @@ class Sim {
     b.acc = {};
   }
 
-  void apply_commands(const Commands<S>& cmds) noexcept {
+  void apply_commands(const CommandsT& cmds) noexcept {
     const Vec2<S> ball = world_.ball.pos;  // kick legality and power on pre-move positions
-    for (std::size_t i = 0; i < NUM_PLAYERS; ++i) {
+    for (std::size_t i = 0; i < static_cast<std::size_t>(NUM_PLAYERS); ++i) {
       Body<S>& p = world_.players[i];
       const Command<S>& c = cmds[i];
       switch (c.type) {
@@ -241,10 +256,11 @@ class Sim {
   /// in several pairs moves by the mean of its pushes); collided objects then get v *= -0.1.
   void collide() noexcept {
     constexpr int N = NUM_PLAYERS + 1;  // index 0 = ball
-    std::array<bool, N> hit{};
+    constexpr auto NB = static_cast<std::size_t>(N);
+    std::array<bool, NB> hit{};
     for (int pass = 0; pass < 10; ++pass) {
-      std::array<Vec2<S>, N> push{};
-      std::array<std::int32_t, N> count{};
+      std::array<Vec2<S>, NB> push{};
+      std::array<std::int32_t, NB> count{};
       bool any = false;
       for (int i = 0; i < N; ++i) {
         for (int j = i + 1; j < N; ++j) {
@@ -280,7 +296,7 @@ class Sim {
   /// a taker within the radius counts up, else a keeper within it resets, else the count is kept.
   EndCause referee() noexcept {
     const Vec2<S> b = world_.ball.pos;
-    const S h = P::HALF_REGION_M;
+    const S h = T::template half_region_m<S>();
     if (!(abs(b.x) < h && abs(b.y) < h)) return EndCause::out;
     if (world_.take_time >= rules_.turnover_cycles) return EndCause::taken;
     const S r2 = rules_.possession_radius_m * rules_.possession_radius_m;
@@ -299,7 +315,7 @@ class Sim {
   Rules<S> rules_;
   Pcg32 noise_;
   Pcg32 reset_rng_;
-  World<S> world_{};
+  WorldT world_{};
   EpisodeRecord last_{};
 };
 

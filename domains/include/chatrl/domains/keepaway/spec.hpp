@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
-// keepaway/spec.hpp: the constants of 3v2 Keepaway on a 20 m x 20 m region (Stone, Kuhlmann, Taylor & Liu 2006),
+// keepaway/spec.hpp: the constants of Keepaway, N keepers against M takers on an L x L m region (Team; 3v2 on
+// 20 m x 20 m by default, Stone, Kuhlmann, Taylor & Liu 2006),
 // with the RoboCup soccer server's physics of the two rule sets chatrl reproduces: `v19` (rcssserver 19.0.0
 // defaults, the configuration of every real-system measurement in the research notes) and `y2003` (server
 // 9.4.5, the CHAT paper's). Units: metres, cycles of 100 ms, radians inside the simulator, degrees in the
@@ -11,11 +12,54 @@
 
 namespace chatrl::domains::keepaway {
 
-inline constexpr int NUM_KEEPERS = 3;
-inline constexpr int NUM_TAKERS = 2;
-inline constexpr int NUM_PLAYERS = NUM_KEEPERS + NUM_TAKERS;  ///< players 0..2 keepers, 3..4 takers
-inline constexpr std::size_t NUM_ACTIONS = 3;                 ///< Hold, Pass1, Pass2 (KA KeepawayPlayer.cc)
-inline constexpr std::size_t NUM_STATE_VARS = 13;             ///< KA WorldModel::keeperStateVars for 3v2
+/// The team and field sizes of a Keepaway game: Keepers keepers against Takers takers on a RegionM x RegionM m
+/// square (KA keepaway.sh --keepers, --takers, --ka_length = --ka_width). Players 0..Keepers-1 are the keepers,
+/// the rest the takers. The state is the framework's keeperStateVars (WorldModelKeepaway.cc), 4 N + 2 M - 3
+/// variables in this order; each block's first index is an *_AT constant. The framework's tile widths need
+/// N >= 3 and M >= 2 (keeperStateRangesAndResolutions).
+template <int Keepers = 3, int Takers = 2, int RegionM = 20>
+struct Team {
+  static_assert(Keepers >= 3 && Takers >= 2, "the framework's state and tile widths need 3+ keepers and 2+ takers");
+  static_assert(Keepers <= 11 && Takers <= 11, "a soccer server team has at most 11 players");
+  static_assert(RegionM >= 10 && RegionM <= 60, "the region must fit the 105 m x 68 m field with room for GetOpen");
+  static constexpr int NUM_KEEPERS = Keepers;
+  static constexpr int NUM_TAKERS = Takers;
+  static constexpr int NUM_PLAYERS = Keepers + Takers;
+  static constexpr int REGION_M = RegionM;
+  static constexpr std::size_t NUM_ACTIONS = static_cast<std::size_t>(Keepers);  ///< Hold + a pass per teammate
+  static constexpr std::size_t NUM_STATE_VARS = static_cast<std::size_t>(4 * Keepers + 2 * Takers - 3);
+  // keeperStateVars' blocks: dist(K1, C); dist(K1, K_i), i = 2..N; dist(K1, T_j), j = 1..M; dist(K_i, C);
+  // dist(T_j, C); min_j dist(K_i, T_j); min_j angle at K1 between K_i and T_j.
+  static constexpr std::size_t K1_K_AT = 1;
+  static constexpr std::size_t K1_T_AT = K1_K_AT + (NUM_ACTIONS - 1);
+  static constexpr std::size_t K_C_AT = K1_T_AT + static_cast<std::size_t>(Takers);
+  static constexpr std::size_t T_C_AT = K_C_AT + (NUM_ACTIONS - 1);
+  static constexpr std::size_t K_T_MIN_AT = T_C_AT + static_cast<std::size_t>(Takers);
+  static constexpr std::size_t K_ANG_MIN_AT = K_T_MIN_AT + (NUM_ACTIONS - 1);
+  static_assert(K_ANG_MIN_AT + (NUM_ACTIONS - 1) == NUM_STATE_VARS, "the blocks tile the state");
+
+  /// Half the region's side, metres (the region is centred on the origin).
+  template <class S>
+  static constexpr S half_region_m() noexcept {
+    return S::from_ratio(RegionM, 2);
+  }
+  /// GetOpen's grid step: 5 x 5 points over the region less a 15 % border, 0.7 L / 4 (3.5 m on 20 m).
+  template <class S>
+  static constexpr S getopen_grid_m() noexcept {
+    return S::from_ratio(7 * RegionM, 40);
+  }
+};
+
+/// The framework's default game and chatrl's until issue 20: 3 keepers, 2 takers, 20 m x 20 m.
+using Team3v2 = Team<3, 2, 20>;
+
+// The 3v2 counts under their old names (every spelling without a team means Team3v2).
+inline constexpr int NUM_KEEPERS = Team3v2::NUM_KEEPERS;
+inline constexpr int NUM_TAKERS = Team3v2::NUM_TAKERS;
+inline constexpr int NUM_PLAYERS = Team3v2::NUM_PLAYERS;  ///< players 0..2 keepers, 3..4 takers
+inline constexpr std::size_t NUM_ACTIONS = Team3v2::NUM_ACTIONS;        ///< Hold, Pass1, Pass2 (KA KeepawayPlayer.cc)
+inline constexpr std::size_t NUM_STATE_VARS = Team3v2::NUM_STATE_VARS;  ///< KA WorldModel::keeperStateVars for 3v2
+static_assert(NUM_ACTIONS == 3 && NUM_STATE_VARS == 13, "3v2: Hold, Pass1, Pass2 and 13 state variables");
 inline constexpr int CYCLES_PER_SECOND = 10;                  ///< rcssserver simulator_step 100 ms
 inline constexpr std::int64_t CYCLES_PER_HOUR = 36000;
 
@@ -38,7 +82,6 @@ struct Phys {
   static constexpr S DEG_PER_RAD = S::from_double(57.295779513082320877);
   static constexpr S RAD_PER_DEG = S::from_double(0.017453292519943295769);
 
-  static constexpr S HALF_REGION_M = S::from_int(10);           // KA keepaway.sh ka_length = ka_width = 20
   static constexpr S PLAYER_SIZE_M = S::from_double(0.3);       // server player_size
   static constexpr S BALL_SIZE_M = S::from_double(0.085);       // server ball_size
   static constexpr S KICKABLE_MARGIN_M = S::from_double(0.7);   // server kickable_margin
@@ -115,7 +158,6 @@ struct Skill {
   static constexpr S MAX_KICK_FRACTION = S::from_double(0.85);     // max-power kick if it gives > 0.85 * 2.7
   static constexpr S FREEZE_SPEED = S::from_ratio(1, 10);           // kickBallCloseToBody: freeze above 0.1
   static constexpr S GOAL_X_M = S::from_double(52.5);              // holdBall turns toward the far goal
-  static constexpr S GETOPEN_GRID_M = S::from_double(3.5);         // 5 x 5 grid, region minus 15 % border
   static constexpr S GETOPEN_CONE_RATIO = S::from_double(0.3);     // pass-cone half-width ratio
   static constexpr S GETOPEN_DEADBAND_M = S::from_double(1.5);
   static constexpr S MOVE_MAX_STEP_M = S::from_double(1.2);        // moveToPos: along distance capped at 1.2

@@ -1,9 +1,10 @@
 // SPDX-License-Identifier: MIT
 // keepaway/state.hpp: the simulator's state. Vec2 (metres or m/cycle), a moving Body (position, velocity,
-// pending acceleration, body angle in radians), and World: the ball, 5 players (0..2 keepers, 3..4 takers),
+// pending acceleration, body angle in radians), and World: the ball, the players (keepers first, then takers),
 // the cycle counter and the referee's bookkeeping. Geometry helpers are exact for Real and, for Fixed,
 // compute norms from the raw squares in 64-bit integers (a Q16.16 square of 0.001 m would round to zero).
-// RAM: World<Q16_16> is 6 bodies x 28 bytes + 16 bytes.
+// World is a template over the Team (spec.hpp; 3v2 by default). RAM: World<Q16_16> is 6 bodies x 28 bytes +
+// 16 bytes (N + M + 1 bodies for another team).
 #pragma once
 
 #include "chatrl/domains/keepaway/spec.hpp"
@@ -11,6 +12,7 @@
 #include "chatrl/fixed_math.hpp"
 
 #include <array>
+#include <cstddef>
 #include <cstdint>
 
 namespace chatrl::domains::keepaway {
@@ -135,16 +137,18 @@ constexpr char end_code(EndCause c) noexcept {
   return '?';
 }
 
-template <class S>
+/// The simulator's state for team T (Team: counts and region).
+template <class S, class T = Team3v2>
 struct World {
+  using Team = T;
   Body<S> ball{};
-  std::array<Body<S>, NUM_PLAYERS> players{};
+  std::array<Body<S>, static_cast<std::size_t>(T::NUM_PLAYERS)> players{};
   std::int32_t time = 0;           ///< cycles since the start of the run
   std::int32_t episode_start = 0;  ///< cycle at which the current episode began
   std::int32_t take_time = 0;      ///< referee: consecutive taker-possession cycles
   std::int32_t episode = 1;        ///< current episode number, from 1 (the .kwy numbering)
 
-  static constexpr bool is_keeper(int i) noexcept { return i < NUM_KEEPERS; }
+  static constexpr bool is_keeper(int i) noexcept { return i < T::NUM_KEEPERS; }
 };
 
 }  // namespace chatrl::domains::keepaway
