@@ -5,7 +5,8 @@
 // Every cycle each player picks one body command from the pre-move world:
 //   keeper: ball kickable -> SMDP decision (Hold / Pass k, with follow-through of multi-kick passes);
 //           else fastest keeper to the ball -> intercept; else GetOpen (5 x 5 grid, congestion, pass cone).
-//   taker:  ball kickable and closest taker -> holdBall(0.3); other taker has the ball -> face it; else intercept.
+//   taker:  ball kickable and closest taker -> holdBall(0.3); with 3+ takers, not one of the two nearest the ball ->
+//           mark the most open keeper; another taker has the ball -> face it; else intercept.
 // Interception times use the framework's turn-then-dash estimate against the noise-free ball roll-out
 // (t <= 30 cycles). Cost per cycle (default rules): six interception searches of up to 31 steps (the keepers'
 // bounded by the fastest so far, the fastest keeper's and the takers' own views), one 25-point GetOpen grid shared by
@@ -411,11 +412,17 @@ class Players {
   /// moveToPos (BasicPlayer): seen from the rolled-out position, dash if the bearing is within 7 deg (power to
   /// cover min(distance, 1.2) this cycle); else turn if one or two turns suffice; else a braking dash.
   static Command<S> move_to(const Body<S>& p, Vec2<S> target) noexcept {
+    return move_to(p, target, K::WHEN_TO_TURN_RAD, S{});
+  }
+  /// moveToPos(target, when_to_turn, dist_back): the dash also when the target lies within when_to_turn of straight
+  /// behind and closer than dist_back (getPowerForDash's power: a backward dash).
+  static Command<S> move_to(const Body<S>& p, Vec2<S> target, S when_to_turn, S dist_back) noexcept {
     const Vec2<S> rolled = p.pos + p.vel * Kin::PLAYER_ROLL[Kin::N - 1] * P::PLAYER_DECAY;
     const S bearing = wrap_angle(heading(target - rolled) - p.angle);
     const Vec2<S> dir = polar(S::one(), p.angle);
     const S fwd = dot(dir, p.vel);
-    if (abs(bearing) <= K::WHEN_TO_TURN_RAD) {
+    if (abs(bearing) <= when_to_turn ||
+        (dist_back > S{} && abs(wrap_angle(bearing + P::PI)) <= when_to_turn && norm_below(target - p.pos, dist_back))) {
       const S along = min(dot(dir, target - p.pos), K::MOVE_MAX_STEP_M);
       return Command<S>::dash(clamp((along - fwd) / P::DASH_POWER_RATE, -P::MAX_POWER, P::MAX_POWER));
     }
@@ -744,13 +751,8 @@ class Players {
   static bool point_open_fixed(const World<S, T>& w, Vec2<S> from, Vec2<S> c) noexcept {
     const Vec2<S> v = c - from;
     const S vv = norm2(v);
-    for (std::size_t j = NUM_KEEPERS; j < NUM_PLAYERS; ++j) {
-      const Vec2<S> o = w.players[j].pos - from;
-      const S along = dot(o, v);  // |v| x foot-point distance
-      if (along <= S{} || along >= vv) continue;
-      if (norm2(o) >= vv) continue;
-      if (abs(cross(v, o)) < K::GETOPEN_CONE_RATIO * along) return false;
-    }
+    for (std::size_t j = NUM_KEEPERS; j < NUM_PLAYERS; ++j)
+      if (in_cone(v, vv, w.players[j].pos - from)) return false;
     return true;
   }
 
@@ -946,18 +948,78 @@ class Players {
     return pass_to(w, i, w.players[pass_receiver(w, i, a)].pos, rules);
   }
 
-  /// Taker policy "hand" (KA KeepawayPlayer::taker) for 3v2; `view` is the world as this taker believes it.
+  /// Taker policy "hand" (KA KeepawayPlayer::taker); `view` is the world as this taker believes it. The closest
+  /// taker with the ball holds it; with more than two takers, a taker that is neither of the two nearest the
+  /// ball (ties: the lower index nearer) marks the most open keeper; a taker whose teammate has the ball faces
+  /// it; else it intercepts.
   static Command<S> taker(const World<S, T>& w, const World<S, T>& view, std::size_t i, const CycleInfo<S, T>& ci,
                           const Rules<S>& rules) noexcept {
-    static_assert(T::NUM_TAKERS == 2, "TODO(#20): takers beyond the two nearest the ball (markMostOpenOpponent)");
-    const std::size_t other = i == NUM_KEEPERS ? NUM_KEEPERS + 1 : NUM_KEEPERS;
-    const bool closest_taker = !(ci.ball_d2[other] < ci.ball_d2[i]);
-    if (kickable(view, i) && closest_taker) return hold_ball(view, i, K::TAKER_HOLD_RATIO);
+    std::size_t nearer = 0, mate = i;  // takers strictly nearer the ball than i; 3v2's other taker
+    for (std::size_t j = NUM_KEEPERS; j < NUM_PLAYERS; ++j) {
+      if (j == i) continue;
+      mate = j;
+      if (ci.ball_d2[j] < ci.ball_d2[i]) ++nearer;
+    }
+    if (kickable(view, i) && nearer == 0) return hold_ball(view, i, K::TAKER_HOLD_RATIO);
+    if constexpr (T::NUM_TAKERS > 2) {
+      std::size_t ahead = 0;  // sortClosestTo's rank of i among the takers
+      for (std::size_t j = NUM_KEEPERS; j < NUM_PLAYERS; ++j)
+        if (j != i && (ci.ball_d2[j] < ci.ball_d2[i] || (j < i && !(ci.ball_d2[i] < ci.ball_d2[j])))) ++ahead;
+      if (ahead >= 2) return mark_most_open(w, view, i, static_cast<std::size_t>(ci.fastest_keeper));
+    }
     std::size_t closest = 0;
     for (std::size_t j = 1; j < NUM_PLAYERS; ++j)
       if (ci.ball_d2[j] < ci.ball_d2[closest]) closest = j;
-    if (closest == other && kickable(w, other)) return turn_to(w.players[i], view.ball.pos);
+    const bool mate_has_it = T::NUM_TAKERS == 2 ? closest == mate : (closest >= NUM_KEEPERS && closest != i);
+    if (mate_has_it && kickable(w, closest)) return turn_to(w.players[i], view.ball.pos);
     return intercept_cmd(view, i, rules.quantised_vision || rules.see_cadence ? intercept_of(view, i) : ci.icpt[i], rules);
+  }
+
+  /// markMostOpenOpponent(with_ball) for taker i: the first keeper (index order) with the fewest takers in the
+  /// 0.3 pass cone from the keeper with the ball (getNrInSetInCone: none for with_ball itself), marked by
+  /// mark(o, 4 m, MARK_BALL).
+  static Command<S> mark_most_open(const World<S, T>& w, const World<S, T>& view, std::size_t i,
+                                   std::size_t with_ball) noexcept {
+    const Vec2<S> from = w.players[with_ball].pos;
+    std::size_t best = with_ball, least = NUM_PLAYERS + 1;
+    for (std::size_t o = 0; o < NUM_KEEPERS; ++o) {
+      const Vec2<S> v = w.players[o].pos - from;
+      const S vv = norm2(v);
+      std::size_t n = 0;
+      for (std::size_t j = NUM_KEEPERS; j < NUM_PLAYERS; ++j)
+        if (in_cone(v, vv, w.players[j].pos - from)) ++n;
+      if (n < least) {
+        least = n;
+        best = o;
+      }
+    }
+    return mark(w, view, i, best);
+  }
+
+  /// mark(o, 4 m, MARK_BALL) for taker i: the marking point is keeper o's position moved 1 m toward the takers'
+  /// side (getMarkingPosition: the world model mirrored, pos -= (1, 0)), then 4 m toward the ball. Within 2 m of it
+  /// the taker turns to 80 deg off the keeper's direction, toward the ball's side; else moveToPos(point, 25 deg, 3 m).
+  static Command<S> mark(const World<S, T>& w, const World<S, T>& view, std::size_t i, std::size_t o) noexcept {
+    const Body<S>& p = w.players[i];
+    const Vec2<S> shifted = w.players[o].pos + Vec2<S>{S::one(), S{}};
+    const Vec2<S> point = shifted + polar(K::MARK_DIST_M, heading(view.ball.pos - shifted));
+    if (norm_below(point - p.pos, K::MARK_TURN_M)) {
+      const Vec2<S> to_opp = w.players[o].pos - p.pos, to_ball = view.ball.pos - p.pos;
+      const S side = cross(to_opp, to_ball) < S{} ? -K::MARK_FACE_RAD : K::MARK_FACE_RAD;
+      return turn_to(p, p.pos + polar(S::one(), wrap_angle(heading(to_opp) + side)));
+    }
+    return move_to(p, point, K::MARK_WHEN_TO_TURN_RAD, K::MARK_DIST_BACK_M);
+  }
+
+  /// getNrInSetInCone(0.3) for one object at offset q from the cone's apex, v the apex-to-end offset (vv = |v|^2;
+  /// GetOpen's pass cone is the same test): its foot on
+  /// the line lies between the ends, its distance from the line is below 0.3 x the foot's distance from the apex,
+  /// and it is nearer the apex than the end is (so a cone of length 0 holds nothing).
+  static bool in_cone(Vec2<S> v, S vv, Vec2<S> q) noexcept {
+    const S along = dot(q, v);  // |v| x the foot's distance from the apex
+    if (along <= S{} || along >= vv) return false;
+    if (norm2(q) >= vv) return false;
+    return abs(cross(v, q)) < K::GETOPEN_CONE_RATIO * along;
   }
   static Command<S> taker(const World<S, T>& w, std::size_t i, const CycleInfo<S, T>& ci, const Rules<S>& rules) noexcept {
     return taker(w, perceive(w, i, rules), i, ci, rules);

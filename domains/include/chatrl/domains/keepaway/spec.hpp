@@ -171,6 +171,12 @@ struct Skill {
   static constexpr S CLOSE_KEEP_FRACTION = S::from_double(0.8);    // a turn keeps the ball within 0.8 kickable
   static constexpr S CLOSE_OPPONENT_M = S::from_int(3);            // an opponent this close: dash, do not turn
   static constexpr S INTERCEPT_STAND_M = S::from_double(0.5);      // rolled-out position this close: no move
+  // KeepawayPlayer::taker with 3+ takers: markMostOpenOpponent -> mark(o, 4.0, MARK_BALL) (BasicPlayer.cc)
+  static constexpr S MARK_DIST_M = S::from_int(4);                  // marking point 4 m from o toward the ball
+  static constexpr S MARK_TURN_M = S::from_int(2);                  // within 2 m of it: turn, do not move
+  static constexpr S MARK_FACE_RAD = S::from_double(1.3962634015954636);  // the turn: 80 deg off o's direction
+  static constexpr S MARK_WHEN_TO_TURN_RAD = S::from_double(0.43633231299858239);  // moveToPos(.., 25 deg, 3.0)
+  static constexpr S MARK_DIST_BACK_M = S::from_int(3);
 };
 
 }  // namespace chatrl::domains::keepaway
