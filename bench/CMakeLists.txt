@@ -32,4 +32,10 @@ if(CHATRL_BUILD_TESTS)
            COMMAND ${CMAKE_COMMAND} -E env sh -c "'$<TARGET_FILE:chat-bench>' soak --domain keepaway --steps 100000 --json soak-small.json && grep -q '\"ok\": true' soak-small.json"
            WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(bench:soak-small PROPERTIES TIMEOUT 120 LABELS bench)
+  # --keepers/--takers/--region (issue 20 item 4): 4v3 eval and 5v4 on 30 m learn name their sizes in the JSON and
+  # the .kwy header; an uncompiled pair is refused with exit 2.
+  add_test(NAME bench:keepaway-team
+           COMMAND ${CMAKE_COMMAND} -E env sh -c "b='$<TARGET_FILE:chat-bench>' && $b eval --domain keepaway --keepers 4 --takers 3 --policy hand --episodes 20 --json --kwy t43.kwy > t43.json && grep -q '\"keepers\": 4, \"takers\": 3, \"region_m\": 20' t43.json && head -3 t43.kwy | tr '\\n' '|' | grep -q '^# Keepers: 4|# Takers:  3|# Region:  20 x 20|$' && $b learn --domain keepaway --keepers 5 --takers 4 --region 30 --hours 0.05 --trials 1 --json --kwy t54.kwy > t54.json && grep -q '\"keepers\": 5, \"takers\": 4, \"region_m\": 30' t54.json && grep -q '^# Region:  30 x 30$' t54.kwy && { $b eval --domain keepaway --keepers 4 --takers 2 2> t42.err; test $? -eq 2; } && grep -q 'the compiled games are 3v2, 4v3 and 5v4' t42.err"
+           WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(bench:keepaway-team PROPERTIES TIMEOUT 120 LABELS bench)
 endif()

@@ -64,6 +64,48 @@ Perception parse_perception(const Args& args) {
   return p;
 }
 
+/// --keepers N --takers M --region L: the game's sizes, one of the compiled teams (with_team).
+struct TeamSize {
+  int keepers = 3, takers = 2, region = 20;
+  bool is_default() const { return keepers == 3 && takers == 2 && region == 20; }
+  /// The JSON fields naming a game other than 3v2 on 20 m (none for 3v2: its output stays as it was).
+  std::string json() const {
+    if (is_default()) return "";
+    return "\"keepers\": " + std::to_string(keepers) + ", \"takers\": " + std::to_string(takers) +
+           ", \"region_m\": " + std::to_string(region) + ", ";
+  }
+};
+
+TeamSize parse_team(const Args& args) {
+  TeamSize t;
+  t.keepers = static_cast<int>(args.integer("keepers", 3, 3, 5));
+  t.takers = static_cast<int>(args.integer("takers", t.keepers - 1, 2, 4));
+  t.region = args.choice("region", "20", {"20", "30"}) == "30" ? 30 : 20;
+  if (t.takers != t.keepers - 1)
+    throw UsageError("--keepers " + std::to_string(t.keepers) + " --takers " + std::to_string(t.takers) +
+                     ": the compiled games are 3v2, 4v3 and 5v4");
+  return t;
+}
+
+/// "3v2", "4v3 (30 m)", ...
+std::string team_name(const TeamSize& t) {
+  return std::to_string(t.keepers) + "v" + std::to_string(t.takers) +
+         (t.region == 20 ? "" : " (" + std::to_string(t.region) + " m)");
+}
+
+/// Calls f(T{}) for the Team of `t`: each size is its own instantiation, so 3v2 on 20 m keeps its constants.
+template <class F>
+decltype(auto) with_team(const TeamSize& t, F&& f) {
+  if (t.region == 30) {
+    if (t.keepers == 4) return f(ka::Team<4, 3, 30>{});
+    if (t.keepers == 5) return f(ka::Team<5, 4, 30>{});
+    return f(ka::Team<3, 2, 30>{});
+  }
+  if (t.keepers == 4) return f(ka::Team<4, 3>{});
+  if (t.keepers == 5) return f(ka::Team<5, 4>{});
+  return f(ka::Team3v2{});
+}
+
 struct EvalResult {
   std::vector<double> durations_s;
   std::size_t taken = 0;
@@ -74,10 +116,10 @@ struct EvalResult {
 template <class S, class Brain>
 EvalResult run_eval_with(Brain& brain, std::int64_t episodes, std::uint64_t seed, ka::Era era, const Perception& pc,
                          bool want_kwy) {
-  ka::Game<S> game(era, seed);
+  ka::Game<S, typename Brain::Team> game(era, seed);
   pc.apply(game.sim().rules_mut());
   EvalResult r;
-  if (want_kwy) r.kwy = ka::KWY_HEADER;
+  if (want_kwy) r.kwy = ka::kwy_header<typename Brain::Team>();
   const auto t0 = std::chrono::steady_clock::now();
   for (std::int64_t e = 0; e < episodes; ++e) {
     const ka::EpisodeRecord rec = game.episode(brain);
@@ -90,11 +132,13 @@ EvalResult run_eval_with(Brain& brain, std::int64_t episodes, std::uint64_t seed
 }
 
 /// Benchmark policies (random, hold, hand) and the scripted Table 1 demonstrators (demonstrators.hpp).
-template <class S>
+template <class S, class T = ka::Team3v2>
 EvalResult run_eval(const std::string& policy, std::int64_t episodes, std::uint64_t seed, ka::Era era,
                     const Perception& pc, bool want_kwy, double learned_hours) {
   if (policy == "learned-policy") {
-    if constexpr (std::is_same_v<S, Q16_16>) {
+    if constexpr (!std::is_same_v<T, ka::Team3v2>) {
+      throw UsageError("--policy learned-policy is 3v2 on 20 m only");
+    } else if constexpr (std::is_same_v<S, Q16_16>) {
       // chat-train record's learned demonstrator: framework-parameter SARSA, its best checkpoint played greedily.
       chat_train::record::LearnedSpec spec;
       spec.hours = learned_hours;
@@ -105,16 +149,16 @@ EvalResult run_eval(const std::string& policy, std::int64_t episodes, std::uint6
     }
   }
   if (policy == "simple-response" || policy == "complex-strategy" || policy == "novice") {
-    ka::Demonstrator<S> brain(policy == "simple-response"    ? ka::DemonstratorKind::simple_response
-                              : policy == "complex-strategy" ? ka::DemonstratorKind::complex_strategy
-                                                             : ka::DemonstratorKind::novice,
-                              seed);
+    ka::Demonstrator<S, T> brain(policy == "simple-response"    ? ka::DemonstratorKind::simple_response
+                                 : policy == "complex-strategy" ? ka::DemonstratorKind::complex_strategy
+                                                                : ka::DemonstratorKind::novice,
+                                 seed);
     return run_eval_with<S>(brain, episodes, seed, era, pc, want_kwy);
   }
-  ka::BenchmarkPolicy<S> brain(policy == "random" ? ka::PolicyKind::random
-                               : policy == "hold" ? ka::PolicyKind::hold
-                                                  : ka::PolicyKind::hand,
-                               seed);
+  ka::BenchmarkPolicy<S, T> brain(policy == "random" ? ka::PolicyKind::random
+                                  : policy == "hold" ? ka::PolicyKind::hold
+                                                     : ka::PolicyKind::hand,
+                                  seed);
   return run_eval_with<S>(brain, episodes, seed, era, pc, want_kwy);
 }
 
@@ -138,6 +182,7 @@ struct LearnOptions {
   ka::KeeperTables tables;
   std::string kwy_path, svg_path;
   bool json;
+  TeamSize team;
 };
 
 struct Trial {
@@ -150,11 +195,11 @@ struct Trial {
 template <class S, class Keepers>
 Trial run_learning_trial_with(const LearnOptions& o, std::int64_t trial, bool want_kwy, runner::Counter& cycles) {
   const std::uint64_t seed = o.seed * 1000003ULL + static_cast<std::uint64_t>(trial);
-  auto game = std::make_unique<ka::Game<S>>(o.era, seed);
+  auto game = std::make_unique<ka::Game<S, typename Keepers::Team>>(o.era, seed);
   o.perception.apply(game->sim().rules_mut());
   auto keepers = std::make_unique<Keepers>(Keepers::params_of(o.params), seed);  // ~0.9 MB: on the heap
   Trial t;
-  if (want_kwy) t.kwy = ka::KWY_HEADER;
+  if (want_kwy) t.kwy = ka::kwy_header<typename Keepers::Team>();
   const auto limit = static_cast<std::int64_t>(o.hours * static_cast<double>(ka::CYCLES_PER_HOUR));
   std::int64_t elapsed = 0;
   const auto t0 = std::chrono::steady_clock::now();
@@ -172,12 +217,13 @@ Trial run_learning_trial_with(const LearnOptions& o, std::int64_t trial, bool wa
   return t;
 }
 
-template <class S, class W>
+template <class S, class W, class T = ka::Team3v2>
 Trial run_learning_trial(const LearnOptions& o, std::int64_t trial, bool want_kwy, runner::Counter& cycles) {
   if (o.tables == ka::KeeperTables::shared)
-    return run_learning_trial_with<S, ka::LearningKeepers<W, ka::DEFAULT_MEMORY, ka::KeeperTables::shared>>(
+    return run_learning_trial_with<S, ka::LearningKeepers<W, ka::DEFAULT_MEMORY, ka::KeeperTables::shared, T>>(
         o, trial, want_kwy, cycles);
-  return run_learning_trial_with<S, ka::LearningKeepers<W>>(o, trial, want_kwy, cycles);
+  return run_learning_trial_with<S, ka::LearningKeepers<W, ka::DEFAULT_MEMORY, ka::KeeperTables::per_keeper, T>>(
+      o, trial, want_kwy, cycles);
 }
 
 /// Mean episode duration per simulated hour (episodes binned by their start time), hours [0, H).
@@ -231,7 +277,8 @@ struct KeepawayLearn {
         "         [--params paper|framework] [--era v19|2003] [--vision quantised|exact|all] [--see cycle|150ms=150ms]\n"
         "         [--scalar fixed|double] [--tables per-keeper|shared=per-keeper]\n"
         "         [--threads T=2] [--kwy FILE] [--svg FILE] [--json]\n"
-        "SMDP SARSA keepers (13 variables x 32 tilings); paper: alpha 0.05, epsilon 0.1; framework: alpha 0.125,\n"
+        "         [--keepers 3|4|5=3 --takers N-1 --region 20|30=20]\n"
+        "SMDP SARSA keepers (13 variables x 32 tilings; N v M: 4N + 2M - 3); paper: alpha 0.05, epsilon 0.1; framework: alpha 0.125,\n"
         "epsilon 0.01; gamma 1, lambda 0. --tables shared: one weight table for the three keepers (the framework's\n"
         "hive mind). Curves: mean duration per simulated hour, and the winsum 1000 0.01 curve.\n";
   }
@@ -252,6 +299,7 @@ struct KeepawayLearn {
     o.kwy_path = args.str("kwy", "");
     o.svg_path = args.str("svg", "");
     o.json = args.flag("json");
+    o.team = parse_team(args);
     args.reject_unused();
     return o;
   }
@@ -264,8 +312,11 @@ struct KeepawayLearn {
   }
   static Trial run_trial(const Options& o, std::int64_t t, runner::Counter& cycles) {
     const bool kwy = !o.kwy_path.empty() && t == 0;
-    return o.fixed ? run_learning_trial<Q16_16, Q16_16>(o, t, kwy, cycles)
-                   : run_learning_trial<RealD, RealD>(o, t, kwy, cycles);
+    return with_team(o.team, [&](auto team) {
+      using T = decltype(team);
+      return o.fixed ? run_learning_trial<Q16_16, Q16_16, T>(o, t, kwy, cycles)
+                     : run_learning_trial<RealD, RealD, T>(o, t, kwy, cycles);
+    });
   }
 
   static int report(const Options& o, const std::vector<Trial>& trials, double wall) {
@@ -302,7 +353,7 @@ struct KeepawayLearn {
     const double speed = wall_total > 0 ? sim_h_total / wall_total : std::nan("");  // per core
 
     if (!o.svg_path.empty()) {
-      Plot plot{std::string("Keepaway 3v2, SMDP SARSA (") + ka::to_string(o.params) + " parameters, " +
+      Plot plot{"Keepaway " + team_name(o.team) + ", SMDP SARSA (" + ka::to_string(o.params) + " parameters, " +
                     ka::to_string(o.era) + " rules" +
                     (o.tables == ka::KeeperTables::shared ? ", one shared table" : "") + "): mean of " +
                     std::to_string(o.trials) + " trials, 95 % CI",
@@ -318,7 +369,7 @@ struct KeepawayLearn {
         s.hi.push_back(m + hw);
       }
       plot.series.push_back(s);
-      if (o.params == ka::ParamSet::framework && o.era == ka::Era::v19 && hours >= 20) {
+      if (o.params == ka::ParamSet::framework && o.era == ka::Era::v19 && hours >= 20 && o.team.is_default()) {
         // The real system's trial L2 (rcssserver 19 + the framework's learner, research notes 6.1), per bin of
         // simulated hours (0, 1, 2, 3-4, 5-6, 7-9, 10-12, 13-15, 16-20) at the bins' centres.
         plot.series.push_back(Series{"real system (L2)",
@@ -354,10 +405,10 @@ struct KeepawayLearn {
         episodes.push_back(static_cast<double>(t.duration_s.size()));
         takeover.push_back(static_cast<double>(t.taken) / static_cast<double>(t.duration_s.size()));
       }
-      std::printf("{\"domain\": \"keepaway\", \"method\": \"no-prior\", \"params\": \"%s\", \"era\": \"%s\", "
+      std::printf("{\"domain\": \"keepaway\", %s\"method\": \"no-prior\", \"params\": \"%s\", \"era\": \"%s\", "
                   "\"vision\": \"%s\", \"see\": \"%s\", \"scalar\": \"%s\", \"tables\": \"%s\", \"hours\": %s, \"trials\": %lld, "
                   "\"seed\": %llu,\n",
-                  ka::to_string(o.params), ka::to_string(o.era), o.perception.vision.c_str(), o.perception.see_150ms ? "150ms" : "cycle",
+                  o.team.json().c_str(), ka::to_string(o.params), ka::to_string(o.era), o.perception.vision.c_str(), o.perception.see_150ms ? "150ms" : "cycle",
                   o.fixed ? "fixed" : "double", ka::to_string(o.tables), json_number(o.hours).c_str(), static_cast<long long>(o.trials),
                   static_cast<unsigned long long>(o.seed));
       std::printf(" \"curve\": %s,\n \"curve_winsum\": %s,\n", curve.c_str(), winsum.c_str());
@@ -373,8 +424,8 @@ struct KeepawayLearn {
       std::printf(" \"simulated_hours_per_s_per_core\": %s, \"wall_s\": %s}\n", json_number(speed).c_str(),
                   json_number(wall).c_str());
     } else {
-      std::printf("Keepaway 3v2 SMDP SARSA, %s parameters, %s rules, %s tables, %lld trials of %.1f h\n\n",
-                  ka::to_string(o.params), ka::to_string(o.era), ka::to_string(o.tables), static_cast<long long>(o.trials),
+      std::printf("Keepaway %s SMDP SARSA, %s parameters, %s rules, %s tables, %lld trials of %.1f h\n\n",
+                  team_name(o.team).c_str(), ka::to_string(o.params), ka::to_string(o.era), ka::to_string(o.tables), static_cast<long long>(o.trials),
                   o.hours);
       std::printf("| hour | mean duration (s) |\n|---|---|\n");
       for (int h = 0; h < hours; ++h) std::printf("| %d | %s |\n", h, fmt1(mean_hourly[static_cast<std::size_t>(h)]).c_str());
@@ -396,6 +447,7 @@ struct KeepawayEval {
     Perception perception;
     bool fixed, json;
     std::string kwy_path;
+    TeamSize team;
   };
   using Result = EvalResult;
   static const char* help() {
@@ -405,6 +457,7 @@ struct KeepawayEval {
         "         [--episodes N=2000] [--seed S=1]\n"
         "         [--era v19|2003] [--vision quantised|exact|all] [--see cycle|150ms=150ms] [--scalar fixed|double] [--kwy FILE]\n"
         "         [--json]\n"
+        "         [--keepers 3|4|5=3 --takers N-1 --region 20|30=20]\n"
         "Runs the framework's benchmark keeper policy against the hand-coded takers; reports episode durations.\n";
   }
   static Options parse(const Args& args) {
@@ -419,13 +472,17 @@ struct KeepawayEval {
     o.fixed = args.choice("scalar", "fixed", {"fixed", "double"}) == "fixed";
     o.kwy_path = args.str("kwy", "");
     o.json = args.flag("json");
+    o.team = parse_team(args);
     args.reject_unused();
     return o;
   }
   static Result run(const Options& o) {
     const bool kwy = !o.kwy_path.empty();
-    return o.fixed ? run_eval<Q16_16>(o.policy, o.episodes, o.seed, o.era, o.perception, kwy, o.learned_hours)
-                   : run_eval<RealD>(o.policy, o.episodes, o.seed, o.era, o.perception, kwy, o.learned_hours);
+    return with_team(o.team, [&](auto team) {
+      using T = decltype(team);
+      return o.fixed ? run_eval<Q16_16, T>(o.policy, o.episodes, o.seed, o.era, o.perception, kwy, o.learned_hours)
+                     : run_eval<RealD, T>(o.policy, o.episodes, o.seed, o.era, o.perception, kwy, o.learned_hours);
+    });
   }
   static int report(const Options& o, const Result& r, double) {
     if (!o.kwy_path.empty()) write_file_atomic(o.kwy_path, r.kwy);
@@ -438,19 +495,20 @@ struct KeepawayEval {
     std::fprintf(stderr, "keepaway eval: %lld episodes of %s in %.2f s wall (%.1f simulated h/s)\n",
                  static_cast<long long>(o.episodes), o.policy.c_str(), r.wall_s, sim_h_per_s);
     if (o.json) {
-      std::printf("{\"domain\": \"keepaway\", \"policy\": \"%s\", \"era\": \"%s\", \"vision\": \"%s\", \"see\": \"%s\", \"scalar\": \"%s\", "
+      std::printf("{\"domain\": \"keepaway\", %s\"policy\": \"%s\", \"era\": \"%s\", \"vision\": \"%s\", \"see\": \"%s\", \"scalar\": \"%s\", "
                   "\"seed\": %llu, \"episodes\": %lld, \"mean_duration_s\": %s, \"std_duration_s\": %s, "
                   "\"stderr_duration_s\": %s, \"median_duration_s\": %s, \"takeover_fraction\": %s, "
                   "\"simulated_hours_per_s\": %s%s}\n",
-                  o.policy.c_str(), ka::to_string(o.era), o.perception.vision.c_str(), o.perception.see_150ms ? "150ms" : "cycle",
-                  o.fixed ? "fixed" : "double",
+                  o.team.json().c_str(), o.policy.c_str(), ka::to_string(o.era), o.perception.vision.c_str(),
+                  o.perception.see_150ms ? "150ms" : "cycle", o.fixed ? "fixed" : "double",
                   static_cast<unsigned long long>(o.seed), static_cast<long long>(o.episodes), json_number(s.mean).c_str(),
                   json_number(s.std).c_str(), json_number(se).c_str(), json_number(median(r.durations_s)).c_str(),
                   json_number(take).c_str(), json_number(sim_h_per_s).c_str(),
                   o.policy == "learned-policy" ? (", \"learned_hours\": " + json_number(o.learned_hours)).c_str() : "");
     } else {
-      std::printf("keepaway %s (%s rules): %lld episodes, mean %.2f s (sd %.2f, se %.2f, median %.1f), takeover %.1f %%\n",
-                  o.policy.c_str(), ka::to_string(o.era), static_cast<long long>(o.episodes), s.mean, s.std, se,
+      std::printf("keepaway %s%s (%s rules): %lld episodes, mean %.2f s (sd %.2f, se %.2f, median %.1f), takeover %.1f %%\n",
+                  o.team.is_default() ? "" : (team_name(o.team) + " ").c_str(), o.policy.c_str(), ka::to_string(o.era),
+                  static_cast<long long>(o.episodes), s.mean, s.std, se,
                   median(r.durations_s), 100 * take);
     }
     return 0;

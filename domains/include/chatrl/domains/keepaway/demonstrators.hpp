@@ -54,6 +54,7 @@ class Demonstrator {
   static constexpr std::size_t NUM_ACTIONS = T::NUM_ACTIONS;
 
  public:
+  using Team = T;
   constexpr Demonstrator(DemonstratorKind kind, std::uint64_t seed,
                          DemonstratorParams<S> params = DemonstratorParams<S>{}) noexcept
       : kind_(kind), p_(params), rng_(seed, DEMONSTRATOR_STREAM) {}

@@ -48,6 +48,7 @@ constexpr std::size_t hand_action(const Features<S, T>& f) noexcept {
 template <class S, class T = Team3v2>
 class BenchmarkPolicy {
  public:
+  using Team = T;
   constexpr BenchmarkPolicy(PolicyKind kind, std::uint64_t seed) noexcept : kind_(kind), rng_(seed, AGENT_STREAM) {}
 
   std::size_t start(int, const Features<S, T>& f) noexcept { return act(f); }
