@@ -15,6 +15,8 @@ chatrl_add_program(mountain-car-bench SOURCES mountain_car_bench.cpp)
 chatrl_add_program(mario-demo SOURCES mario_demo.cpp)
 chatrl_add_program(keepaway-gphat-demo SOURCES keepaway_gphat_demo.cpp)
 chatrl_add_program(keepaway-demo SOURCES keepaway_demo.cpp)
+# keepaway-4v3-demo: the same learning keepers at another team size (4v3, compile-time sizes; issue 20 item 4).
+chatrl_add_program(keepaway-4v3-demo SOURCES keepaway_4v3_demo.cpp)
 chatrl_add_program(model-bench SOURCES model_bench.cpp)
 # Cartpole (domains/cartpole/README.md "On a Cortex-M"): no-prior learning, CHAT (PPR over the committed GPHAT
 # header models/cartpole_gphat.hpp) and the instruction-count harness of one agent step.

@@ -7,10 +7,10 @@
 // 2 = taken), the keepers' decisions so far and the FNV-1a checksum of keeper 0's raw weight table. The host
 // build prints the same bytes (mcu:<cpu>:keepaway-demo). RAM: LearningKeepers<Q16_16, 1024> ~65 KiB, the game
 // ~0.6 KiB, all static; nothing allocates.
-#include <chatrl/checksum.hpp>
+#include "keepaway_demo.hpp"
+
 #include <chatrl/domains/keepaway/agent.hpp>
 #include <chatrl/domains/keepaway/players.hpp>
-#include <chatrl/port/io.hpp>
 
 #include <cstddef>
 #include <cstdint>
@@ -29,37 +29,4 @@ Keepers keepers(Keepers::params_of(ka::ParamSet::framework), SEED);
 
 }  // namespace
 
-int main() {
-  std::int64_t total_cycles = 0;
-  for (std::uint32_t e = 1; e <= NUM_EPISODES; ++e) {
-    const ka::EpisodeRecord r = game.episode(keepers);
-    total_cycles += r.duration();
-    chatrl::port::Line{}
-        .text("episode ")
-        .sint(r.episode)
-        .text(" start ")
-        .sint(r.start)
-        .text(" end ")
-        .sint(r.end)
-        .text(" duration ")
-        .sint(r.duration())
-        .text(" cause ")
-        .uint(static_cast<std::uint32_t>(r.cause))
-        .text(" decisions ")
-        .uint(static_cast<std::uint32_t>(keepers.decisions()))
-        .text(" q ")
-        .uint(chatrl::checksum(keepers.learner_of(0).q().table()))
-        .end();
-  }
-  chatrl::port::Line{}
-      .text("final episodes ")
-      .uint(NUM_EPISODES)
-      .text(" cycles ")
-      .sint(total_cycles)
-      .text(" q1 ")
-      .uint(chatrl::checksum(keepers.learner_of(1).q().table()))
-      .text(" q2 ")
-      .uint(chatrl::checksum(keepers.learner_of(2).q().table()))
-      .end();
-  return 0;
-}
+int main() { return chatrl::demos::run_keepaway_demo(game, keepers, NUM_EPISODES); }
