@@ -93,17 +93,30 @@ std::string team_name(const TeamSize& t) {
          (t.region == 20 ? "" : " (" + std::to_string(t.region) + " m)");
 }
 
-/// Calls f(T{}) for the Team of `t`: each size is its own instantiation, so 3v2 on 20 m keeps its constants.
+// This file is compiled twice: on its own for 3v2 on 20 m, and by keepaway_teams.cpp with
+// CHATRL_BENCH_KEEPAWAY_TEAMS defined for the other sizes (one unit with every size cost the 3v2 path 1.3 % more
+// host instructions per cycle: GCC's unit-wide inlining then compiles its simulator differently).
+#ifdef CHATRL_BENCH_KEEPAWAY_TEAMS
+inline constexpr bool OTHER_TEAMS = true;
+#else
+inline constexpr bool OTHER_TEAMS = false;
+#endif
+
+/// Calls f(T{}) for the Team of `t`, of this unit's sizes (OTHER_TEAMS): each size is its own instantiation, so
+/// 3v2 on 20 m keeps its constants.
 template <class F>
 decltype(auto) with_team(const TeamSize& t, F&& f) {
-  if (t.region == 30) {
-    if (t.keepers == 4) return f(ka::Team<4, 3, 30>{});
-    if (t.keepers == 5) return f(ka::Team<5, 4, 30>{});
-    return f(ka::Team<3, 2, 30>{});
+  if constexpr (OTHER_TEAMS) {
+    if (t.region == 30) {
+      if (t.keepers == 4) return f(ka::Team<4, 3, 30>{});
+      if (t.keepers == 5) return f(ka::Team<5, 4, 30>{});
+      return f(ka::Team<3, 2, 30>{});
+    }
+    if (t.keepers == 4) return f(ka::Team<4, 3>{});
+    return f(ka::Team<5, 4>{});
+  } else {
+    return f(ka::Team3v2{});
   }
-  if (t.keepers == 4) return f(ka::Team<4, 3>{});
-  if (t.keepers == 5) return f(ka::Team<5, 4>{});
-  return f(ka::Team3v2{});
 }
 
 struct EvalResult {
@@ -517,8 +530,23 @@ struct KeepawayEval {
 
 }  // namespace
 
-int keepaway_eval(const Args& args) { return runner::eval<KeepawayEval>(args); }
+#ifdef CHATRL_BENCH_KEEPAWAY_TEAMS
+int keepaway_team_eval(const Args& args) { return runner::eval<KeepawayEval>(args); }
 
-int keepaway_learn(const Args& args) { return runner::learn<KeepawayLearn>(args); }
+int keepaway_team_learn(const Args& args) { return runner::learn<KeepawayLearn>(args); }
+#else
+int keepaway_team_eval(const Args& args);   // keepaway_teams.cpp
+int keepaway_team_learn(const Args& args);  // keepaway_teams.cpp
+
+int keepaway_eval(const Args& args) {
+  if (!args.flag("help") && !parse_team(args).is_default()) return keepaway_team_eval(args);
+  return runner::eval<KeepawayEval>(args);
+}
+
+int keepaway_learn(const Args& args) {
+  if (!args.flag("help") && !parse_team(args).is_default()) return keepaway_team_learn(args);
+  return runner::learn<KeepawayLearn>(args);
+}
+#endif
 
 }  // namespace chatrl::bench
