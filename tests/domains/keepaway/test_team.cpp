@@ -2,7 +2,8 @@
 // test_team.cpp: keepaway/spec.hpp's Team for 4v3 and 5v4 (and a 30 m region): the state's size and block order
 // (KA WorldModel::keeperStateVars), the framework's tile widths (keeperStateRangesAndResolutions with its
 // integer division), the hand-coded rule over N - 1 passes, KeepawayRef::resetField for a fourth and fifth keeper,
-// the .kwy header, the third and fourth takers' markMostOpenOpponent, and whole games and learning keepers.
+// the .kwy header, the third and fourth takers' markMostOpenOpponent, whole games and learning keepers, and fixed
+// point against the double reference.
 #include "chatrl/domains/keepaway/agent.hpp"
 #include "chatrl/domains/keepaway/demonstrators.hpp"
 #include "chatrl/domains/keepaway/features.hpp"
@@ -257,4 +258,31 @@ TEST_CASE("team: 5v4 learning keepers (800 active tiles) learn and stay determin
   const auto a = run();
   CHECK(a.second > 30);
   CHECK(run() == a);
+}
+
+TEST_CASE("team: fixed point and the double reference play 4v3 and 5v4 alike", "[keepaway][team][differential]") {
+  // Different rounding sends the runs apart within an episode, so compare the mean duration of the hand-coded
+  // keepers over 400 episodes: the difference within 4 standard errors of a difference of two independent means.
+  auto mean_se = [](auto team, auto scalar) {
+    using T = decltype(team);
+    using S = decltype(scalar);
+    Game<S, T> game(Era::v19, 1);
+    BenchmarkPolicy<S, T> brain(PolicyKind::hand, 1);
+    double sum = 0, sum2 = 0;
+    const int n = 400;
+    for (int e = 0; e < n; ++e) {
+      const double dur = game.episode(brain).duration() / 10.0;
+      sum += dur;
+      sum2 += dur * dur;
+    }
+    const double m = sum / n;
+    return std::pair<double, double>{m, std::sqrt((sum2 / n - m * m) / (n - 1))};
+  };
+  const auto f43 = mean_se(Team4v3{}, Q16_16{}), d43 = mean_se(Team4v3{}, RealD{});
+  const auto f54 = mean_se(Team5v4{}, Q16_16{}), d54 = mean_se(Team5v4{}, RealD{});
+  CAPTURE(f43.first, d43.first, f54.first, d54.first);
+  CHECK(std::abs(f43.first - d43.first) < 4 * std::hypot(f43.second, d43.second));
+  CHECK(std::abs(f54.first - d54.first) < 4 * std::hypot(f54.second, d54.second));
+  CHECK(f43.first > 4.0);  // the hand-coded keepers hold 4v3 and 5v4 about 5.5 s (2,000 episodes: README)
+  CHECK(f54.first > 4.0);
 }
