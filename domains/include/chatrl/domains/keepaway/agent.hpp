@@ -35,8 +35,8 @@ inline constexpr std::size_t DEFAULT_MEMORY = std::size_t{1} << 14;
 
 enum class ParamSet : std::uint8_t { paper, framework };
 
-/// One weight table per keeper (the framework's default: three processes, three weight files) or one table
-/// the three keepers share (its "hive mind" option, weights in shared memory). Each keeper keeps its own SMDP
+/// One weight table per keeper (the framework's default: a process and a weight file per keeper) or one table
+/// the keepers share (its "hive mind" option, weights in shared memory). Each keeper keeps its own SMDP
 /// bookkeeping (last tiles, action, Q(s, a)) either way.
 enum class KeeperTables : std::uint8_t { per_keeper, shared };
 

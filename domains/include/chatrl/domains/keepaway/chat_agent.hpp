@@ -1,14 +1,15 @@
 // SPDX-License-Identifier: MIT
 // keepaway/chat_agent.hpp: CHAT keepers (Wang & Taylor 2017, section 6): the framework's SMDP SARSA keepers
-// (agent.hpp's Keepers: one chatrl::Agent per keeper, 13 variables x 32 tilings) whose every decision goes
-// through probabilistic policy reuse (the agent's PprSelector, CHAT's Algorithm 1) with a confidence model of a demonstration: with
+// (agent.hpp's Keepers: one chatrl::Agent per keeper, the team's state variables x 32 tilings; 13 for 3v2) whose
+// every decision goes through probabilistic policy reuse (the agent's PprSelector, CHAT's Algorithm 1) with a
+// confidence model of a demonstration: with
 // probability phi the model is asked, its action taken where confidence >= T, else the default action a0
-// (Hold); otherwise epsilon-greedy on Q. Each keeper is its own agent, as in the framework's three processes,
+// (Hold); otherwise epsilon-greedy on Q. Each keeper is its own agent, as in the framework's one process per keeper,
 // so each has its own phi, decayed per decision (PhiD = 0.999, section 4.3). With phi0 = 0 this is learning
-// with no prior. It is a Brain for Players::decide. RAM: LearningKeepers' plus 3 x sizeof(PprSelector); the model is
+// with no prior. It is a Brain for Players::decide. RAM: LearningKeepers' plus N x sizeof(PprSelector); the model is
 // held by pointer (a header model stays in flash), so it must outlive the keepers. DropKeepers: the same keepers
 // with DRoP (drop.hpp) in place of PPR, each keeper with its own confidence tables (the prior's and its own, over
-// its 416 tiles): no phi, no threshold.
+// its active tiles, 416 for 3v2): no phi, no threshold.
 #pragma once
 
 #include "chatrl/agent.hpp"
@@ -87,7 +88,7 @@ using drop_selector_t = DropSelector<Model, K, DropTable<W, K + 1, Memory>,
 /// DRoP keepers over K priors: W the weight format, Model the priors' confidence model type (held by pointer: they
 /// must outlive the keepers). RAM: LearningKeepers' plus 3 x (K + 1) x Memory x sizeof(W) confidence weights
 /// (3 x 128 KiB for one prior at 2^14, Q16.16).
-/// Ask: drop.hpp's demonstration-request hook (NoAsk: none), one for the three keepers (one demonstrator, one
+/// Ask: drop.hpp's demonstration-request hook (NoAsk: none), one for all the keepers (one demonstrator, one
 /// budget).
 template <class W, class Model, std::size_t K = 1, std::size_t Memory = DEFAULT_MEMORY, class Ask = NoAsk,
           class T = Team3v2>

@@ -954,7 +954,7 @@ class Players {
   /// it; else it intercepts.
   static Command<S> taker(const World<S, T>& w, const World<S, T>& view, std::size_t i, const CycleInfo<S, T>& ci,
                           const Rules<S>& rules) noexcept {
-    std::size_t nearer = 0, mate = i;  // takers strictly nearer the ball than i; 3v2's other taker
+    std::size_t nearer = 0, mate = i;  // the takers strictly nearer the ball than i; with two takers, the other
     for (std::size_t j = NUM_KEEPERS; j < NUM_PLAYERS; ++j) {
       if (j == i) continue;
       mate = j;
