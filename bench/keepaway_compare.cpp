@@ -413,6 +413,24 @@ std::string markdown(const std::vector<PolicyComparison>& cs, std::int64_t episo
   return m.str();
 }
 
+/// s as a JSON string (quotes, backslashes and control characters escaped).
+std::string json_string(const std::string& s) {
+  std::string o = "\"";
+  for (char ch : s) {
+    if (ch == '"' || ch == '\\') {
+      o += '\\';
+      o += ch;
+    } else if (static_cast<unsigned char>(ch) < 0x20) {
+      char b[8];
+      std::snprintf(b, sizeof b, "\\u%04x", static_cast<unsigned>(static_cast<unsigned char>(ch)));
+      o += b;
+    } else {
+      o += ch;
+    }
+  }
+  return o + "\"";
+}
+
 std::string json_of(const std::vector<PolicyComparison>& cs, std::int64_t episodes, std::uint64_t seed,
                     bool held_ball_belief, const std::string& dir, double wall) {
   const auto dur = [](const Durations& d) {
@@ -433,8 +451,8 @@ std::string json_of(const std::vector<PolicyComparison>& cs, std::int64_t episod
     for (const StatRow& r : STAT_ROWS) o += std::string(", \"") + KEYS[k++] + "\": " + json_number(s.*r.field);
     return o + "}";
   };
-  std::string o = "{\"domain\": \"keepaway\", \"command\": \"compare\", \"real\": \"" + dir +
-                  "\", \"episodes\": " + std::to_string(episodes) + ", \"seed\": " + std::to_string(seed) +
+  std::string o = "{\"domain\": \"keepaway\", \"command\": \"compare\", \"real\": " + json_string(dir) +
+                  ", \"episodes\": " + std::to_string(episodes) + ", \"seed\": " + std::to_string(seed) +
                   ", \"era\": \"v19\", \"held_ball_belief\": " + (held_ball_belief ? "true" : "false") +
                   ", \"policies\": [";
   for (std::size_t i = 0; i < cs.size(); ++i) {
@@ -444,10 +462,10 @@ std::string json_of(const std::vector<PolicyComparison>& cs, std::int64_t episod
          ", \"ks_d\": " + json_number(c.d) + ", \"ks_p\": " + json_number(c.p) + ", \"real_run_mean_range_s\": [" +
          json_number(c.run_mean_min) + ", " + json_number(c.run_mean_max) + "], \"real_leave_one_out_d\": {";
     for (std::size_t k = 0; k < c.loo_d.size(); ++k)
-      o += (k ? ", \"" : "\"") + c.loo_d[k].first + "\": " + json_number(c.loo_d[k].second);
+      o += (k ? ", " : "") + json_string(c.loo_d[k].first) + ": " + json_number(c.loo_d[k].second);
     o += "}, \"real_leave_one_out_d_median\": " + json_number(c.loo_median);
     if (c.real_stats.episodes > 0)
-      o += ", \"game_log\": \"" + c.logged_run + "\", \"stats_real\": " + st(c.real_stats) + ", \"stats_chatrl\": " +
+      o += ", \"game_log\": " + json_string(c.logged_run) + ", \"stats_real\": " + st(c.real_stats) + ", \"stats_chatrl\": " +
            st(c.chatrl_stats);
     o += ", \"gates\": [";
     const auto g = gates_of(c);
