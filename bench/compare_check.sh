@@ -33,7 +33,7 @@ refuse() {
   # stderr: progress lines ("compare: reading ..."), then the one error line
   [ "$(grep -c 'error' bad.err)" -eq 1 ] || fail "$dir: expected one error line on stderr, got: $(cat bad.err)"
   case "$(tail -n 1 bad.err)" in "chat-bench: error: $expect"*) ;; *) fail "$dir: expected '$expect', got '$(cat bad.err)'" ;; esac
-  for f in bad.md bad.json bad_hand.svg bad_hold.svg bad.md.tmp bad.json.tmp; do test ! -e "$f" || fail "$dir: $f written"; done
+  for f in bad.md bad.json bad_hand.svg bad_hold.svg bad.md.tmp bad.json.tmp bad_hand.svg.tmp bad_hold.svg.tmp; do test ! -e "$f" || fail "$dir: $f written"; done
   [ ! -s bad.out ] || fail "$dir: wrote to stdout"
 }
 copy() { rm -rf "$1" && mkdir "$1" && cp "$MINI"/* "$1"/; }
@@ -45,6 +45,7 @@ copy badcsv && sed -i '3s/,37,o$/,x,o/' badcsv/episodes.csv
 refuse "badcsv/episodes.csv:3: error: column 'duration_cycles': expected a number, got 'x'" badcsv
 copy cut && zcat "$MINI/v19-hold-log.rcg.gz" | head -c 200000 | gzip -n > cut/v19-hold-log.rcg.gz
 refuse "cut/v19-hold-log.rcg.gz:" cut
+grep -q "error: truncated log (last line has no newline)" bad.err || fail "cut: not the truncated-log message: $(cat bad.err)"
 copy badgz && head -c 20000 "$MINI/v19-hold-log.rcg.gz" > badgz/v19-hold-log.rcg.gz
 refuse "badgz/v19-hold-log.rcg.gz: error: truncated gzip data" badgz
 echo "compare_check: ok"

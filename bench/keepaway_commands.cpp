@@ -67,6 +67,8 @@ Perception parse_perception(const Args& args) {
   p.vision = args.choice("vision", "quantised", {"quantised", "exact", "all"});
   p.see_150ms = args.choice("see", "150ms", {"cycle", "150ms"}) == "150ms";
   p.held_ball_belief = args.choice("held-ball-belief", "off", {"off", "on"}) == "on";
+  if (p.held_ball_belief && !p.see_150ms)
+    throw UsageError("--held-ball-belief on needs the see cadence (--see 150ms): with a see every cycle there is no unseen cycle");
   return p;
 }
 
@@ -329,7 +331,7 @@ struct KeepawayLearn {
         "SMDP SARSA keepers (13 variables x 32 tilings; N v M: 4N + 2M - 3); paper: alpha 0.05, epsilon 0.1; framework: alpha 0.125,\n"
         "epsilon 0.01; gamma 1, lambda 0. --tables shared: one weight table for the three keepers (the framework's\n"
         "hive mind). Curves: mean duration per simulated hour, and the winsum 1000 0.01 curve. --rcg FILE: the first\n"
-        "trial's soccer-server game log (3v2). --real DIR: the real server's learning run (DIR/learning_by_hour.csv) on\n"
+        "trial's soccer-server game log (3v2; about 2 KB per cycle, 1.4 GB for 20 h). --real DIR: the real server's learning run (DIR/learning_by_hour.csv) on\n"
         "the plot and in the JSON.\n";
   }
   static Options parse(const Args& args) {

@@ -537,7 +537,7 @@ int keepaway_compare(const Args& args) {
       const auto shows = rcg::read_rcg(rcg_path);
       const auto eps = rcg::read_kwy(dir + "/" + r.name + ".kwy");
       real_stats[i] = rcg::log_stats(shows, eps, true, rcg_path);
-      real_contest[i] = rcg::log_contest(shows, eps, true);
+      real_contest[i] = rcg::log_contest(shows, eps, true, rcg_path);
       logged[i] = r.name;
       break;
     }

@@ -25,6 +25,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <exception>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -476,18 +477,24 @@ inline EpisodeStats episode_stats(const std::vector<Show>& shows, std::size_t fi
   return st;
 }
 
+/// Throws unless the episode's shows S .. E are in the log (shows not empty).
+inline void check_inside(const std::vector<Show>& shows, const KwyEpisode& ep, const std::string& rcg_path) {
+  const std::int64_t t0 = shows.front().time, t1 = shows.back().time;
+  if (ep.start < t0 || ep.end > t1)
+    throw UsageError(rcg_path + ": error: episode " + std::to_string(ep.episode) + " (cycles " +
+                     std::to_string(ep.start) + "-" + std::to_string(ep.end) + ") is not inside the log's shows " +
+                     std::to_string(t0) + "-" + std::to_string(t1));
+}
+
 /// Statistics of every episode of a log: the .kwy's episodes that lie inside the shows (the first one, which
 /// starts at the kick-off, left out when `skip_first`).
 inline std::vector<EpisodeStats> log_stats(const std::vector<Show>& shows, const std::vector<KwyEpisode>& eps,
                                            bool skip_first, const std::string& rcg_path) {
   std::vector<EpisodeStats> out;
   if (shows.empty()) return out;
-  const std::int64_t t0 = shows.front().time, t1 = shows.back().time;
+  const std::int64_t t0 = shows.front().time;
   for (std::size_t e = skip_first ? 1 : 0; e < eps.size(); ++e) {
-    if (eps[e].start < t0 || eps[e].end > t1)
-      throw UsageError(rcg_path + ": error: episode " + std::to_string(eps[e].episode) + " (cycles " +
-                       std::to_string(eps[e].start) + "-" + std::to_string(eps[e].end) +
-                       ") is not inside the log's shows " + std::to_string(t0) + "-" + std::to_string(t1));
+    check_inside(shows, eps[e], rcg_path);
     out.push_back(episode_stats(shows, static_cast<std::size_t>(eps[e].start - t0),
                                 static_cast<std::size_t>(eps[e].end - eps[e].start), eps[e].cause));
   }
@@ -545,12 +552,15 @@ struct ContestProfile {
 };
 
 /// The contest profile of a log's episodes (the same selection as log_stats; bounds checked there).
-inline ContestProfile log_contest(const std::vector<Show>& shows, const std::vector<KwyEpisode>& eps, bool skip_first) {
+inline ContestProfile log_contest(const std::vector<Show>& shows, const std::vector<KwyEpisode>& eps, bool skip_first,
+                                  const std::string& rcg_path) {
   ContestProfile p;
   if (shows.empty()) return p;
   const std::int64_t t0 = shows.front().time;
-  for (std::size_t e = skip_first ? 1 : 0; e < eps.size(); ++e)
+  for (std::size_t e = skip_first ? 1 : 0; e < eps.size(); ++e) {
+    check_inside(shows, eps[e], rcg_path);
     p.add(shows, static_cast<std::size_t>(eps[e].start - t0), static_cast<std::size_t>(eps[e].end - eps[e].start));
+  }
   return p;
 }
 
@@ -633,11 +643,22 @@ std::string rcg_header(const ka::Rules<S>& r) {
 template <class S>
 class ShowObserver {
  public:
-  void cycle(const ka::World<S>& before, const ka::Commands<S>& cmds, const ka::World<S>& after, ka::EndCause c) {
+  /// Game::cycle is noexcept: an exception of on_show (an allocation, a parse) is kept and rethrown by check(),
+  /// and the observer ignores the cycles after it.
+  void cycle(const ka::World<S>& before, const ka::Commands<S>& cmds, const ka::World<S>& after, ka::EndCause c) noexcept {
     counters_.cycle(before, cmds, after, c);
-    on_show(show_of(after, counters_.counters()), c);
+    if (failure_) return;
+    try {
+      on_show(show_of(after, counters_.counters()), c);
+    } catch (...) {
+      failure_ = std::current_exception();
+    }
   }
   virtual ~ShowObserver() = default;
+  /// Rethrows the first exception a cycle kept.
+  void check() const {
+    if (failure_) std::rethrow_exception(failure_);
+  }
 
  protected:
   /// The show after a cycle; `c` != none when the cycle ended an episode (the show is then the next start).
@@ -645,6 +666,7 @@ class ShowObserver {
 
  private:
   ka::ShowCounters<S> counters_;
+  std::exception_ptr failure_;
 };
 
 /// Streams a run's game log: the header and show 0 at construction (the world before the first cycle), one
@@ -659,6 +681,7 @@ class RcgWriter : public ShowObserver<S> {
     last_time_ = start.time;
   }
   void finish() {
+    this->check();
     file_.write("(team " + std::to_string(last_time_) + " keepers takers 0 0)\n");
     file_.commit();
   }
@@ -683,8 +706,14 @@ template <class S>
 class StatsObserver : public ShowObserver<S> {
  public:
   explicit StatsObserver(const ka::World<S>& start) { shows_.push_back(reparse(show_of(start, ka::ShowCounters<S>{}.counters()))); }
-  const std::vector<EpisodeStats>& stats() const { return stats_; }
-  const ContestProfile& contest() const { return contest_; }
+  const std::vector<EpisodeStats>& stats() const {
+    this->check();
+    return stats_;
+  }
+  const ContestProfile& contest() const {
+    this->check();
+    return contest_;
+  }
 
  protected:
   void on_show(Show s, ka::EndCause c) override {

@@ -134,15 +134,14 @@ inline double ks_d(std::vector<double> a, std::vector<double> b) {
 inline double ks_p(double d, std::size_t n, std::size_t m) {
   const double ne = static_cast<double>(n) * static_cast<double>(m) / static_cast<double>(n + m);
   const double lambda = (std::sqrt(ne) + 0.12 + 0.11 / std::sqrt(ne)) * d;
-  if (lambda < 1e-3) return 1.0;
   double sum = 0, sign = 1;
   for (int k = 1; k <= 100; ++k) {
     const double term = sign * std::exp(-2.0 * k * k * lambda * lambda);
     sum += term;
-    if (std::fabs(term) < 1e-12 * std::fabs(sum)) break;
+    if (std::fabs(term) < 1e-12 * std::fabs(sum)) return std::clamp(2 * sum, 0.0, 1.0);
     sign = -sign;
   }
-  return std::clamp(2 * sum, 0.0, 1.0);
+  return 1.0;  // the series has not converged: lambda is small, Q(lambda) is 1 to double precision
 }
 
 /// Quantile q of sorted v, linear between order statistics (R type 7).

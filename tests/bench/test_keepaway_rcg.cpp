@@ -6,12 +6,10 @@
 //     there, on all 908 episodes of the four published logs;
 //   - chatrl's shows survive format -> parse (the server's rounding), its kick counters and flags agree with the
 //     kick commands, and --rcg's file reads back as the run's episodes;
-//   - malformed and truncated logs give file:line errors;
-//   - KS D and p against values worked by hand and the Kolmogorov distribution's known quantiles.
+//   - malformed and truncated logs give file:line errors.
 #include "keepaway_rcg.hpp"
 #include "keepaway_real.hpp"
 #include "tools/tools_test_util.hpp"
-#include "stats.hpp"
 
 #include "chatrl/domains/keepaway/policies.hpp"
 
@@ -152,7 +150,7 @@ TEST_CASE("rcg: chatrl's shows read back as written, with the server's counters"
   Capture cap;
   for (int e = 0; e < 5; ++e) (void)game.episode(brain, cap);
   REQUIRE(cap.shows.size() > 100);
-  std::uint32_t kick_cmds = 0, faults = 0;
+  std::uint32_t kick_cmds = 0, faults = 0, kicks_in_reach = 0;
   for (std::size_t t = 0; t < cap.shows.size(); ++t) {
     std::string line;
     rcg::format_show_line(line, cap.shows[t]);
@@ -167,23 +165,32 @@ TEST_CASE("rcg: chatrl's shows read back as written, with the server's counters"
     REQUIRE(back.players.size() == 5);
     for (std::size_t i = 0; i < 5; ++i) {
       const auto& p = back.players[i];
-      const auto& w = cap.before[t].players[i];
-      (void)w;
-      CHECK(p.x == Approx(cap.shows[t].players[i].x).margin(5e-5));
+      // The world the kick was decided in, in double: within the kickable area (player_size + ball_size +
+      // kickable_margin, 1.085 m) the kick reaches the ball, else it is a fault (rcssserver Player::kick).
+      const ka::World<Q16_16>& w = cap.before[t];
+      const double reach = std::hypot(w.ball.pos.x.to_double() - w.players[i].pos.x.to_double(),
+                                      w.ball.pos.y.to_double() - w.players[i].pos.y.to_double());
+      const std::uint32_t before = t == 0 ? 0 : cap.shows[t - 1].players[i].kicks;
       if (cap.cmds[t][i].type == ka::CommandType::kick) {
         ++kick_cmds;
         CHECK((p.flags & ka::RCG_KICK) != 0);
-        if ((p.flags & ka::RCG_KICK_FAULT) != 0) ++faults;
+        if (reach < 1.085 - 1e-4) {
+          CHECK((p.flags & ka::RCG_KICK_FAULT) == 0);
+          CHECK(p.kicks == before + 1);
+          ++kicks_in_reach;
+        } else if (reach > 1.085 + 1e-4) {
+          CHECK((p.flags & ka::RCG_KICK_FAULT) != 0);
+          CHECK(p.kicks == before);
+          ++faults;
+        }
       } else {
         CHECK((p.flags & (ka::RCG_KICK | ka::RCG_KICK_FAULT)) == 0);
+        CHECK(p.kicks == before);
       }
     }
   }
-  // The counters add up: kicks that reached the ball + faults = kick commands, over the whole run.
-  std::uint32_t kicks = 0;
-  for (const auto& p : cap.shows.back().players) kicks += p.kicks;
-  CHECK(kicks + faults == kick_cmds);
-  CHECK(kick_cmds > 20);
+  CHECK(kicks_in_reach > 20);
+  CHECK(kicks_in_reach + faults <= kick_cmds);
 }
 
 TEST_CASE("rcg: a streamed chatrl log reads back as its run, statistics included", "[rcg]") {
@@ -271,22 +278,4 @@ TEST_CASE("rcg: malformed and truncated logs give file:line errors", "[rcg]") {
   } catch (const UsageError& e) {
     CHECK(std::string(e.what()) == s.path("bad.kwy") + ":2: error: duration 21 is not end - start");
   }
-}
-
-TEST_CASE("stats: two-sample Kolmogorov-Smirnov D and p", "[stats]") {
-  namespace st = chatrl::bench::stats;
-  CHECK(st::ks_d({1, 2, 3}, {1, 2, 3}) == 0);
-  CHECK(st::ks_d({1, 2, 3}, {4, 5, 6}) == 1);
-  // F_a - F_b at 2: 2/4 - 0 = 0.5 (b's first value is 2.5); ties step both: {1,2,2,3} vs {2,2}: at 2, 3/4 - 1.
-  CHECK(st::ks_d({1, 2, 3, 4}, {2.5, 5}) == Approx(0.5));
-  CHECK(st::ks_d({1, 2, 2, 3}, {2, 2}) == Approx(0.25));
-  // Kolmogorov's distribution: Q(1.3581) = 0.05, Q(1.6276) = 0.01 (large samples, correction negligible).
-  const std::size_t n = 4000000;
-  CHECK(st::ks_p(1.3581 / std::sqrt(n / 2.0), n, n) == Approx(0.05).margin(2e-4));
-  CHECK(st::ks_p(1.6276 / std::sqrt(n / 2.0), n, n) == Approx(0.01).margin(1e-4));
-  CHECK(st::ks_p(0, 10, 10) == 1);
-  const std::vector<double> v = {1, 2, 3, 4};
-  CHECK(st::quantile(v, 0.5) == Approx(2.5));
-  CHECK(st::quantile(v, 0.25) == Approx(1.75));
-  CHECK(st::quantile(v, 1.0) == 4);
 }

@@ -138,4 +138,10 @@ TEST_CASE("perception: held_ball_belief stills a taker's belief of a ball anothe
   BallBelief<S> free_belief{};
   Players<S>::update_belief(free_ball, 3, rules, free_belief);
   CHECK(free_belief.ball.vel.y.to_double() == Approx(0.5).margin(0.05));
+  // Wider than the framework's test (the nearest opponent only): the other taker at the ball counts too.
+  World<S> taker_ball = free_ball;
+  taker_ball.players[4].pos = {S::from_double(1.2), S::from_double(0.3)};
+  BallBelief<S> taker_belief{};
+  Players<S>::update_belief(taker_ball, 3, rules, taker_belief);
+  CHECK(taker_belief.ball.vel.y == S{});
 }

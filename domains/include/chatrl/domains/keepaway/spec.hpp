@@ -129,9 +129,11 @@ struct Rules {
   bool see_players = false;
   /// With the cadence: a taker that believes the ball within another player's kickable distance believes it
   /// still (velocity 0) until its next see, so its next unseen cycle predicts the ball where it was, not rolled
-  /// out (the framework's world model zeroes the ball's velocity in its per-cycle update when an opponent has it,
-  /// WorldModel::updateDynamicObjectForNextCycle). Off by default: measured in domains/keepaway/README.md, "Episode
-  /// by episode against the real server"; it changes every Keepaway result, so it is not yet the default.
+  /// out. Modelled on the framework's world model, which zeroes the ball's velocity in its per-cycle update when
+  /// the ball, rolled on, is within the nearest opponent's kick distance (WorldModel::updateDynamicObjectForNextCycle);
+  /// widened here to any other player and the ball as believed, the variant chosen on seed 7 among five
+  /// (domains/keepaway/README.md, "Episode by episode against the real server"). Off by default: it changes every
+  /// Keepaway result, so it is not yet the default.
   bool held_ball_belief = false;
 
   static constexpr Rules make(Era e) noexcept {
