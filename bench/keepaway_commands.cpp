@@ -208,13 +208,6 @@ EvalResult run_eval(const std::string& policy, std::int64_t episodes, std::uint6
   return run_eval_with<S>(brain, episodes, seed, era, pc, want_kwy, rcg_path);
 }
 
-double median(std::vector<double> v) {
-  if (v.empty()) return std::nan("");
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : (v[n / 2 - 1] + v[n / 2]) / 2;
-}
-
 // ---- learning ----
 
 struct LearnOptions {
@@ -576,14 +569,14 @@ struct KeepawayEval {
                   o.perception.see_150ms ? "150ms" : "cycle",
                   o.perception.held_ball_belief ? " \"held_ball_belief\": \"on\"," : "", o.fixed ? "fixed" : "double",
                   static_cast<unsigned long long>(o.seed), static_cast<long long>(o.episodes), json_number(s.mean).c_str(),
-                  json_number(s.std).c_str(), json_number(se).c_str(), json_number(median(r.durations_s)).c_str(),
+                  json_number(s.std).c_str(), json_number(se).c_str(), json_number(stats::median(r.durations_s)).c_str(),
                   json_number(take).c_str(), json_number(sim_h_per_s).c_str(),
                   o.policy == "learned-policy" ? (", \"learned_hours\": " + json_number(o.learned_hours)).c_str() : "");
     } else {
       std::printf("keepaway %s%s (%s rules): %lld episodes, mean %.2f s (sd %.2f, se %.2f, median %.1f), takeover %.1f %%\n",
                   o.team.is_default() ? "" : (team_name(o.team) + " ").c_str(), o.policy.c_str(), ka::to_string(o.era),
                   static_cast<long long>(o.episodes), s.mean, s.std, se,
-                  median(r.durations_s), 100 * take);
+                  stats::median(r.durations_s), 100 * take);
     }
     return 0;
   }

@@ -225,11 +225,6 @@ struct PolicyComparison {
   std::vector<double> real_sorted, chatrl_sorted;
 };
 
-double median_of(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return stats::quantile(v, 0.5);
-}
-
 PolicyComparison compare_policy(const RealPolicy& real, const std::vector<EpisodeStats>& real_stats,
                                 const rcg::ContestProfile& real_contest, const std::string& logged_run,
                                 const ChatrlRun& ours) {
@@ -253,7 +248,7 @@ PolicyComparison compare_policy(const RealPolicy& real, const std::vector<Episod
     c.loo_d.emplace_back(real.runs[r].name, d);
     ds.push_back(d);
   }
-  c.loo_median = median_of(ds);
+  c.loo_median = stats::median(ds);
   c.run_mean_min = *std::min_element(means.begin(), means.end());
   c.run_mean_max = *std::max_element(means.begin(), means.end());
   c.logged_run = logged_run;
@@ -276,28 +271,29 @@ std::string f2(double v, int digits = 2) {
 
 struct StatRow {
   const char* name;
+  const char* key;  ///< the JSON key
   double StatSummary::*field;
   int digits;
 };
 
 constexpr StatRow STAT_ROWS[] = {
-    {"duration (cycles)", &StatSummary::duration_cycles, 2},
-    {"keeper kicks", &StatSummary::keeper_kicks, 2},
-    {"keeper kick commands", &StatSummary::keeper_kick_cmds, 2},
-    {"taker kicks", &StatSummary::taker_kicks, 2},
-    {"taker kick commands", &StatSummary::taker_kick_cmds, 2},
-    {"passes", &StatSummary::passes, 2},
-    {"passes without a taker near", &StatSummary::passes_clean, 2},
-    {"keeper-kickable cycles", &StatSummary::keeper_kickable_cycles, 2},
-    {"taker-kickable cycles (taker contact)", &StatSummary::taker_kickable_cycles, 2},
-    {"free-ball cycles", &StatSummary::free_ball_cycles, 2},
-    {"free-ball speed (m/cycle)", &StatSummary::mean_free_ball_speed, 3},
-    {"min taker distance to holder (m)", &StatSummary::min_taker_dist_to_holder, 3},
-    {"mean taker distance to holder (m)", &StatSummary::mean_taker_dist_to_holder, 3},
-    {"passes per 10 s of play", &StatSummary::passes_per_10s, 2},
-    {"keeper kicks per cycle", &StatSummary::keeper_kicks_per_cycle, 3},
-    {"keeper-kickable share of cycles", &StatSummary::keeper_kickable_per_cycle, 3},
-    {"taker-kickable share of cycles", &StatSummary::taker_share, 3},
+    {"duration (cycles)", "duration_cycles", &StatSummary::duration_cycles, 2},
+    {"keeper kicks", "keeper_kicks", &StatSummary::keeper_kicks, 2},
+    {"keeper kick commands", "keeper_kick_cmds", &StatSummary::keeper_kick_cmds, 2},
+    {"taker kicks", "taker_kicks", &StatSummary::taker_kicks, 2},
+    {"taker kick commands", "taker_kick_cmds", &StatSummary::taker_kick_cmds, 2},
+    {"passes", "passes", &StatSummary::passes, 2},
+    {"passes without a taker near", "passes_clean", &StatSummary::passes_clean, 2},
+    {"keeper-kickable cycles", "keeper_kickable_cycles", &StatSummary::keeper_kickable_cycles, 2},
+    {"taker-kickable cycles (taker contact)", "taker_kickable_cycles", &StatSummary::taker_kickable_cycles, 2},
+    {"free-ball cycles", "free_ball_cycles", &StatSummary::free_ball_cycles, 2},
+    {"free-ball speed (m/cycle)", "mean_free_ball_speed", &StatSummary::mean_free_ball_speed, 3},
+    {"min taker distance to holder (m)", "min_taker_dist_to_holder", &StatSummary::min_taker_dist_to_holder, 3},
+    {"mean taker distance to holder (m)", "mean_taker_dist_to_holder", &StatSummary::mean_taker_dist_to_holder, 3},
+    {"passes per 10 s of play", "passes_per_10s", &StatSummary::passes_per_10s, 2},
+    {"keeper kicks per cycle", "keeper_kicks_per_cycle", &StatSummary::keeper_kicks_per_cycle, 3},
+    {"keeper-kickable share of cycles", "keeper_kickable_share", &StatSummary::keeper_kickable_per_cycle, 3},
+    {"taker-kickable share of cycles", "taker_kickable_share", &StatSummary::taker_share, 3},
 };
 
 /// The gates, evaluated on the numbers (never on a target): name, met, what was measured.
@@ -442,13 +438,7 @@ std::string json_of(const std::vector<PolicyComparison>& cs, std::int64_t episod
   };
   const auto st = [](const StatSummary& s) {
     std::string o = "{\"episodes\": " + std::to_string(s.episodes);
-    static constexpr const char* KEYS[] = {"duration_cycles", "keeper_kicks", "keeper_kick_cmds", "taker_kicks",
-                                           "taker_kick_cmds", "passes", "passes_clean", "keeper_kickable_cycles",
-                                           "taker_kickable_cycles", "free_ball_cycles", "mean_free_ball_speed",
-                                           "min_taker_dist_to_holder", "mean_taker_dist_to_holder", "passes_per_10s",
-                                           "keeper_kicks_per_cycle", "keeper_kickable_share", "taker_kickable_share"};
-    std::size_t k = 0;
-    for (const StatRow& r : STAT_ROWS) o += std::string(", \"") + KEYS[k++] + "\": " + json_number(s.*r.field);
+    for (const StatRow& r : STAT_ROWS) o += std::string(", \"") + r.key + "\": " + json_number(s.*r.field);
     return o + "}";
   };
   std::string o = "{\"domain\": \"keepaway\", \"command\": \"compare\", \"real\": " + json_string(dir) +

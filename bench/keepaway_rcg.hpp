@@ -108,7 +108,7 @@ inline void format_show_line(std::string& out, const Show& s) {
 /// The show of chatrl's world after a cycle, with the observer's counters, rounded as the server writes it.
 template <class S>
 Show show_of(const ka::World<S>& w, const std::array<ka::RcgCounters, ka::NUM_PLAYERS>& c) {
-  constexpr double M = 1e-4, DEG = 1e-3;
+  constexpr double M = 1e-4, DEG = 1e-3, DEG_PER_RAD = 57.295779513082320877;  // 180 / pi
   Show s;
   s.time = w.time;
   s.bx = quantize(w.ball.pos.x.to_double(), M);
@@ -126,7 +126,7 @@ Show show_of(const ka::World<S>& w, const std::array<ka::RcgCounters, ka::NUM_PL
     p.y = quantize(b.pos.y.to_double(), M);
     p.vx = quantize(b.vel.x.to_double(), M);
     p.vy = quantize(b.vel.y.to_double(), M);
-    p.body_deg = quantize(b.angle.to_double() * 57.295779513082320877, DEG);
+    p.body_deg = quantize(b.angle.to_double() * DEG_PER_RAD, DEG);
     p.kicks = c[k].kicks;
     p.dashes = c[k].dashes;
     p.turns = c[k].turns;

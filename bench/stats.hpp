@@ -144,6 +144,14 @@ inline double ks_p(double d, std::size_t n, std::size_t m) {
   return 1.0;  // the series has not converged: lambda is small, Q(lambda) is 1 to double precision
 }
 
+/// The median of v (the mean of the two middle values for an even count); NaN for none.
+inline double median(std::vector<double> v) {
+  if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : (v[n / 2 - 1] + v[n / 2]) / 2;
+}
+
 /// Quantile q of sorted v, linear between order statistics (R type 7).
 inline double quantile(const std::vector<double>& sorted, double q) {
   if (sorted.empty()) return std::nan("");
