@@ -20,6 +20,21 @@ grep -q '"game_log": "v19-hold-log", "stats_real": {"episodes": 6,' out.json || 
 grep -q '"chatrl": {"episodes": 30,' out.json || fail "chatrl: not 30 episodes"
 grep -q '^| hold: mean inside the real per-run range |' out.md || fail "no hold gate row"
 
+# The seed spread: seeds 5-6 re-run each policy; seed 5's D must equal a plain run's at --seed 5.
+"$B" compare --domain keepaway --real "$MINI" --episodes 30 --seed 3 --spread-seeds 5-6 --json spread.json > /dev/null 2> stderr.txt ||
+  fail "compare --spread-seeds exited $?: $(cat stderr.txt)"
+"$B" compare --domain keepaway --real "$MINI" --episodes 30 --seed 5 --json seed5.json > /dev/null 2> stderr.txt ||
+  fail "compare --seed 5 exited $?: $(cat stderr.txt)"
+grep -q '"seed_spread": {"seeds": \[5, 6\], "policies": \[' spread.json || fail "no seed_spread for seeds 5-6"
+d5=$(sed -n 's/.*"policy": "hold", "real".*"ks_d": \([^,]*\),.*/\1/p' seed5.json)
+grep -q "{\"policy\": \"hold\", \"ks_d\": \[$d5, " spread.json || fail "hold: the spread's D at seed 5 is not --seed 5's ($d5)"
+set +e
+"$B" compare --domain keepaway --real "$MINI" --episodes 30 --spread-seeds 9-1 > bad.out 2> bad.err
+rc=$?
+set -e
+[ "$rc" -eq 2 ] && grep -q "^chat-bench: error: --spread-seeds: FIRST-LAST must hold 1 to 64 seeds, got '9-1'" bad.err ||
+  fail "--spread-seeds 9-1: exit $rc, $(cat bad.err)"
+
 # refuse EXPECTED-MESSAGE-PREFIX DIR: exit 2, one stderr line starting with the expected text, no output written
 refuse() {
   expect=$1

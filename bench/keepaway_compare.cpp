@@ -23,9 +23,11 @@
 #include "chatrl/domains/keepaway/policies.hpp"
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <future>
@@ -188,7 +190,10 @@ struct ChatrlRun {
   double wall_s = 0;
 };
 
-ChatrlRun run_chatrl(const std::string& policy, std::int64_t episodes, std::uint64_t seed, bool held_ball_belief) {
+/// chatrl's run of `policy`; with_stats: the game-log statistics too (through the show observer), else durations
+/// only (the seed spread's runs).
+ChatrlRun run_chatrl(const std::string& policy, std::int64_t episodes, std::uint64_t seed, bool held_ball_belief,
+                     bool with_stats = true) {
   using S = Q16_16;
   ka::Game<S> game(ka::Era::v19, seed);  // eval's defaults: quantised vision, the 150 ms see cadence
   game.sim().rules_mut().held_ball_belief = held_ball_belief;
@@ -200,14 +205,45 @@ ChatrlRun run_chatrl(const std::string& policy, std::int64_t episodes, std::uint
   ChatrlRun r;
   const auto t0 = std::chrono::steady_clock::now();
   for (std::int64_t e = 0; e < episodes; ++e) {
-    const ka::EpisodeRecord rec = game.episode(brain, obs);
+    const ka::EpisodeRecord rec = with_stats ? game.episode(brain, obs) : game.episode(brain);
     r.durations_s.push_back(rec.duration() / 10.0);
     if (rec.cause == ka::EndCause::taken) ++r.taken;
   }
   r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  r.stats = obs.stats();
-  r.contest = obs.contest();
+  if (with_stats) {
+    r.stats = obs.stats();
+    r.contest = obs.contest();
+  }
   return r;
+}
+
+// ---- the seed spread: KS D at other seeds ----
+
+/// One policy's D, mean and takeover share at each seed of the spread (durations only).
+struct SeedSpread {
+  std::string policy;
+  std::vector<double> d, mean_s, takeover;
+  double d_median = 0;
+  std::size_t within = 0;  ///< seeds whose D is at most the real runs' leave-one-out median
+};
+
+/// Seeds FIRST-LAST (at most 64), or none for "".
+std::vector<std::uint64_t> parse_seed_range(const std::string& v) {
+  std::vector<std::uint64_t> out;
+  if (v.empty()) return out;
+  const std::size_t dash = v.find('-');
+  char* end = nullptr;
+  const auto num = [&](const std::string& t) {
+    errno = 0;
+    const unsigned long long x = std::strtoull(t.c_str(), &end, 10);
+    if (t.empty() || t[0] == '-' || end == t.c_str() || *end != '\0' || errno != 0)
+      throw UsageError("--spread-seeds expects FIRST-LAST (e.g. 101-108), got '" + v + "'");
+    return static_cast<std::uint64_t>(x);
+  };
+  const std::uint64_t lo = num(v.substr(0, dash)), hi = dash == std::string::npos ? lo : num(v.substr(dash + 1));
+  if (hi < lo || hi - lo >= 64) throw UsageError("--spread-seeds: FIRST-LAST must hold 1 to 64 seeds, got '" + v + "'");
+  for (std::uint64_t x = lo; x <= hi; ++x) out.push_back(x);
+  return out;
 }
 
 // ---- one policy's comparison ----
@@ -333,7 +369,7 @@ std::vector<Gate> gates_of(const PolicyComparison& c) {
 }
 
 std::string markdown(const std::vector<PolicyComparison>& cs, std::int64_t episodes, std::uint64_t seed,
-                     bool held_ball_belief) {
+                     bool held_ball_belief, const std::vector<std::uint64_t>& seeds, const std::vector<SeedSpread>& spread) {
   std::ostringstream m;
   m << "# Keepaway 3v2: chatrl beside the real soccer server\n\n"
     << "chatrl: " << episodes << " episodes per policy, seed " << seed
@@ -403,6 +439,22 @@ std::string markdown(const std::vector<PolicyComparison>& cs, std::int64_t episo
         << cell(c.real_contest.closing_m, c.chatrl_contest.closing_m, false, 3) << " |\n";
     }
   }
+  if (!spread.empty()) {
+    m << "\n## Seed spread: KS D at seeds " << seeds.front() << "-" << seeds.back() << "\n\n"
+      << "The same runs (" << episodes << " episodes per policy) at each of " << seeds.size()
+      << " other seeds, durations only: how much of D is the seed.\n\n"
+      << "| policy | KS D per seed | median D | real LOO median | seeds within it | mean (s), min-max | takeover, min-max |\n"
+      << "|---|---|---|---|---|---|---|\n";
+    for (std::size_t i = 0; i < spread.size(); ++i) {
+      const SeedSpread& sp = spread[i];
+      m << "| " << sp.policy << " |";
+      for (double d : sp.d) m << " " << f2(d, 3);
+      const auto [mlo, mhi] = std::minmax_element(sp.mean_s.begin(), sp.mean_s.end());
+      const auto [tlo, thi] = std::minmax_element(sp.takeover.begin(), sp.takeover.end());
+      m << " | " << f2(sp.d_median, 4) << " | " << f2(cs[i].loo_median, 4) << " | " << sp.within << " of " << sp.d.size()
+        << " | " << f2(*mlo, 3) << "-" << f2(*mhi, 3) << " | " << f2(100 * *tlo, 1) << "-" << f2(100 * *thi, 1) << " % |\n";
+    }
+  }
   m << "\n## The issue's gates\n\n| gate | measured | |\n|---|---|---|\n";
   for (const auto& c : cs)
     for (const Gate& g : gates_of(c)) m << "| " << g.name << " | " << g.measured << " | " << (g.met ? "met" : "**missed**") << " |\n";
@@ -428,7 +480,13 @@ std::string json_string(const std::string& s) {
 }
 
 std::string json_of(const std::vector<PolicyComparison>& cs, std::int64_t episodes, std::uint64_t seed,
-                    bool held_ball_belief, const std::string& dir, double wall) {
+                    bool held_ball_belief, const std::string& dir, const std::vector<std::uint64_t>& seeds,
+                    const std::vector<SeedSpread>& spread, double wall) {
+  const auto list = [](const std::vector<double>& v) {
+    std::string o = "[";
+    for (std::size_t k = 0; k < v.size(); ++k) o += (k ? ", " : "") + json_number(v[k]);
+    return o + "]";
+  };
   const auto dur = [](const Durations& d) {
     return "{\"episodes\": " + std::to_string(d.n) + ", \"mean_s\": " + json_number(d.mean) +
            ", \"se_s\": " + json_number(d.se) + ", \"sd_s\": " + json_number(d.sd) + ", \"q10_s\": " + json_number(d.q10) +
@@ -464,7 +522,21 @@ std::string json_of(const std::vector<PolicyComparison>& cs, std::int64_t episod
            "\", \"met\": " + (g[k].met ? "true" : "false") + "}";
     o += "]}";
   }
-  o += "\n ], \"wall_s\": " + json_number(wall) + "}\n";
+  o += "\n ]";
+  if (!spread.empty()) {
+    o += ", \"seed_spread\": {\"seeds\": [";
+    for (std::size_t k = 0; k < seeds.size(); ++k) o += (k ? ", " : "") + std::to_string(seeds[k]);
+    o += "], \"policies\": [";
+    for (std::size_t i = 0; i < spread.size(); ++i) {
+      const SeedSpread& sp = spread[i];
+      o += std::string(i ? ",\n  " : "\n  ") + "{\"policy\": " + json_string(sp.policy) + ", \"ks_d\": " + list(sp.d) +
+           ", \"ks_d_median\": " + json_number(sp.d_median) + ", \"within_real_leave_one_out_median\": " +
+           std::to_string(sp.within) + ", \"mean_s\": " + list(sp.mean_s) + ", \"takeover_share\": " + list(sp.takeover) +
+           "}";
+    }
+    o += "\n ]}";
+  }
+  o += ", \"wall_s\": " + json_number(wall) + "}\n";
   return o;
 }
 
@@ -489,11 +561,12 @@ std::string cdf_svg(const PolicyComparison& c) {
 
 const char* HELP =
     "usage: chat-bench compare --domain keepaway --real DIR [--episodes N=2000] [--seed S=31] [--threads T=2]\n"
-    "         [--held-ball-belief off|on=off] [--md FILE] [--json FILE] [--svg PREFIX]\n"
+    "         [--held-ball-belief off|on=off] [--spread-seeds FIRST-LAST] [--md FILE] [--json FILE] [--svg PREFIX]\n"
     "chatrl's Keepaway 3v2 beside the real rcssserver 19 + keepaway framework output in DIR (episodes.csv, runs.csv,\n"
     "v19-<policy>-log.rcg[.gz] and .kwy; ../shared/data/keepaway-real): for hand, random and hold, duration\n"
     "distributions (KS D against the pooled real runs and the real runs' own leave-one-out D), takeover shares, and\n"
-    "the per-episode statistics of both game logs. --svg PREFIX writes PREFIX_<policy>.svg (duration CDFs).\n";
+    "the per-episode statistics of both game logs. --svg PREFIX writes PREFIX_<policy>.svg (duration CDFs).\n"
+    "--spread-seeds 101-108 re-runs each policy at those seeds (durations only) and reports D per seed and its median.\n";
 
 }  // namespace
 
@@ -507,6 +580,7 @@ int keepaway_compare(const Args& args) {
   const auto seed = static_cast<std::uint64_t>(args.integer("seed", 31, 0, INT64_MAX));
   const std::int64_t threads = args.integer("threads", 2, 1, 256);
   const bool held = args.choice("held-ball-belief", "off", {"off", "on"}) == "on";
+  const std::vector<std::uint64_t> seeds = parse_seed_range(args.str("spread-seeds", ""));
   const std::string md_path = args.str("md", ""), json_path = args.str("json", ""), svg_prefix = args.str("svg", "");
   args.reject_unused();
   if (dir.empty()) throw UsageError("compare: --real DIR is required (the real server's data folder)");
@@ -540,18 +614,48 @@ int keepaway_compare(const Args& args) {
     for (std::size_t i = b; i < real.size() && i < b + static_cast<std::size_t>(threads); ++i) {
       std::fprintf(stderr, "compare: chatrl %s, %lld episodes, seed %llu\n", real[i].policy.c_str(),
                    static_cast<long long>(episodes), static_cast<unsigned long long>(seed));
-      fs.push_back(std::async(std::launch::async, run_chatrl, real[i].policy, episodes, seed, held));
+      fs.push_back(std::async(std::launch::async, run_chatrl, real[i].policy, episodes, seed, held, true));
     }
     for (std::size_t k = 0; k < fs.size(); ++k) ours[b + k] = fs[k].get();
   }
 
   std::vector<PolicyComparison> cs;
   for (std::size_t i = 0; i < real.size(); ++i) cs.push_back(compare_policy(real[i], real_stats[i], real_contest[i], logged[i], ours[i]));
+
+  // The seed spread: every (policy, seed) pair, `threads` at a time.
+  std::vector<SeedSpread> spread;
+  if (!seeds.empty()) {
+    std::fprintf(stderr, "compare: seed spread, seeds %llu-%llu\n", static_cast<unsigned long long>(seeds.front()),
+                 static_cast<unsigned long long>(seeds.back()));
+    const std::size_t jobs = real.size() * seeds.size();
+    std::vector<ChatrlRun> runs(jobs);
+    for (std::size_t b = 0; b < jobs; b += static_cast<std::size_t>(threads)) {
+      std::vector<std::future<ChatrlRun>> fs;
+      for (std::size_t j = b; j < jobs && j < b + static_cast<std::size_t>(threads); ++j)
+        fs.push_back(std::async(std::launch::async, run_chatrl, real[j / seeds.size()].policy, episodes,
+                                seeds[j % seeds.size()], held, false));
+      for (std::size_t k = 0; k < fs.size(); ++k) runs[b + k] = fs[k].get();
+    }
+    for (std::size_t i = 0; i < real.size(); ++i) {
+      SeedSpread sp;
+      sp.policy = real[i].policy;
+      const std::vector<double> pooled = real[i].pooled();
+      for (std::size_t k = 0; k < seeds.size(); ++k) {
+        const ChatrlRun& r = runs[i * seeds.size() + k];
+        sp.d.push_back(stats::ks_d(pooled, r.durations_s));
+        sp.mean_s.push_back(stats::mean(r.durations_s));
+        sp.takeover.push_back(static_cast<double>(r.taken) / static_cast<double>(r.durations_s.size()));
+        if (sp.d.back() <= cs[i].loo_median) ++sp.within;
+      }
+      sp.d_median = stats::median(sp.d);
+      spread.push_back(sp);
+    }
+  }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
-  const std::string md = markdown(cs, episodes, seed, held);
+  const std::string md = markdown(cs, episodes, seed, held, seeds, spread);
   if (!md_path.empty()) write_file_atomic(md_path, md);
-  if (!json_path.empty()) write_file_atomic(json_path, json_of(cs, episodes, seed, held, dir, wall));
+  if (!json_path.empty()) write_file_atomic(json_path, json_of(cs, episodes, seed, held, dir, seeds, spread, wall));
   if (!svg_prefix.empty())
     for (const auto& c : cs) write_file_atomic(svg_prefix + "_" + c.policy + ".svg", cdf_svg(c));
   std::fputs(md.c_str(), stdout);
