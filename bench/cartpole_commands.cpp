@@ -134,13 +134,14 @@ struct CartpoleLearn {
     const std::size_t agent_bytes = o.fixed ? sizeof(cp::Agent<Q16_16>) : sizeof(cp::Agent<RealD>);
     constexpr std::size_t table_weights = cp::NUM_ACTIONS * cp::CmacSpec::MEMORY;
 
+    OutputFiles files;  // the CSV and the SVG: both published, or neither
     if (!o.csv_path.empty()) {
       std::string csv = "trial,seed,episode,steps\n";
       for (std::size_t t = 0; t < trials.size(); ++t)
         for (std::size_t e = 0; e < trials[t].steps.size(); ++e)
           csv += std::to_string(t) + "," + std::to_string(o.seed + t) + "," + std::to_string(e + 1) + "," +
                  json_number(trials[t].steps[e]) + "\n";
-      write_file_atomic(o.csv_path, csv);
+      files.add(o.csv_path, csv);
     }
     if (!o.svg_path.empty()) {
       Plot plot{"Cartpole: no-prior SARSA(lambda), 16 tilings (" + std::string(format) + "; mean of " +
@@ -158,8 +159,9 @@ struct CartpoleLearn {
       plot.series.push_back(s);
       Series target{"target 475 (episodes 901-1,000)", {1, static_cast<double>(o.episodes)}, {475, 475}, {}, {}};
       plot.series.push_back(target);
-      write_file_atomic(o.svg_path, render_svg(plot));
+      files.add(o.svg_path, render_svg(plot));
     }
+    files.commit();
     if (o.json) {
       std::vector<double> checksums, evictions;
       for (const auto& t : trials) {

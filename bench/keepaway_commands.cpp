@@ -132,6 +132,7 @@ struct EvalResult {
   std::size_t taken = 0;
   double wall_s = 0;
   std::string kwy;
+  std::shared_ptr<chatrl::host_io::StagedFile> rcg;  ///< --rcg: the game log, written, published by report()
 };
 
 /// The game log of a run, for 3v2 on 20 m (the other sizes refuse --rcg when parsing); null without --rcg.
@@ -173,7 +174,7 @@ EvalResult run_eval_with(Brain& brain, std::int64_t episodes, std::uint64_t seed
     if (want_kwy) append_kwy(r.kwy, rec);
   }
   r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  if (log) log->finish();
+  if (log) r.rcg = std::make_shared<chatrl::host_io::StagedFile>(log->finish());
   return r;
 }
 
@@ -231,6 +232,7 @@ struct Trial {
   std::size_t taken = 0;
   double wall_s = 0, sim_h = 0;
   std::string kwy;
+  std::shared_ptr<chatrl::host_io::StagedFile> rcg;  ///< trial 0 with --rcg: the game log, published by report()
 };
 
 template <class S, class Keepers>
@@ -256,7 +258,7 @@ Trial run_learning_trial_with(const LearnOptions& o, std::int64_t trial, bool wa
   }
   t.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   t.sim_h = static_cast<double>(elapsed) / static_cast<double>(ka::CYCLES_PER_HOUR);
-  if (log) log->finish();
+  if (log) t.rcg = std::make_shared<chatrl::host_io::StagedFile>(log->finish());
   return t;
 }
 
@@ -369,7 +371,8 @@ struct KeepawayLearn {
   }
 
   static int report(const Options& o, const std::vector<Trial>& trials, double wall) {
-    if (!o.kwy_path.empty()) write_file_atomic(o.kwy_path, trials[0].kwy);
+    OutputFiles out;  // the .kwy, the SVG and the game log: all published, or none
+    if (!o.kwy_path.empty()) out.add(o.kwy_path, trials[0].kwy);
 
     const int hours = static_cast<int>(std::ceil(o.hours - 1e-9));
     std::vector<std::vector<double>> hourly;
@@ -434,8 +437,10 @@ struct KeepawayLearn {
                                      {},
                                      {}});
       }
-      write_file_atomic(o.svg_path, render_svg(plot));
+      out.add(o.svg_path, render_svg(plot));
     }
+    if (trials[0].rcg) out.adopt(std::move(*trials[0].rcg));
+    out.commit();
 
     const Summary sa = summarize(area), sf = summarize(final_hour), s5 = summarize(area5);
     if (o.json) {
@@ -551,7 +556,10 @@ struct KeepawayEval {
     });
   }
   static int report(const Options& o, const Result& r, double) {
-    if (!o.kwy_path.empty()) write_file_atomic(o.kwy_path, r.kwy);
+    OutputFiles out;  // the .kwy and the game log: both published, or neither
+    if (!o.kwy_path.empty()) out.add(o.kwy_path, r.kwy);
+    if (r.rcg) out.adopt(std::move(*r.rcg));
+    out.commit();
     const Summary s = summarize(r.durations_s);
     const double se = s.n > 1 ? s.std / std::sqrt(static_cast<double>(s.n)) : std::nan("");
     const double take = static_cast<double>(r.taken) / static_cast<double>(o.episodes);

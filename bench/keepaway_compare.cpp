@@ -506,7 +506,7 @@ std::string json_of(const std::vector<PolicyComparison>& cs, std::int64_t episod
   for (std::size_t i = 0; i < cs.size(); ++i) {
     const auto& c = cs[i];
     o += i ? ",\n  " : "\n  ";
-    o += "{\"policy\": \"" + c.policy + "\", \"real\": " + dur(c.real) + ", \"chatrl\": " + dur(c.chatrl) +
+    o += "{\"policy\": " + json_string(c.policy) + ", \"real\": " + dur(c.real) + ", \"chatrl\": " + dur(c.chatrl) +
          ", \"ks_d\": " + json_number(c.d) + ", \"ks_p\": " + json_number(c.p) + ", \"real_run_mean_range_s\": [" +
          json_number(c.run_mean_min) + ", " + json_number(c.run_mean_max) + "], \"real_leave_one_out_d\": {";
     for (std::size_t k = 0; k < c.loo_d.size(); ++k)
@@ -518,8 +518,8 @@ std::string json_of(const std::vector<PolicyComparison>& cs, std::int64_t episod
     o += ", \"gates\": [";
     const auto g = gates_of(c);
     for (std::size_t k = 0; k < g.size(); ++k)
-      o += std::string(k ? ", " : "") + "{\"gate\": \"" + g[k].name + "\", \"measured\": \"" + g[k].measured +
-           "\", \"met\": " + (g[k].met ? "true" : "false") + "}";
+      o += std::string(k ? ", " : "") + "{\"gate\": " + json_string(g[k].name) + ", \"measured\": " +
+           json_string(g[k].measured) + ", \"met\": " + (g[k].met ? "true" : "false") + "}";
     o += "]}";
   }
   o += "\n ]";
@@ -654,10 +654,12 @@ int keepaway_compare(const Args& args) {
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   const std::string md = markdown(cs, episodes, seed, held, seeds, spread);
-  if (!md_path.empty()) write_file_atomic(md_path, md);
-  if (!json_path.empty()) write_file_atomic(json_path, json_of(cs, episodes, seed, held, dir, seeds, spread, wall));
+  OutputFiles out;  // every file published, or none
+  if (!md_path.empty()) out.add(md_path, md);
+  if (!json_path.empty()) out.add(json_path, json_of(cs, episodes, seed, held, dir, seeds, spread, wall));
   if (!svg_prefix.empty())
-    for (const auto& c : cs) write_file_atomic(svg_prefix + "_" + c.policy + ".svg", cdf_svg(c));
+    for (const auto& c : cs) out.add(svg_prefix + "_" + c.policy + ".svg", cdf_svg(c));
+  out.commit();
   std::fputs(md.c_str(), stdout);
   std::fprintf(stderr, "compare: %.1f s wall\n", wall);
   return 0;

@@ -20,6 +20,7 @@
 #include "chatrl/train/atomic_file.hpp"
 
 #include <array>
+#include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -346,6 +347,9 @@ inline std::vector<KwyEpisode> read_kwy(const std::string& path, int keepers = 3
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line.empty()) continue;
     if (line[0] == '#') {
+      // %d overflows undefined: a header number longer than 6 digits is refused first.
+      for (std::size_t k = 0, run = 0; k < line.size(); ++k)
+        if ((run = std::isdigit(static_cast<unsigned char>(line[k])) ? run + 1 : 0) > 6) fail("a header number is too long");
       int a = 0, b = 0;
       if (std::sscanf(line.c_str(), "# Keepers: %d", &a) == 1 && a != keepers)
         fail("the log has " + std::to_string(a) + " keepers, expected " + std::to_string(keepers));
@@ -356,11 +360,29 @@ inline std::vector<KwyEpisode> read_kwy(const std::string& path, int keepers = 3
              std::to_string(region) + " x " + std::to_string(region));
       continue;
     }
-    long long e = 0, s = 0, t = 0, d = 0;
-    char cause = 0, extra = 0;
-    if (std::sscanf(line.c_str(), "%lld %lld %lld %lld %c %c", &e, &s, &t, &d, &cause, &extra) != 5 ||
-        (cause != 'o' && cause != 't'))
-      fail("expected 'episode start end duration o|t', got '" + line.substr(0, 60) + "'");
+    // Four whole numbers in [0, 10^15] (so that end - start cannot overflow), then o or t: strtoll, not
+    // sscanf, whose %lld is undefined on a number out of range.
+    std::int64_t num[4] = {};
+    const char* p = line.c_str();
+    bool ok = true;
+    for (std::int64_t& v : num) {
+      char* end = nullptr;
+      errno = 0;
+      const long long x = std::strtoll(p, &end, 10);
+      if (end == p || errno != 0 || x < 0 || x > 1000000000000000LL || (*end != ' ' && *end != '\t')) {
+        ok = false;
+        break;
+      }
+      v = x;
+      p = end;
+    }
+    while (ok && (*p == ' ' || *p == '\t')) ++p;
+    const char cause = ok ? *p : 0;
+    if (ok) ++p;
+    while (ok && (*p == ' ' || *p == '\t')) ++p;
+    if (!ok || (cause != 'o' && cause != 't') || *p != '\0')
+      fail("expected 'episode start end duration o|t' (whole numbers 0 to 10^15), got '" + line.substr(0, 60) + "'");
+    const std::int64_t e = num[0], s = num[1], t = num[2], d = num[3];
     if (t - s != d || d <= 0) fail("duration " + std::to_string(d) + " is not end - start");
     if (!out.empty() && s != out.back().end) fail("episode starts at " + std::to_string(s) + ", not at the previous end");
     out.push_back({e, s, t, cause});
@@ -566,8 +588,9 @@ inline ContestProfile log_contest(const std::vector<Show>& shows, const std::vec
 
 // ---- writing chatrl's run ----
 
-/// A file written as it grows, through PATH.tmp and a rename at commit(); without commit() (an error, an
-/// exception) the temporary file is removed and PATH is untouched.
+/// A file written as it goes, to PATH.tmp; close() flushes, fsyncs and closes it with every step checked and
+/// hands it over staged (host_io::StagedFile: renamed into place with the command's other outputs, or removed).
+/// Destroyed unclosed (an exception on the way), it removes PATH.tmp. Write errors are kept and reported by close().
 class StreamingFile {
  public:
   explicit StreamingFile(const std::string& path)
@@ -588,21 +611,15 @@ class StreamingFile {
   void write(const std::string& s) {
     if (f_ != nullptr && std::fwrite(s.data(), 1, s.size(), f_) != s.size() && err_ == 0) err_ = errno != 0 ? errno : EIO;
   }
-  void commit() {
-    if (f_ == nullptr) return;
-    if (std::fflush(f_) != 0 && err_ == 0) err_ = errno;
-    const int close_rc = std::fclose(f_);
+  /// The file, complete in PATH.tmp; throws UsageError (PATH.tmp removed) if any write failed.
+  chatrl::host_io::StagedFile close() {
+    const int err = chatrl::host_io::detail::close_checked(f_, err_);
     f_ = nullptr;
-    if (close_rc != 0 && err_ == 0) err_ = errno;
-    if (err_ != 0) {
+    if (err != 0) {
       std::remove(tmp_.c_str());
-      throw UsageError(path_ + ": error: write failed: " + std::strerror(err_) + " (" + path_ + " untouched)");
+      throw UsageError(path_ + ": error: write failed: " + std::strerror(err) + " (" + path_ + " untouched)");
     }
-    if (std::rename(tmp_.c_str(), path_.c_str()) != 0) {
-      const int e = errno;
-      std::remove(tmp_.c_str());
-      throw UsageError(path_ + ": error: cannot replace the file: " + std::strerror(e));
-    }
+    return chatrl::host_io::StagedFile(path_, std::move(guard_));
   }
 
  private:
@@ -670,7 +687,8 @@ class ShowObserver {
 };
 
 /// Streams a run's game log: the header and show 0 at construction (the world before the first cycle), one
-/// show line per cycle after; finish() writes the closing team line and renames the file into place.
+/// show line per cycle after; finish() writes the closing team line and returns the file staged, to be
+/// published with the run's other outputs.
 template <class S>
 class RcgWriter : public ShowObserver<S> {
  public:
@@ -680,10 +698,10 @@ class RcgWriter : public ShowObserver<S> {
     file_.write(h);
     last_time_ = start.time;
   }
-  void finish() {
+  chatrl::host_io::StagedFile finish() {
     this->check();
     file_.write("(team " + std::to_string(last_time_) + " keepers takers 0 0)\n");
-    file_.commit();
+    return file_.close();
   }
 
  protected:

@@ -67,10 +67,12 @@ struct Outputs {
 
 void write(const Options& o, const Outputs& out) {
   std::fputs(out.md.c_str(), stdout);
-  if (!o.md_path.empty()) write_file_atomic(o.md_path, out.md);
-  if (!o.json_path.empty()) write_file_atomic(o.json_path, out.json);
-  if (!o.csv_path.empty()) write_file_atomic(o.csv_path, out.csv);
-  if (!o.svg_path.empty()) write_file_atomic(o.svg_path, render_svg(out.plot));
+  OutputFiles files;  // every file published, or none
+  if (!o.md_path.empty()) files.add(o.md_path, out.md);
+  if (!o.json_path.empty()) files.add(o.json_path, out.json);
+  if (!o.csv_path.empty()) files.add(o.csv_path, out.csv);
+  if (!o.svg_path.empty()) files.add(o.svg_path, render_svg(out.plot));
+  files.commit();
 }
 
 std::string header_json(const Options& o, double wall) {

@@ -132,6 +132,7 @@ struct MountainCarLearn {
     for (const Trial& t : trials) (t.fixed ? fixed : real).push_back(t.steps);
     const auto fb = block_means(fixed, o.block), rb = block_means(real, o.block);
     const double ft = total_steps(fixed), rt = total_steps(real);
+    OutputFiles files;  // the CSV and the SVG: both published, or neither
     if (!o.csv_path.empty()) {
       std::string csv = "scalar,trial,episode,steps\n";
       for (const auto* curves : {&fixed, &real})
@@ -139,7 +140,7 @@ struct MountainCarLearn {
           for (std::size_t e = 0; e < (*curves)[t].size(); ++e)
             csv += std::string(curves == &fixed ? "fixed" : "float") + "," + std::to_string(t) + "," +
                    std::to_string(e + 1) + "," + json_number((*curves)[t][e]) + "\n";
-      write_file_atomic(o.csv_path, csv);
+      files.add(o.csv_path, csv);
     }
     if (!o.svg_path.empty()) {
       Plot plot{"Mountain Car: SARSA, 8 tilings of 8x8 (mean of " + std::to_string(o.trials) + " trials, 95 % CI)",
@@ -164,8 +165,9 @@ struct MountainCarLearn {
         }
         plot.series.push_back(s);
       }
-      write_file_atomic(o.svg_path, render_svg(plot));
+      files.add(o.svg_path, render_svg(plot));
     }
+    files.commit();
     if (o.json) {
       std::printf("{\"domain\": \"mountain-car\", \"episodes\": %lld, \"trials\": %lld, \"seed\": %llu, \"block\": %lld,\n",
                   static_cast<long long>(o.episodes), static_cast<long long>(o.trials),

@@ -48,12 +48,15 @@ namespace chatrl::bench::runner {
 
 namespace ex = experiment;
 
+/// The tables on stdout, and the files asked for: all of them published, or none (OutputFiles).
 inline void write_outputs(const MergeOutputs& paths, const MergeOutputs& out) {
   std::fputs(out.md.c_str(), stdout);
-  if (!paths.md.empty()) write_file_atomic(paths.md, out.md);
-  if (!paths.json.empty()) write_file_atomic(paths.json, out.json);
-  if (!paths.csv.empty()) write_file_atomic(paths.csv, out.csv);
-  if (!paths.svg.empty()) write_file_atomic(paths.svg, out.svg);
+  OutputFiles files;
+  if (!paths.md.empty()) files.add(paths.md, out.md);
+  if (!paths.json.empty()) files.add(paths.json, out.json);
+  if (!paths.csv.empty()) files.add(paths.csv, out.csv);
+  if (!paths.svg.empty()) files.add(paths.svg, out.svg);
+  files.commit();
 }
 
 /// Whether D writes outputs of its own from the finished jobs (`static void after_jobs(const Options&, const

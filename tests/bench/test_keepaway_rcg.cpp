@@ -207,7 +207,10 @@ TEST_CASE("rcg: a streamed chatrl log reads back as its run, statistics included
       eps.push_back({r.episode, r.start, r.end, ka::end_code(r.cause)});
     }
     CHECK(!std::filesystem::exists(path));  // only the .tmp until finish()
-    w.finish();
+    chatrl::host_io::StagedFile staged = w.finish();
+    CHECK(!std::filesystem::exists(path));  // finish() stages it: published with the run's other outputs
+    CHECK(std::filesystem::exists(path + ".tmp"));
+    CHECK(staged.publish().empty());
   }
   CHECK(std::filesystem::exists(path));
   CHECK(!std::filesystem::exists(path + ".tmp"));
@@ -233,6 +236,14 @@ TEST_CASE("rcg: a streamed chatrl log reads back as its run, statistics included
   }
   CHECK(!std::filesystem::exists(s.path("dropped.rcg")));
   CHECK(!std::filesystem::exists(s.path("dropped.rcg.tmp")));
+  // Neither does a finished one that is never published (another output of the run failed).
+  {
+    rcg::RcgWriter<Q16_16> w(s.path("unpublished.rcg"), game.world(), game.sim().rules());
+    (void)game.episode(brain, w);
+    const chatrl::host_io::StagedFile staged = w.finish();
+  }
+  CHECK(!std::filesystem::exists(s.path("unpublished.rcg")));
+  CHECK(!std::filesystem::exists(s.path("unpublished.rcg.tmp")));
 }
 
 TEST_CASE("rcg: malformed and truncated logs give file:line errors", "[rcg]") {
@@ -278,4 +289,17 @@ TEST_CASE("rcg: malformed and truncated logs give file:line errors", "[rcg]") {
   } catch (const UsageError& e) {
     CHECK(std::string(e.what()) == s.path("bad.kwy") + ":2: error: duration 21 is not end - start");
   }
+  // Numbers out of range (sscanf's %lld would be undefined on the first) and a trailing field.
+  const std::string expected = "error: expected 'episode start end duration o|t' (whole numbers 0 to 10^15), got '";
+  for (const std::string line : {"1\t0\t99999999999999999999\t33\tt", "1\t0\t-33\t33\tt", "1\t0\t33\t33\tt\tx"}) {
+    spit(s.path("range.kwy"), line + "\n");
+    try {
+      (void)rcg::read_kwy(s.path("range.kwy"));
+      FAIL("no error for " + line);
+    } catch (const UsageError& e) {
+      CHECK(std::string(e.what()) == s.path("range.kwy") + ":1: " + expected + line + "'");
+    }
+  }
+  spit(s.path("long.kwy"), "# Keepers: 30000000000\n");
+  CHECK_THROWS_WITH(rcg::read_kwy(s.path("long.kwy")), s.path("long.kwy") + ":1: error: a header number is too long");
 }

@@ -45,3 +45,35 @@ TEST_CASE("io: atomic writes replace whole files and never clobber on failure", 
                     Catch::Contains("no/such/dir/x.json: error: cannot create no/such/dir/x.json.tmp: No such file"));
   std::remove(path.c_str());
 }
+
+TEST_CASE("io: OutputFiles publishes every file or none", "[io]") {
+  const std::string a = "chatrl_outputs_a.txt", b = "chatrl_outputs_b.txt";
+  chatrl::bench::write_file_atomic(a, "a old\n");
+  chatrl::bench::write_file_atomic(b, "b old\n");
+  {
+    chatrl::bench::OutputFiles out;
+    out.add(a, "a new\n");
+    CHECK(slurp(a) == "a old\n");  // staged only: a.tmp holds the new content
+    CHECK(slurp(a + ".tmp") == "a new\n");
+    // The second output cannot be written: the first stays as it was, and its temporary file is gone.
+    CHECK_THROWS_WITH(out.add("no/such/dir/b.txt", "x"), Catch::Contains("no/such/dir/b.txt: error: cannot create"));
+    CHECK(slurp(a) == "a old\n");
+    CHECK(!std::ifstream(a + ".tmp").good());
+  }
+  {
+    chatrl::bench::OutputFiles out;  // dropped uncommitted (an exception on the way): nothing changes
+    out.add(a, "a newer\n");
+  }
+  CHECK(slurp(a) == "a old\n");
+  CHECK(!std::ifstream(a + ".tmp").good());
+  chatrl::bench::OutputFiles out;
+  out.add(a, "a new\n");
+  out.add(b, "b new\n");
+  out.commit();
+  CHECK(slurp(a) == "a new\n");
+  CHECK(slurp(b) == "b new\n");
+  CHECK(!std::ifstream(a + ".tmp").good());
+  CHECK(!std::ifstream(b + ".tmp").good());
+  std::remove(a.c_str());
+  std::remove(b.c_str());
+}

@@ -9,13 +9,19 @@
 //     stderr and re-raises the signal (exit status 128 + signal, as the shell expects).
 // A process killed outright (SIGKILL, a crash, SIGXFSZ) cannot clean up: PATH is still intact, and the stale
 // PATH.tmp it leaves is replaced by the next run. Host only (POSIX signals and fsync where available).
+// A command with several outputs stages each one (StagedFile: PATH.tmp written, fsync'ed and closed) and publishes
+// them together (publish_all) once every one is written, so a failure in any of them leaves every PATH as it was.
 #pragma once
 
 #include <cerrno>
 #include <csignal>
 #include <cstdio>
+#include <atomic>
 #include <cstring>
+#include <memory>
+#include <mutex>
 #include <string>
+#include <vector>
 
 #if defined(__unix__) || defined(__APPLE__)
 #include <unistd.h>
@@ -29,20 +35,23 @@ namespace chatrl::host_io {
 namespace detail {
 
 /// What the signal handler needs, preformatted: only async-signal-safe calls (unlink, write, signal, raise)
-/// run in the handler.
+/// and lock-free atomics run in the handler. One slot per file being written (a command's staged outputs and
+/// its streamed ones at once, from any thread).
 struct PendingWrite {
   char tmp[4096];
   char message[4352];
   std::size_t message_len;
-  volatile std::sig_atomic_t active;
+  std::atomic<int> active;  ///< 0 free, 1 claimed (being filled), 2 armed
 };
-inline PendingWrite pending{};
+inline constexpr std::size_t MAX_PENDING = 16;
+inline PendingWrite pending[MAX_PENDING]{};
 
 extern "C" inline void on_interrupt(int sig) {
-  if (pending.active != 0) {
+  for (auto& p : pending) {
+    if (p.active.load() != 2) continue;
 #if CHATRL_HAVE_POSIX_IO
-    ::unlink(pending.tmp);
-    const ssize_t n = ::write(2, pending.message, pending.message_len);
+    ::unlink(p.tmp);
+    const ssize_t n = ::write(2, p.message, p.message_len);
     (void)n;
 #endif
   }
@@ -50,24 +59,36 @@ extern "C" inline void on_interrupt(int sig) {
   std::raise(sig);
 }
 
-/// Installs the handler for the duration of one write and restores the previous dispositions.
+/// Arms one slot for the life of one temporary file; the first live guard installs the handler and the last
+/// one restores the previous dispositions. With every slot taken (more than MAX_PENDING files at once) the file
+/// is written unguarded: an interrupt then leaves its PATH.tmp, as a SIGKILL would.
 class InterruptGuard {
  public:
   InterruptGuard(const std::string& tmp, const std::string& program, const std::string& path) {
     const std::string msg = program + ": interrupted while writing " + path + "; removed " + tmp + ", " + path +
                             " is untouched\n";
-    if (tmp.size() < sizeof pending.tmp && msg.size() < sizeof pending.message) {
-      std::memcpy(pending.tmp, tmp.c_str(), tmp.size() + 1);
-      std::memcpy(pending.message, msg.data(), msg.size());
-      pending.message_len = msg.size();
-      pending.active = 1;
+    if (tmp.size() < sizeof pending[0].tmp && msg.size() < sizeof pending[0].message) {
+      for (std::size_t k = 0; k < MAX_PENDING; ++k) {
+        int expected = 0;
+        if (!pending[k].active.compare_exchange_strong(expected, 1)) continue;
+        std::memcpy(pending[k].tmp, tmp.c_str(), tmp.size() + 1);
+        std::memcpy(pending[k].message, msg.data(), msg.size());
+        pending[k].message_len = msg.size();
+        pending[k].active.store(2);
+        slot_ = static_cast<int>(k);
+        break;
+      }
     }
-    for (std::size_t i = 0; i < NUM_SIGNALS; ++i) old_[i] = std::signal(SIGNALS[i], on_interrupt);
+    const std::lock_guard<std::mutex> lock(handlers().mutex);
+    if (handlers().live++ == 0)
+      for (std::size_t i = 0; i < NUM_SIGNALS; ++i) handlers().old[i] = std::signal(SIGNALS[i], on_interrupt);
   }
   ~InterruptGuard() {
-    for (std::size_t i = 0; i < NUM_SIGNALS; ++i)
-      if (old_[i] != SIG_ERR) std::signal(SIGNALS[i], old_[i]);
-    pending.active = 0;
+    if (slot_ >= 0) pending[slot_].active.store(0);
+    const std::lock_guard<std::mutex> lock(handlers().mutex);
+    if (--handlers().live == 0)
+      for (std::size_t i = 0; i < NUM_SIGNALS; ++i)
+        if (handlers().old[i] != SIG_ERR) std::signal(SIGNALS[i], handlers().old[i]);
   }
   InterruptGuard(const InterruptGuard&) = delete;
   InterruptGuard& operator=(const InterruptGuard&) = delete;
@@ -80,38 +101,132 @@ class InterruptGuard {
 #endif
   static constexpr std::size_t NUM_SIGNALS = sizeof SIGNALS / sizeof SIGNALS[0];
   using Handler = void (*)(int);
-  Handler old_[NUM_SIGNALS]{};
+  /// The dispositions before the first live guard, restored when the last one goes.
+  struct Handlers {
+    std::mutex mutex;
+    int live = 0;
+    Handler old[NUM_SIGNALS]{};
+  };
+  static Handlers& handlers() {
+    static Handlers h;
+    return h;
+  }
+  int slot_ = -1;
 };
 
+/// Flushes, fsyncs and closes f; returns the first error (`err` if one came before), 0 on success.
+inline int close_checked(std::FILE* f, int err) {
+  if (std::fflush(f) != 0 && err == 0) err = errno;
+#if CHATRL_HAVE_POSIX_IO
+  if (err == 0 && ::fsync(::fileno(f)) != 0 && errno != EINVAL && errno != EROFS) err = errno;  // EINVAL: a pipe
+#endif
+  if (std::fclose(f) != 0 && err == 0) err = errno;
+  return err;
+}
+
 }  // namespace detail
+
+/// An output written in full to PATH.tmp (fsync'ed and closed) and not yet renamed over PATH. publish() renames
+/// it; a StagedFile destroyed unpublished removes PATH.tmp, and PATH is untouched. Move-only.
+class StagedFile {
+ public:
+  StagedFile() = default;
+  StagedFile(std::string path, std::unique_ptr<detail::InterruptGuard> guard)
+      : path_(std::move(path)), tmp_(path_ + ".tmp"), guard_(std::move(guard)) {}
+  StagedFile(StagedFile&& o) noexcept
+      : path_(std::move(o.path_)), tmp_(std::move(o.tmp_)), guard_(std::move(o.guard_)) {
+    o.path_.clear();
+  }
+  StagedFile& operator=(StagedFile&& o) noexcept {
+    if (this != &o) {
+      discard();
+      path_ = std::move(o.path_);
+      tmp_ = std::move(o.tmp_);
+      guard_ = std::move(o.guard_);
+      o.path_.clear();
+    }
+    return *this;
+  }
+  StagedFile(const StagedFile&) = delete;
+  StagedFile& operator=(const StagedFile&) = delete;
+  ~StagedFile() { discard(); }
+
+  const std::string& path() const { return path_; }
+  /// Renames PATH.tmp over PATH: "" on success, else the reason (PATH.tmp is then removed).
+  std::string publish() {
+    if (path_.empty()) return {};
+    std::string why;
+    if (std::rename(tmp_.c_str(), path_.c_str()) != 0) {
+      why = std::string("cannot replace the file: ") + std::strerror(errno);
+      std::remove(tmp_.c_str());
+    }
+    path_.clear();
+    guard_.reset();
+    return why;
+  }
+
+ private:
+  void discard() {
+    if (!path_.empty()) std::remove(tmp_.c_str());
+    path_.clear();
+    guard_.reset();
+  }
+  std::string path_, tmp_;
+  std::unique_ptr<detail::InterruptGuard> guard_;
+};
+
+/// Writes content to path.tmp (fsync'ed, closed) and returns it staged; on failure `why` says the reason
+/// (e.g. "cannot create out.hpp.tmp: Permission denied", "write failed: No space left on device (out.hpp
+/// untouched)"), path.tmp is removed and the StagedFile returned is empty. `program` prefixes the interrupt message.
+inline StagedFile stage_file(const std::string& path, const std::string& content, const std::string& program,
+                             std::string& why) {
+  const std::string tmp = path + ".tmp";
+  auto guard = std::make_unique<detail::InterruptGuard>(tmp, program, path);
+  errno = 0;
+  std::FILE* f = std::fopen(tmp.c_str(), "wb");
+  if (f == nullptr) {
+    why = "cannot create " + tmp + ": " + std::strerror(errno);
+    return {};
+  }
+  int err = 0;
+  if (std::fwrite(content.data(), 1, content.size(), f) != content.size()) err = errno != 0 ? errno : EIO;
+  err = detail::close_checked(f, err);
+  if (err != 0) {
+    std::remove(tmp.c_str());
+    why = std::string("write failed: ") + std::strerror(err) + " (" + path + " untouched)";
+    return {};
+  }
+  why.clear();
+  return StagedFile(path, std::move(guard));
+}
+
+/// Publishes every staged file, in order: "" on success, else the reason for the first that failed, whose PATH
+/// goes to `failed` (the ones after it are removed unpublished). Only a rename can fail here, after every file
+/// was written in full.
+inline std::string publish_all(std::vector<StagedFile>& files, std::string& failed) {
+  std::string why;
+  for (StagedFile& f : files) {
+    if (!why.empty()) {
+      f = StagedFile{};
+      continue;
+    }
+    const std::string path = f.path();
+    why = f.publish();
+    if (!why.empty()) failed = path;
+  }
+  files.clear();
+  return why;
+}
 
 /// Writes content to path through path.tmp and a rename. Returns "" on success, otherwise the reason
 /// (e.g. "cannot create out.hpp.tmp: Permission denied", "write failed: No space left on device"); path is
 /// then untouched and path.tmp removed. `program` prefixes the interrupt message.
 inline std::string write_file_atomic(const std::string& path, const std::string& content,
                                      const std::string& program) {
-  const std::string tmp = path + ".tmp";
-  detail::InterruptGuard guard(tmp, program, path);
-  errno = 0;
-  std::FILE* f = std::fopen(tmp.c_str(), "wb");
-  if (f == nullptr) return "cannot create " + tmp + ": " + std::strerror(errno);
-  int err = 0;
-  if (std::fwrite(content.data(), 1, content.size(), f) != content.size()) err = errno != 0 ? errno : EIO;
-  if (std::fflush(f) != 0 && err == 0) err = errno;
-#if CHATRL_HAVE_POSIX_IO
-  if (err == 0 && ::fsync(::fileno(f)) != 0 && errno != EINVAL && errno != EROFS) err = errno;  // EINVAL: a pipe
-#endif
-  if (std::fclose(f) != 0 && err == 0) err = errno;
-  if (err != 0) {
-    std::remove(tmp.c_str());
-    return std::string("write failed: ") + std::strerror(err) + " (" + path + " untouched)";
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    err = errno;
-    std::remove(tmp.c_str());
-    return std::string("cannot replace the file: ") + std::strerror(err);
-  }
-  return {};
+  std::string why;
+  StagedFile f = stage_file(path, content, program, why);
+  if (!why.empty()) return why;
+  return f.publish();
 }
 
 }  // namespace chatrl::host_io
