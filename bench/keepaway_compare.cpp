@@ -8,13 +8,13 @@
 //     asymptotic p-value, beside the real system's own spread: each real run's D against the pool of the
 //     policy's other runs (leave one out), and the median of those;
 //   - the takeover share and the real per-run means;
-//   - the data README's per-episode statistics, computed by the same code (keepaway_rcg.hpp) from the real game
+//   - the data README's per-episode statistics, computed by the same code (keepaway_rcg_stats.hpp) from the real game
 //     log and from chatrl's shows (formatted and parsed again, so both are rounded alike).
 // Output: a Markdown report on stdout (--md FILE also writes it), --json FILE, --svg PREFIX (PREFIX_<policy>.svg:
 // the two duration CDFs). Nothing is written before everything is computed.
 #include "commands.hpp"
 #include "io.hpp"
-#include "keepaway_rcg.hpp"
+#include "keepaway_rcg_stats.hpp"
 #include "keepaway_real.hpp"
 #include "report.hpp"
 #include "stats.hpp"

@@ -1,13 +1,13 @@
 // SPDX-License-Identifier: MIT
-// Tests for bench/keepaway_rcg.hpp (the soccer server's game log and the data README's per-episode statistics)
-// and the KS statistics of bench/stats.hpp that `chat-bench compare` reports:
+// Tests for bench/keepaway_rcg.hpp and keepaway_rcg_stats.hpp (the soccer server's game log and the data
+// README's per-episode statistics) and the KS statistics of bench/stats.hpp that `chat-bench compare` reports:
 //   - the statistics of the real server's game log reproduce episode_stats.csv, column for column, on two
 //     fixtures cut from the shared data (the first 3 hand and 7 hold episodes, tests/bench/data/keepaway-real-mini) and, when the shared data folder is
 //     there, on all 908 episodes of the four published logs;
 //   - chatrl's shows survive format -> parse (the server's rounding), its kick counters and flags agree with the
 //     kick commands, and --rcg's file reads back as the run's episodes;
 //   - malformed and truncated logs give file:line errors.
-#include "keepaway_rcg.hpp"
+#include "keepaway_rcg_stats.hpp"
 #include "keepaway_real.hpp"
 #include "tools/tools_test_util.hpp"
 
