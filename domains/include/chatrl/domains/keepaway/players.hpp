@@ -727,7 +727,14 @@ class Players {
   /// integers: the same products and shift_round as the Fixed operators, whose narrowing is then the identity.
   static bool point_open(const World<S, T>& w, Vec2<S> from, Vec2<S> c) noexcept {
     if constexpr (is_fixed_v<S>) {
-      if (open_fits(w, from, c)) {
+      if (open_fits(w, from, c)) return point_open_raw(w, from, c);
+    }
+    return point_open_fixed(w, from, c);
+  }
+  /// point_open's raw-integer path: valid (equal to point_open_fixed) only where open_fits(w, from, c).
+  static bool point_open_raw(const World<S, T>& w, Vec2<S> from, Vec2<S> c) noexcept {
+    if constexpr (is_fixed_v<S>) {
+      {
         using Rd = typename S::rounding;
         constexpr int F = S::FRAC_BITS;
         auto prod = [](std::int64_t a, std::int64_t b) { return chatrl::detail::shift_round<Rd>(a * b, F); };
@@ -808,10 +815,12 @@ class Players {
   /// least_congested(open_grid(w, from), i) for every keeper i but `skip` (Fixed: exact values only where
   /// needed). A player's term inv_dist_of is a non-increasing function of its raw squared distance s, so the
   /// table INV_BOUND at the start of s's bucket (16 per octave) and of the next bucket bounds it within 3 %
-  /// from one clz; a point whose lower bound for keeper i exceeds the least upper bound over the open points
-  /// (below max(), so that point's sum is unsaturated) has a strictly larger sum than the minimum and can be
-  /// neither the least congested point nor a tie. The exact sums, in least_congested's order, are formed for
-  /// the others only: about 20 norms and divisions a cycle instead of about 110.
+  /// from one clz. Branch and bound per keeper i: the exact sum of the point with the least upper bound comes
+  /// first (the incumbent); then, in grid order, a point is summed exactly only if its lower bound does not
+  /// exceed the best exact sum so far. A point whose lower bound exceeds an exact sum below max() has a strictly
+  /// larger sum and can be neither the least congested point nor a tie; equal sums go to the first point in grid
+  /// order, as in least_congested. Exact terms are shared by both keepers: a handful of norms and divisions a
+  /// cycle instead of about 110.
   static std::array<Vec2<S>, NUM_KEEPERS> open_targets(const World<S, T>& w, Vec2<S> from, std::size_t skip) noexcept {
     std::array<Vec2<S>, NUM_KEEPERS> target{};
     if constexpr (!prunes_open_grid()) {
@@ -820,53 +829,78 @@ class Players {
         if (i != skip) target[i] = least_congested(g, i);
     } else {
       constexpr std::size_t N = OpenGrid::POINTS;
-      // lo, hi and their sums over all players are read only at open points: left unzeroed (inv and point are
-      // zeroed by their types' initialisers anyway). A keeper's bound sums leave its own term out of the
-      // all-player sums (exact integer sums).
+      // lo, hi and their sums over all players are read only at open points: left unzeroed (inv is zeroed by
+      // its type's initialiser anyway). A keeper's bound sums leave its own term out of the all-player sums
+      // (exact integer sums).
       std::array<bool, N> open{}, exact{};
       std::array<std::array<std::int64_t, NUM_PLAYERS>, N> lo, hi;
       std::array<std::int64_t, N> lo_all, hi_all;
       std::array<std::array<S, NUM_PLAYERS>, N> inv;
-      std::array<Vec2<S>, N> point;
+      const bool fits = open_fits_from(w, from);  // the grid points always fit (GRID_FITS)
       for (std::size_t k = 0; k < N; ++k) {
-        point[k] = grid_point(k);
-        open[k] = point_open(w, from, point[k]);
+        open[k] = fits ? point_open_raw(w, from, GRID[k]) : point_open_fixed(w, from, GRID[k]);
         if (!open[k]) continue;
         lo_all[k] = hi_all[k] = 0;
         for (std::size_t j = 0; j < NUM_PLAYERS; ++j) {
-          inv_bounds(w.players[j].pos - point[k], lo[k][j], hi[k][j]);
+          inv_bounds(w.players[j].pos - GRID[k], lo[k][j], hi[k][j]);
           lo_all[k] += lo[k][j];
           hi_all[k] += hi[k][j];
         }
       }
       for (std::size_t i = 0; i < NUM_KEEPERS; ++i) {
         if (i == skip) continue;
+        std::size_t first = N;  // the open point of least upper bound
         std::int64_t least_hi = std::numeric_limits<std::int64_t>::max();
         for (std::size_t k = 0; k < N; ++k)
-          if (open[k] && hi_all[k] - hi[k][i] < least_hi) least_hi = hi_all[k] - hi[k][i];
-        const bool prune = least_hi < std::int64_t{S::max().raw()};
-        Vec2<S> best{};
+          if (open[k] && hi_all[k] - hi[k][i] < least_hi) {
+            least_hi = hi_all[k] - hi[k][i];
+            first = k;
+          }
+        std::size_t best = N;
         S best_c = S::max();
-        bool found = false;
-        for (std::size_t k = 0; k < N; ++k) {
-          if (!open[k] || (prune && lo_all[k] - lo[k][i] > least_hi)) continue;
+        const auto consider = [&](std::size_t k) {
           if (!exact[k]) {
             exact[k] = true;
-            for (std::size_t j = 0; j < NUM_PLAYERS; ++j) inv[k][j] = inv_dist_of(w.players[j].pos - point[k]);
+            for (std::size_t j = 0; j < NUM_PLAYERS; ++j) inv[k][j] = inv_dist_of(w.players[j].pos - GRID[k]);
           }
           S cong{};
           for (std::size_t j = 0; j < NUM_PLAYERS; ++j)
             if (j != i) cong += inv[k][j];
-          if (cong < best_c) {
+          if (cong < best_c || (best < N && cong == best_c && k < best)) {
             best_c = cong;
-            best = point[k];
-            found = true;
+            best = k;
           }
+        };
+        if (first < N) consider(first);
+        for (std::size_t k = 0; k < N; ++k) {
+          if (!open[k] || k == first) continue;
+          if (best < N && lo_all[k] - lo[k][i] > std::int64_t{best_c.raw()}) continue;
+          consider(k);
         }
-        target[i] = found ? best : Vec2<S>{};
+        target[i] = best < N ? GRID[best] : Vec2<S>{};
       }
     }
     return target;
+  }
+
+  /// The grid points, row-major (grid_point), and that every one lies within open_fits' 48 m.
+  static constexpr std::array<Vec2<S>, OpenGrid::POINTS> GRID = [] {
+    std::array<Vec2<S>, OpenGrid::POINTS> g{};
+    for (std::size_t k = 0; k < OpenGrid::POINTS; ++k) g[k] = grid_point(k);
+    return g;
+  }();
+  static constexpr bool GRID_FITS = [] {
+    if constexpr (is_fixed_v<S>) {
+      constexpr std::int64_t LIM = std::int64_t{48} << S::FRAC_BITS;
+      for (const Vec2<S>& c : GRID)
+        if (!(c.x.raw() <= LIM && c.x.raw() >= -LIM && c.y.raw() <= LIM && c.y.raw() >= -LIM)) return false;
+    }
+    return true;
+  }();
+  /// open_fits(w, from, c) for every grid point c at once: `from` and the takers (the grid points by GRID_FITS).
+  static constexpr bool open_fits_from(const World<S, T>& w, Vec2<S> from) noexcept {
+    static_assert(GRID_FITS, "the GetOpen grid lies within open_fits' 48 m of the centre");
+    return open_fits(w, from, Vec2<S>{});
   }
 
   /// open_targets bounds the terms for saturating Fixed with a 32-bit Rep: every narrowing is then monotone
