@@ -128,6 +128,7 @@ class Players {
   // The team's counts: inside Players these names are T's, not the 3v2 ones of spec.hpp.
   static constexpr std::size_t NUM_KEEPERS = static_cast<std::size_t>(T::NUM_KEEPERS);
   static constexpr std::size_t NUM_PLAYERS = static_cast<std::size_t>(T::NUM_PLAYERS);
+  static constexpr std::size_t NUM_TAKERS = static_cast<std::size_t>(T::NUM_TAKERS);
 
  public:
   /// The ball as player i sees it (rcssserver visual sensor, quantize_step 0.1): distance
@@ -734,26 +735,47 @@ class Players {
   /// point_open's raw-integer path: valid (equal to point_open_fixed) only where open_fits(w, from, c).
   static bool point_open_raw(const World<S, T>& w, Vec2<S> from, Vec2<S> c) noexcept {
     if constexpr (is_fixed_v<S>) {
-      {
-        using Rd = typename S::rounding;
-        constexpr int F = S::FRAC_BITS;
-        auto prod = [](std::int64_t a, std::int64_t b) { return chatrl::detail::shift_round<Rd>(a * b, F); };
-        const std::int64_t fx = from.x.raw(), fy = from.y.raw();
-        const std::int64_t vx = std::int64_t{c.x.raw()} - fx, vy = std::int64_t{c.y.raw()} - fy;
-        const std::int64_t vv = prod(vx, vx) + prod(vy, vy);
-        for (std::size_t j = NUM_KEEPERS; j < NUM_PLAYERS; ++j) {
-          const std::int64_t ox = w.players[j].pos.x.raw() - fx, oy = w.players[j].pos.y.raw() - fy;
-          const std::int64_t along = prod(ox, vx) + prod(oy, vy);
-          if (along <= 0 || along >= vv) continue;
-          if (prod(ox, ox) + prod(oy, oy) >= vv) continue;
-          const std::int64_t cr = prod(vx, oy) - prod(vy, ox);
-          if ((cr < 0 ? -cr : cr) < prod(K::GETOPEN_CONE_RATIO.raw(), along)) return false;
-        }
-        return true;
-      }
+      return cone_open(cone_of(w, from), c);
+    } else {
+      return point_open_fixed(w, from, c);
     }
-    return point_open_fixed(w, from, c);
   }
+  /// What point_open_raw needs of the takers, once per pass-from point: each taker's raw offset from `from` and
+  /// its squared length (the same products as per point: they do not depend on the grid point).
+  struct Cone {
+    std::int64_t fx = 0, fy = 0;
+    std::array<std::int64_t, NUM_TAKERS> ox{}, oy{}, oo{};
+  };
+  static constexpr std::int64_t cone_prod(std::int64_t a, std::int64_t b) noexcept {
+    return chatrl::detail::shift_round<typename S::rounding>(a * b, S::FRAC_BITS);
+  }
+  static Cone cone_of(const World<S, T>& w, Vec2<S> from) noexcept {
+    Cone q;
+    q.fx = from.x.raw();
+    q.fy = from.y.raw();
+    for (std::size_t t = 0; t < NUM_TAKERS; ++t) {
+      const Vec2<S>& o = w.players[NUM_KEEPERS + t].pos;
+      q.ox[t] = o.x.raw() - q.fx;
+      q.oy[t] = o.y.raw() - q.fy;
+      q.oo[t] = cone_prod(q.ox[t], q.ox[t]) + cone_prod(q.oy[t], q.oy[t]);
+    }
+    return q;
+  }
+  /// No taker in the pass cone to c, on raw integers (valid where open_fits): the same tests and products as
+  /// point_open_fixed's Fixed operators, whose narrowing is then the identity.
+  static bool cone_open(const Cone& q, Vec2<S> c) noexcept {
+    const std::int64_t vx = std::int64_t{c.x.raw()} - q.fx, vy = std::int64_t{c.y.raw()} - q.fy;
+    const std::int64_t vv = cone_prod(vx, vx) + cone_prod(vy, vy);
+    for (std::size_t t = 0; t < NUM_TAKERS; ++t) {
+      const std::int64_t along = cone_prod(q.ox[t], vx) + cone_prod(q.oy[t], vy);
+      if (along <= 0 || along >= vv) continue;
+      if (q.oo[t] >= vv) continue;
+      const std::int64_t cr = cone_prod(vx, q.oy[t]) - cone_prod(vy, q.ox[t]);
+      if ((cr < 0 ? -cr : cr) < cone_prod(K::GETOPEN_CONE_RATIO.raw(), along)) return false;
+    }
+    return true;
+  }
+
   /// point_open on the Fixed operators (also the reference of its raw-integer path).
   static bool point_open_fixed(const World<S, T>& w, Vec2<S> from, Vec2<S> c) noexcept {
     const Vec2<S> v = c - from;
@@ -837,12 +859,23 @@ class Players {
       std::array<std::int64_t, N> lo_all, hi_all;
       std::array<std::array<S, NUM_PLAYERS>, N> inv;
       const bool fits = open_fits_from(w, from);  // the grid points always fit (GRID_FITS)
+      const Cone cone = cone_of(w, from);
+      // Every player's squared raw offsets from the grid's 5 columns and 5 rows: the offset to GRID[k] squared
+      // is dx2[j][k / 5] + dy2[j][k % 5], the same integer inv_bounds forms (10 products a player, not 50).
+      std::array<std::array<std::uint64_t, 5>, NUM_PLAYERS> dx2, dy2;
+      for (std::size_t j = 0; j < NUM_PLAYERS; ++j)
+        for (std::size_t g = 0; g < 5; ++g) {
+          const Vec2<S> d = w.players[j].pos - Vec2<S>{GRID[5 * g].x, GRID[g].y};
+          const std::int64_t x = d.x.raw(), y = d.y.raw();
+          dx2[j][g] = static_cast<std::uint64_t>(x * x);
+          dy2[j][g] = static_cast<std::uint64_t>(y * y);
+        }
       for (std::size_t k = 0; k < N; ++k) {
-        open[k] = fits ? point_open_raw(w, from, GRID[k]) : point_open_fixed(w, from, GRID[k]);
+        open[k] = fits ? cone_open(cone, GRID[k]) : point_open_fixed(w, from, GRID[k]);
         if (!open[k]) continue;
         lo_all[k] = hi_all[k] = 0;
         for (std::size_t j = 0; j < NUM_PLAYERS; ++j) {
-          inv_bounds(w.players[j].pos - GRID[k], lo[k][j], hi[k][j]);
+          inv_bounds_of(dx2[j][k / 5] + dy2[j][k % 5], lo[k][j], hi[k][j]);
           lo_all[k] += lo[k][j];
           hi_all[k] += hi[k][j];
         }
@@ -915,7 +948,10 @@ class Players {
   /// Raw bounds lo <= inv_dist_of(d).raw() <= hi from INV_BOUND: s in [2^48, 2^64) has lo = 0.
   static void inv_bounds(Vec2<S> d, std::int64_t& lo, std::int64_t& hi) noexcept {
     const std::int64_t x = d.x.raw(), y = d.y.raw();
-    const std::uint64_t s = static_cast<std::uint64_t>(x * x) + static_cast<std::uint64_t>(y * y);  // as norm()
+    inv_bounds_of(static_cast<std::uint64_t>(x * x) + static_cast<std::uint64_t>(y * y), lo, hi);  // s as norm()
+  }
+  /// inv_bounds of the raw squared length s.
+  static void inv_bounds_of(std::uint64_t s, std::int64_t& lo, std::int64_t& hi) noexcept {
     const std::size_t b = inv_bucket(s);
     hi = INV_BOUND[b];
     lo = b + 1 < INV_BOUND.size() ? INV_BOUND[b + 1] : 0;
