@@ -326,3 +326,36 @@ TEST_CASE("fixed_math: the branch-free rounding shift equals the sign-branching 
     check(v >> (i % 64));
   }
 }
+
+TEST_CASE("fixed_math: atan2_round equals (atan2 * scale).round_to_int() on every input tried", "[fixed_math]") {
+  using F = Q16_16;
+  const F deg = F::from_ratio(18000000, 314159265);  // degrees per radian, as near as Q16.16 has it
+  const F scales[] = {deg, F::one(), F{}, F::from_int(1000), F::from_ratio(1, 3)};
+  const auto check = [&](std::int32_t y, std::int32_t x) {
+    const F fy = F::from_raw(y), fx = F::from_raw(x);
+    for (const F s : scales) {
+      if (chatrl::atan2_round(fy, fx, s) != (chatrl::atan2(fy, fx) * s).round_to_int()) {
+        CAPTURE(y, x, s.raw());
+        REQUIRE(chatrl::atan2_round(fy, fx, s) == (chatrl::atan2(fy, fx) * s).round_to_int());
+      }
+    }
+  };
+  for (std::int32_t y = -300; y <= 300; ++y)
+    for (std::int32_t x = -300; x <= 300; ++x) check(y, x);
+  chatrl::Pcg32 rng(41, 7);
+  for (int i = 0; i < 400000; ++i) {
+    check(static_cast<std::int32_t>(rng.next_u32()) >> rng.below(32), static_cast<std::int32_t>(rng.next_u32()) >> rng.below(32));
+  }
+  // Directions at and beside every half degree (where the early stop must not decide), at several lengths.
+  for (int h = -360; h <= 360; ++h) {
+    const double a = h * 0.5 * 3.14159265358979323846 / 180.0;
+    for (double r : {1.0, 7.5, 20.0, 300.0}) {
+      const auto x = static_cast<std::int32_t>(std::lround(r * std::cos(a) * 65536.0));
+      const auto y = static_cast<std::int32_t>(std::lround(r * std::sin(a) * 65536.0));
+      for (std::int32_t dy = -3; dy <= 3; ++dy)
+        for (std::int32_t dx = -3; dx <= 3; ++dx) check(y + dy, x + dx);
+    }
+  }
+  for (std::int32_t y : {INT32_MIN, INT32_MIN + 1, -1, 0, 1, INT32_MAX})
+    for (std::int32_t x : {INT32_MIN, INT32_MIN + 1, -1, 0, 1, INT32_MAX}) check(y, x);
+}

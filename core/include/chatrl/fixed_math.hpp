@@ -234,41 +234,97 @@ constexpr Fixed<R, F, O, Rd> cos(Fixed<R, F, O, Rd> angle) noexcept {
   return detail::from_q30<Fixed<R, F, O, Rd>>(c);
 }
 
+namespace detail {
+
+/// atan2's CORDIC on raw values (vectoring mode): (x, y) reflected into the right half plane (z starts at
+/// +-pi there) and scaled so the larger magnitude has its top bit at 30, so CORDIC's gain (1.65) stays far below
+/// int64; then step(i) for i = 0 .. CORDIC_STEPS - 1 drives y to 0 and sums the angles in z (Q30).
+struct Cordic {
+  std::int64_t x = 0, y = 0, z = 0;
+  constexpr Cordic(std::int64_t x0, std::int64_t y0) noexcept : x(x0), y(y0) {
+    if (x < 0) {
+      z = y >= 0 ? PI_Q30 : -PI_Q30;
+      x = -x;
+      y = -y;
+    }
+    const std::int64_t ax = x, ay = y < 0 ? -y : y;
+    const int top = msb_index(static_cast<std::uint64_t>(ax > ay ? ax : ay));
+    if (top < 30) {
+      x *= std::int64_t{1} << (30 - top);
+      y *= std::int64_t{1} << (30 - top);
+    } else {
+      x >>= (top - 30);
+      y >>= (top - 30);
+    }
+  }
+  /// Branch-free: the sign of y flips about every other step, so a branch on it mispredicts half the time
+  /// (about 3x slower). neg is 0 where y > 0 (rotate clockwise: x += dx, y -= dy, z += a) and -1 elsewhere, and
+  /// (v ^ neg) - neg is v or -v: the same sums as the branches, exactly (|v| < 2^33, so -v cannot overflow).
+  constexpr void step(int i) noexcept {
+    const std::int64_t neg = -static_cast<std::int64_t>(y <= 0);
+    const std::int64_t dx = y >> i, dy = x >> i;
+    x += (dx ^ neg) - neg;
+    y -= (dy ^ neg) - neg;
+    z += (ATAN_POW2_Q30[i] ^ neg) - neg;
+  }
+};
+
+/// z in (-pi, pi]: CORDIC's sum clamped at pi, and -pi as pi.
+constexpr std::int64_t angle_in_pi(std::int64_t z) noexcept {
+  if (z > PI_Q30) z = PI_Q30;
+  if (z <= -PI_Q30) z = PI_Q30;
+  return z;
+}
+
+/// ATAN_REST_Q30[n]: the most CORDIC's steps n .. CORDIC_STEPS - 1 can still move z (the sum of their angles).
+inline constexpr auto ATAN_REST_Q30 = [] {
+  std::array<std::int64_t, CORDIC_STEPS + 1> r{};
+  for (int i = CORDIC_STEPS - 1; i >= 0; --i) r[static_cast<std::size_t>(i)] = r[static_cast<std::size_t>(i) + 1] + ATAN_POW2_Q30[i];
+  return r;
+}();
+
+}  // namespace detail
+
 /// Angle of (x, y) in radians, in (-pi, pi]; atan2(0, 0) = 0.
 template <class R, int F, class O, class Rd>
 constexpr Fixed<R, F, O, Rd> atan2(Fixed<R, F, O, Rd> y, Fixed<R, F, O, Rd> x) noexcept {
   using Fx = Fixed<R, F, O, Rd>;
-  std::int64_t X = x.raw(), Y = y.raw();
-  if (X == 0 && Y == 0) return Fx{};
-  std::int64_t z = 0;
-  if (X < 0) {
-    z = Y >= 0 ? detail::PI_Q30 : -detail::PI_Q30;
-    X = -X;
-    Y = -Y;
-  }
-  // Scale so the larger magnitude has its top bit at 30: CORDIC's gain (1.65) then stays far below int64.
-  const std::int64_t ax = X, ay = Y < 0 ? -Y : Y;
-  const int top = detail::msb_index(static_cast<std::uint64_t>(ax > ay ? ax : ay));
-  if (top < 30) {
-    X *= std::int64_t{1} << (30 - top);
-    Y *= std::int64_t{1} << (30 - top);
+  if (x.raw() == 0 && y.raw() == 0) return Fx{};
+  detail::Cordic c(x.raw(), y.raw());
+  for (int i = 0; i < detail::CORDIC_STEPS; ++i) c.step(i);
+  return detail::from_q30<Fx>(detail::angle_in_pi(c.z));
+}
+
+/// (atan2(y, x) * scale).round_to_int() for scale >= 0 (a heading in whole degrees, say), by atan2's own CORDIC
+/// stopped as soon as the answer is known. After step n the steps left move z by at most ATAN_REST_Q30[n], and
+/// above -pi the clamp, the conversion to Fixed, the saturating product by scale >= 0 and the rounding are all
+/// monotone in z: when z - rest and z + rest give one integer, the full CORDIC gives it too. Otherwise the steps
+/// go on (checked after steps 11, 15 and 19; about 13 steps on average instead of 30). The same value as the
+/// expression for every input (tests/core/test_fixed_math.cpp); for wrapping Fixed, which is not monotone, the
+/// expression itself.
+template <class R, int F, class O, class Rd>
+constexpr std::int32_t atan2_round(Fixed<R, F, O, Rd> y, Fixed<R, F, O, Rd> x, Fixed<R, F, O, Rd> scale) noexcept {
+  using Fx = Fixed<R, F, O, Rd>;
+  if constexpr (!std::is_same_v<O, saturate>) {
+    return (atan2(y, x) * scale).round_to_int();
   } else {
-    X >>= (top - 30);
-    Y >>= (top - 30);
+    if ((x.raw() == 0 && y.raw() == 0) || scale.raw() < 0) return (atan2(y, x) * scale).round_to_int();
+    const auto rounded = [scale](std::int64_t z) {
+      return (detail::from_q30<Fx>(detail::angle_in_pi(z)) * scale).round_to_int();
+    };
+    detail::Cordic c(x.raw(), y.raw());
+    for (int i = 0; i < detail::CORDIC_STEPS; ++i) {
+      if (i == 11 || i == 15 || i == 19) {
+        const std::int64_t rest = detail::ATAN_REST_Q30[static_cast<std::size_t>(i)];
+        if (c.z - rest > -detail::PI_Q30) {
+          const std::int32_t a = rounded(c.z - rest);
+          if (a == rounded(c.z + rest)) return a;
+        }
+      }
+      c.step(i);
+    }
+    return rounded(c.z);
   }
-  // Branch-free steps: the sign of Y flips about every other step, so a branch on it mispredicts half the time
-  // (about 3x slower). neg is 0 where Y > 0 (rotate clockwise: X += dx, Y -= dy, z += a) and -1 elsewhere, and
-  // (v ^ neg) - neg is v or -v: the same sums as the branches, exactly (|v| < 2^33, so -v cannot overflow).
-  for (int i = 0; i < detail::CORDIC_STEPS; ++i) {
-    const std::int64_t neg = -static_cast<std::int64_t>(Y <= 0);
-    const std::int64_t dx = Y >> i, dy = X >> i;
-    X += (dx ^ neg) - neg;
-    Y -= (dy ^ neg) - neg;
-    z += (detail::ATAN_POW2_Q30[i] ^ neg) - neg;
-  }
-  if (z > detail::PI_Q30) z = detail::PI_Q30;
-  if (z <= -detail::PI_Q30) z = detail::PI_Q30;  // (-pi, pi]
-  return detail::from_q30<Fx>(z);
 }
 
 }  // namespace chatrl

@@ -174,7 +174,7 @@ class Players {
   static Vec2<S> seen_offset(Vec2<S> rel, S d, Vec2<S>& u) noexcept {
     const S tenth = S::from_ratio(1, 10);
     const S dq = seen_distance((log(d) / tenth).round_to_int());
-    u = unit_at_degree((heading(rel) * P::DEG_PER_RAD).round_to_int());
+    u = unit_at_degree(heading_round(rel, P::DEG_PER_RAD));
     return u * dq;
   }
 

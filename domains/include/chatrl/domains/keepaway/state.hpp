@@ -88,6 +88,16 @@ constexpr S heading(Vec2<S> v) noexcept {
   using chatrl::atan2;
   return atan2(v.y, v.x);
 }
+/// (heading(v) * scale).round_to_int() (scale >= 0: a heading in whole degrees); Fixed stops atan2's CORDIC as
+/// soon as the integer is known (chatrl::atan2_round, the same value).
+template <class S>
+constexpr std::int32_t heading_round(Vec2<S> v, S scale) noexcept {
+  if constexpr (is_fixed_v<S>) {
+    return chatrl::atan2_round(v.y, v.x, scale);
+  } else {
+    return (heading(v) * scale).round_to_int();
+  }
+}
 /// Unit vector at angle a (radians) scaled by r.
 template <class S>
 constexpr Vec2<S> polar(S r, S a) noexcept {
