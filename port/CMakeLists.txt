@@ -1,14 +1,15 @@
 # SPDX-License-Identifier: MIT
 # port/: chatrl::port, the platform layer (console write, exit, bench markers; include <chatrl/port/io.hpp>).
 # The implementation follows the toolchain: port/host on the host, port/mcu (start-up, semihosting, linker script
-# per board, heap-free link) when cross-compiling with port/mcu/toolchain-cortex-m{4,3}.cmake. Programs are
-# built with chatrl_add_program() (port/cmake/chatrl_program.cmake) so one source runs on both. On the host,
-# port/cmake/mcu_tests.cmake builds the same programs for M4 and M3 and diffs their QEMU output with the host's.
+# per board, heap-free link) when cross-compiling with a port/mcu/toolchain-*.cmake (Cortex-M0+/M3/M4/M7/M33,
+# RV32). Programs are built with chatrl_add_program() (port/cmake/chatrl_program.cmake) so one source runs on all.
+# On the host, port/cmake/mcu_tests.cmake builds the same programs for every core and diffs their QEMU output with
+# the host's.
 include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/chatrl_program.cmake)
 
 if(CMAKE_CROSSCOMPILING)
   if(NOT CHATRL_MCU_BOARD)
-    message(FATAL_ERROR "chatrl: cross-compiling without CHATRL_MCU_BOARD; use port/mcu/toolchain-cortex-m4.cmake or -m3")
+    message(FATAL_ERROR "chatrl: cross-compiling without CHATRL_MCU_BOARD; use a port/mcu/toolchain-*.cmake")
   endif()
   set(_board_script ${CMAKE_CURRENT_SOURCE_DIR}/mcu/${CHATRL_MCU_BOARD}.ld)
   if(NOT EXISTS ${_board_script})
@@ -16,11 +17,17 @@ if(CMAKE_CROSSCOMPILING)
   endif()
   # OBJECT library: the vector table is referenced by nothing, so it must not sit in an archive member
   # that the linker would skip; --gc-sections still drops whatever is unused.
-  add_library(chatrl_port OBJECT mcu/io.cpp mcu/startup.c)
+  if(CMAKE_SYSTEM_PROCESSOR MATCHES "^riscv")
+    set(_core_startup mcu/startup_riscv.c)
+  else()
+    set(_core_startup mcu/startup.c)  # every Cortex-M
+  endif()
+  add_library(chatrl_port OBJECT mcu/io.cpp mcu/runtime.c ${_core_startup})
   # Heap-free link: every allocator entry point is wrapped and no __wrap_* exists, so any path that can
   # reach the heap (operator new, printf, abort, std::__throw_*) fails the link with "undefined reference
-  # to `__wrap_...'" (research notes, sec. 4). The map file shows which object pulled it in.
-  set(_heap_functions malloc _malloc_r calloc _calloc_r realloc _realloc_r free _free_r _sbrk _sbrk_r
+  # to `__wrap_...'" (research notes, sec. 4). The map file shows which object pulled it in. newlib's names and
+  # picolibc's (sbrk without the underscore, no _r variants).
+  set(_heap_functions malloc _malloc_r calloc _calloc_r realloc _realloc_r free _free_r _sbrk _sbrk_r sbrk
       memalign _memalign_r aligned_alloc posix_memalign)
   list(TRANSFORM _heap_functions PREPEND "-Wl,--wrap=")
   target_link_options(chatrl_port INTERFACE -T${_board_script} -L${CMAKE_CURRENT_SOURCE_DIR}/mcu ${_heap_functions})

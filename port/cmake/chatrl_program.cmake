@@ -10,11 +10,13 @@ include_guard(GLOBAL)
 
 set(CHATRL_PORT_CMAKE_DIR ${CMAKE_CURRENT_LIST_DIR})
 
-# chatrl_add_elf_check(<test-name> <elf> <nm> <objdump> <fpu: ON|OFF>): a ctest entry that fails if the ELF
-# holds allocator symbols or any floating-point code (fpu ON: hard-float build, also scan for VFP instructions).
+# chatrl_add_elf_check(<test-name> <elf> <nm> <objdump> <fpu: ON|OFF> [<isa>]): a ctest entry that fails if the
+# ELF holds allocator symbols or any floating-point code (fpu ON: hard-float build, also scan for VFP
+# instructions), or, with <isa> (armv6-m, rv32; check_elf.cmake), any instruction outside that instruction set.
 function(chatrl_add_elf_check test_name elf nm objdump fpu)
+  set(isa "${ARGV5}")
   add_test(NAME ${test_name}
-    COMMAND ${CMAKE_COMMAND} -DELF=${elf} -DNM=${nm} -DOBJDUMP=${objdump} -DFPU=${fpu}
+    COMMAND ${CMAKE_COMMAND} -DELF=${elf} -DNM=${nm} -DOBJDUMP=${objdump} -DFPU=${fpu} -DISA=${isa}
             -P ${CHATRL_PORT_CMAKE_DIR}/check_elf.cmake)
   set_tests_properties(${test_name} PROPERTIES TIMEOUT 60 LABELS mcu)
 endfunction()
@@ -46,7 +48,7 @@ function(chatrl_add_program name)
     else()
       set(fpu OFF)
     endif()
-    chatrl_add_elf_check(elf-check:${name} $<TARGET_FILE:${name}> ${CMAKE_NM} ${CMAKE_OBJDUMP} ${fpu})
+    chatrl_add_elf_check(elf-check:${name} $<TARGET_FILE:${name}> ${CMAKE_NM} ${CMAKE_OBJDUMP} ${fpu} "${CHATRL_MCU_ISA}")
   elseif(NOT arg_NO_RUN)
     add_test(NAME program:${name} COMMAND ${name})
     set_tests_properties(program:${name} PROPERTIES TIMEOUT ${arg_TIMEOUT})

@@ -1,10 +1,13 @@
 // SPDX-License-Identifier: MIT
-// io.cpp (MCU): chatrl::port over raw Arm semihosting (`bkpt 0xab`, operation in r0, argument block in r1), so
-// no newlib stdio or syscalls are linked and the heap stays unreachable. Console output opens ":tt" once
+// io.cpp (MCU): chatrl::port over raw semihosting (the core's trap, chatrl_semihost: `bkpt 0xab` on Cortex-M in
+// startup.c, slli/ebreak/srai on RISC-V in startup_riscv.c; the operations are the same Arm semihosting ones), so
+// no libc stdio or syscalls are linked and the heap stays unreachable. Console output opens ":tt" once
 // (SYS_OPEN, mode 4 = "w") and uses SYS_WRITE with a length, so any byte sequence goes out unchanged; exit uses
-// SYS_EXIT_EXTENDED (QEMU returns the code as its own exit status). Without a debugger or emulator attached,
-// bkpt faults: a real board needs a probe with semihosting, or a UART version of this file.
+// SYS_EXIT_EXTENDED (QEMU returns the code as its own exit status). Without a debugger or emulator attached, the
+// trap faults: a real board needs a probe with semihosting, or a UART version of this file (port/boards/).
 #include <chatrl/port/io.hpp>
+
+#include "runtime.h"
 
 #include <cstdint>
 
@@ -22,19 +25,8 @@ std::uintptr_t console_handle = 0;
 
 }  // namespace
 
-/// One semihosting call: operation `op`, argument block `block`; returns r0. Also used by startup.c.
-extern "C" std::uintptr_t chatrl_semihost(std::uintptr_t op, const void* block) noexcept {
-  std::uintptr_t result = 0;
-  // The moves pin r0/r1 without C++17-removed `register` variables; "memory": the host reads the block.
-  __asm__ volatile("mov r0, %1\n\tmov r1, %2\n\tbkpt 0xab\n\tmov %0, r0"
-                   : "=r"(result)
-                   : "r"(op), "r"(block)
-                   : "r0", "r1", "memory");
-  return result;
-}
-
-/// Ends the run with `code` through SYS_EXIT_EXTENDED. Also used by startup.c after main returns.
-extern "C" [[noreturn]] void chatrl_port_exit(int code) noexcept {
+/// Ends the run with `code` through SYS_EXIT_EXTENDED. Also used by runtime.c after main returns.
+extern "C" void chatrl_port_exit(int code) {
   const std::uintptr_t exit_block[2] = {ADP_STOPPED_APPLICATION_EXIT, static_cast<std::uintptr_t>(code)};
   static_cast<void>(chatrl_semihost(SYS_EXIT_EXTENDED, exit_block));
   for (;;) {  // only reached without a semihosting host: stay here rather than run off the end

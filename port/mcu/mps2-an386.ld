@@ -7,4 +7,5 @@ MEMORY
   FLASH (rx)  : ORIGIN = 0x00000000, LENGTH = 4M
   RAM   (rwx) : ORIGIN = 0x20000000, LENGTH = 4M
 }
+ENTRY(Reset_Handler)
 INCLUDE sections.ld

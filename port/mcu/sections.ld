@@ -1,10 +1,13 @@
 /* SPDX-License-Identifier: MIT */
-/* sections.ld: the output sections every chatrl Cortex-M board shares; a board script defines MEMORY with
- * regions FLASH (code, read-only data, .data load image) and RAM (.data, .bss, stack) and then INCLUDEs this.
- * The vector table comes first in FLASH because the core reads SP and PC from its first two words at reset.
- * .data is linked at RAM and loaded at FLASH (startup.c copies it), so the image also works from real flash.
- * There is no heap section and no `end` symbol on purpose: nothing may allocate (see the --wrap link check). */
-ENTRY(Reset_Handler)
+/* sections.ld: the output sections every chatrl board shares, Cortex-M and RISC-V; a board script defines MEMORY
+ * with regions FLASH (code, read-only data, .data load image) and RAM (.data, .bss, stack) and then INCLUDEs this.
+ * .isr_vector comes first in FLASH: a Cortex-M reads SP and PC from its first two words at reset, and on RISC-V
+ * it holds _start, where the reset jumps. RISC-V's small-data sections (.sdata, .sbss, .srodata) join their big
+ * ones: no gp-relative addressing is set up (no __global_pointer$), so the linker never relaxes to gp.
+ * .data is linked at RAM and loaded at FLASH (runtime.c copies it), so the image also works from real flash.
+ * There is no heap section and no `end` symbol on purpose: nothing may allocate (see the --wrap link check).
+ * The board script names the ENTRY (Reset_Handler on Cortex-M, _start on RISC-V): only debuggers and QEMU's
+ * ELF loader read it. */
 
 __stack_top = ORIGIN(RAM) + LENGTH(RAM);
 __stack_size = 16K;   /* checked below: .bss must leave this much below __stack_top */
@@ -18,7 +21,7 @@ SECTIONS
     *(.text .text.*)
     KEEP(*(.init))
     KEEP(*(.fini))
-    *(.rodata .rodata.*)
+    *(.rodata .rodata.* .srodata .srodata.*)
     . = ALIGN(4);
   } > FLASH
 
@@ -32,7 +35,7 @@ SECTIONS
   .data : ALIGN(4)
   {
     __data_start = .;
-    *(.data .data.*)
+    *(.data .data.* .sdata .sdata.*)
     . = ALIGN(4);
     __data_end = .;
   } > RAM AT > FLASH
@@ -41,7 +44,7 @@ SECTIONS
   .bss (NOLOAD) : ALIGN(4)
   {
     __bss_start__ = .;
-    *(.bss .bss.* COMMON)
+    *(.bss .bss.* .sbss .sbss.* COMMON)
     . = ALIGN(4);
     __bss_end__ = .;
   } > RAM
