@@ -11,7 +11,14 @@ if(CMAKE_CROSSCOMPILING)
   if(NOT CHATRL_MCU_BOARD)
     message(FATAL_ERROR "chatrl: cross-compiling without CHATRL_MCU_BOARD; use a port/mcu/toolchain-*.cmake")
   endif()
-  set(_board_script ${CMAKE_CURRENT_SOURCE_DIR}/mcu/${CHATRL_MCU_BOARD}.ld)
+  # A board outside port/mcu (port/boards/<board>/toolchain.cmake) names its own folder and console sources.
+  if(NOT CHATRL_MCU_BOARD_DIR)
+    set(CHATRL_MCU_BOARD_DIR ${CMAKE_CURRENT_SOURCE_DIR}/mcu)
+  endif()
+  if(NOT CHATRL_MCU_CONSOLE)
+    set(CHATRL_MCU_CONSOLE mcu/io.cpp)  # semihosting
+  endif()
+  set(_board_script ${CHATRL_MCU_BOARD_DIR}/${CHATRL_MCU_BOARD}.ld)
   if(NOT EXISTS ${_board_script})
     message(FATAL_ERROR "chatrl: no linker script ${_board_script} for board ${CHATRL_MCU_BOARD}")
   endif()
@@ -22,7 +29,7 @@ if(CMAKE_CROSSCOMPILING)
   else()
     set(_core_startup mcu/startup.c)  # every Cortex-M
   endif()
-  add_library(chatrl_port OBJECT mcu/io.cpp mcu/runtime.c ${_core_startup})
+  add_library(chatrl_port OBJECT ${CHATRL_MCU_CONSOLE} mcu/runtime.c ${_core_startup})
   # Heap-free link: every allocator entry point is wrapped and no __wrap_* exists, so any path that can
   # reach the heap (operator new, printf, abort, std::__throw_*) fails the link with "undefined reference
   # to `__wrap_...'" (research notes, sec. 4). The map file shows which object pulled it in. newlib's names and

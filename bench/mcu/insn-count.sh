@@ -1,13 +1,15 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: MIT
-# insn-count.sh: deterministic instruction counts per agent call on Cortex-M4F (mps2-an386) and Cortex-M3
-# (mps2-an385) under QEMU, with the self-written TCG plugin port/tools/insncount.c. The bench program prints a
+# insn-count.sh: deterministic instruction counts per agent call on every chatrl MCU core under QEMU (m4:
+# mps2-an386, m3 and m0plus: mps2-an385, m33: mps2-an505, m7: mps2-an500, rv32: virt), with the self-written TCG
+# plugin port/tools/insncount.c (the same plugin on qemu-system-arm and qemu-system-riscv32). The bench program prints a
 # line "bench <label>" before each chatrl_bench_begin()/chatrl_bench_end() window; the plugin logs each window's
 # instruction count in the same order. Output: per label and CPU, calls, min/mean/max instructions, with the
 # marker overhead (the "empty" window: the two marker calls themselves) subtracted. Instructions, not cycles:
 # QEMU models no pipeline or wait states. Exactly repeatable; a benchmark, not a pass/fail test.
 # Usage: insn-count.sh [--program <name>] [--plugin <libinsncount.so>] [--cc <host cc>] [--work-dir <dir>]
-#                      [--json <file>] <cpu>=<mcu-build-dir>...     (cpu: m4 or m3)
+#                      [--json <file>] [--qemu <qemu-system-arm>] [--nm <arm nm>] [--qemu-riscv32 <qemu>]
+#                      [--nm-riscv <nm>] <cpu>=<mcu-build-dir>...     (cpu: m4 m3 m0plus m33 m7 rv32)
 set -euo pipefail
 
 here="$(cd "$(dirname "$0")" && pwd)"
@@ -18,6 +20,8 @@ work_dir=""
 json=""
 qemu=qemu-system-arm
 nm_tool=arm-none-eabi-nm
+qemu_riscv32=qemu-system-riscv32
+nm_riscv=riscv64-unknown-elf-nm
 builds=()
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -28,7 +32,9 @@ while [ $# -gt 0 ]; do
     --json) json="$2"; shift 2 ;;
     --qemu) qemu="$2"; shift 2 ;;
     --nm) nm_tool="$2"; shift 2 ;;
-    --help|-h) sed -n '3,10p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    --qemu-riscv32) qemu_riscv32="$2"; shift 2 ;;
+    --nm-riscv) nm_riscv="$2"; shift 2 ;;
+    --help|-h) sed -n '3,12p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *=*) builds+=("$1"); shift ;;
     *) echo "insn-count.sh: error: unexpected argument '$1' (see --help)" >&2; exit 2 ;;
   esac
@@ -50,23 +56,27 @@ results=()   # label|cpu|calls|min|mean|max
 for build in "${builds[@]}"; do
   cpu="${build%%=*}"
   elf="${build#*=}/programs/$program.elf"
+  emulator="$qemu"; nm_cpu="$nm_tool"
   case "$cpu" in
-    m4) board=mps2-an386 ;;
-    m3) board=mps2-an385 ;;
-    *) echo "insn-count.sh: error: unknown cpu '$cpu' (m4 or m3)" >&2; exit 2 ;;
+    m4) machine=(-M mps2-an386) ;;
+    m3|m0plus) machine=(-M mps2-an385) ;;  # Armv6-M runs unchanged on the M3 (port/README.md)
+    m33) machine=(-M mps2-an505) ;;
+    m7) machine=(-M mps2-an500) ;;
+    rv32) machine=(-M virt -bios none); emulator="$qemu_riscv32"; nm_cpu="$nm_riscv" ;;
+    *) echo "insn-count.sh: error: unknown cpu '$cpu' (m4 m3 m0plus m33 m7 rv32)" >&2; exit 2 ;;
   esac
   if [ ! -f "$elf" ]; then
     echo "insn-count.sh: error: $elf: no such file (build the MCU programs first)" >&2; exit 1
   fi
-  begin=$("$nm_tool" "$elf" | awk '$3 == "chatrl_bench_begin" { print "0x" $1 }')
-  end=$("$nm_tool" "$elf" | awk '$3 == "chatrl_bench_end" { print "0x" $1 }')
+  begin=$("$nm_cpu" "$elf" | awk '$3 == "chatrl_bench_begin" { print "0x" $1 }')
+  end=$("$nm_cpu" "$elf" | awk '$3 == "chatrl_bench_end" { print "0x" $1 }')
   if [ -z "$begin" ] || [ -z "$end" ]; then
     echo "insn-count.sh: error: $elf: no chatrl_bench_begin/chatrl_bench_end symbols" >&2; exit 1
   fi
   out="$work_dir/$cpu-$program.out"
   log="$work_dir/$cpu-$program.insns"
   rm -f "$log"
-  if ! timeout 120 "$qemu" -M "$board" -nographic -monitor none -semihosting-config enable=on,target=native \
+  if ! timeout 120 "$emulator" "${machine[@]}" -nographic -monitor none -semihosting-config enable=on,target=native \
       -plugin "$plugin,begin=$begin,end=$end" -d plugin -D "$log" -kernel "$elf" </dev/null >"$out" 2>"$out.err"; then
     echo "insn-count.sh: error: $elf: QEMU run failed (output in $out, $out.err)" >&2; exit 1
   fi
@@ -90,10 +100,10 @@ for build in "${builds[@]}"; do
 done
 
 printf '%s: instructions per call under QEMU (TCG plugin port/tools/insncount.c; marker overhead subtracted)\n' "$program"
-printf '%-28s %-4s %7s %9s %9s %9s\n' call cpu calls min mean max
+printf '%-28s %-6s %7s %9s %9s %9s\n' call cpu calls min mean max
 for row in "${results[@]}"; do
   IFS='|' read -r label cpu calls min mean max overhead <<<"$row"
-  printf '%-28s %-4s %7d %9d %9d %9d\n' "$label" "$cpu" "$calls" "$min" "$mean" "$max"
+  printf '%-28s %-6s %7d %9d %9d %9d\n' "$label" "$cpu" "$calls" "$min" "$mean" "$max"
 done
 
 if [ -n "$json" ]; then

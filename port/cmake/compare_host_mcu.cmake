@@ -1,10 +1,11 @@
 # SPDX-License-Identifier: MIT
 # compare_host_mcu.cmake: cmake -P script behind the mcu:<cpu>:<program> tests. Runs one program on the host and
-# its Cortex-M build under QEMU, requires exit status 0 from both, and requires the two outputs to be
+# its MCU build under QEMU (Cortex-M or RISC-V, qemu.cmake), requires exit status 0 from both, and requires the two outputs to be
 # byte-identical (the promise that fixed-point chatrl computes the same bits everywhere).
-#   cmake -DHOST_EXE=<exe> -DELF=<elf> -DQEMU=<qemu-system-arm> -DBOARD=<machine> -DOUT_DIR=<dir>
+#   cmake -DHOST_EXE=<exe> -DELF=<elf> -DQEMU=<qemu-system-arm|riscv32> -DBOARD=<board> -DOUT_DIR=<dir>
 #         [-DTIMEOUT=<s>] -P compare_host_mcu.cmake
-# Both outputs stay in OUT_DIR (host.out, mcu.out) for inspection; a mismatch prints the first differing line.
+# Both outputs stay in OUT_DIR (host.out, mcu.out, and QEMU's stderr in mcu.err, where the start-up writes the
+# stack high-water mark that bench/mcu/size-report.sh --stack-dir reads); a mismatch prints the first differing line.
 cmake_policy(VERSION 3.21)  # -P scripts start with no policies set (CMP0007: keep empty list items)
 foreach(var HOST_EXE ELF QEMU BOARD OUT_DIR)
   if(NOT DEFINED ${var})
@@ -32,6 +33,7 @@ string(TIMESTAMP t1 "%s%f" UTC)
 execute_process(COMMAND ${qemu_command} "${ELF}" INPUT_FILE /dev/null OUTPUT_FILE "${mcu_out}"
                 ERROR_VARIABLE mcu_err RESULT_VARIABLE mcu_rc TIMEOUT ${TIMEOUT})
 string(TIMESTAMP t2 "%s%f" UTC)
+file(WRITE "${OUT_DIR}/mcu.err" "${mcu_err}")
 math(EXPR host_ms "(${t1} - ${t0}) / 1000")
 math(EXPR mcu_ms "(${t2} - ${t1}) / 1000")
 

@@ -6,7 +6,8 @@
 # learns a generated Mario level with Q-learning; model-bench is the instruction-count harness of the confidence
 # models (GPHAT, PPR with GPHAT, J48 tree, int8 MLP; bench/mcu/insn-count.sh --program model-bench);
 # cartpole-demo, cartpole-chat-demo and cartpole-bench are the same three for Cartpole; cartpole-drop-demo learns
-# Cartpole with DRoP (online confidence, core's drop.hpp) over the committed GPHAT header.
+# Cartpole with DRoP (online confidence, core's drop.hpp) over the committed GPHAT header; arith-bench the
+# instruction-count harness of the integer building blocks (64-bit products, Q16.16 multiply, 32-bit division).
 chatrl_add_program(chatrl-empty SOURCES empty.cpp)
 chatrl_add_program(chatrl-hello SOURCES hello.cpp)
 chatrl_add_program(mountain-car-sim SOURCES mountain_car_sim.cpp)
@@ -24,6 +25,8 @@ chatrl_add_program(cartpole-demo SOURCES cartpole_demo.cpp)
 chatrl_add_program(cartpole-chat-demo SOURCES cartpole_chat_demo.cpp)
 chatrl_add_program(cartpole-drop-demo SOURCES cartpole_drop_demo.cpp)
 chatrl_add_program(cartpole-bench SOURCES cartpole_bench.cpp)
+# arith-bench: the cost of a 64-bit product, a Q16.16 multiply, a 32-bit division per core (issue 22 item 3).
+chatrl_add_program(arith-bench SOURCES arith_bench.cpp)
 
 # readme-learn: the README's "Your own task" learn.cpp, exactly as the README shows it (tests/readme extracts it,
 # records the demonstration and runs chat-train fit in the host build's tests/readme/gen). The host build passes

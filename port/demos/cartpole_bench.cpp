@@ -26,6 +26,8 @@
 
 namespace {
 
+using chatrl::port::measure;  // one counting window per call, announced by "bench <label>"
+
 namespace cp = chatrl::domains::cartpole;
 namespace gm = chatrl::models::cartpole_gphat;
 namespace nm = chatrl::models::cartpole_mlp;
@@ -74,15 +76,6 @@ ChatAgent chat_agent(cp::default_params<W>(),
 DropTable drop_table;
 DropTable side_drop_table;  // the DRoP selector measured alone learns its own
 DropAgent drop_agent(cp::default_params<W>(), DropSelector(drop_params(), {&gm::model}, drop_table), drop_rng);
-
-/// Runs `call` inside one counting window, announced by a "bench <label>" line.
-template <class Call>
-void measure(const char* label, Call&& call) noexcept {
-  chatrl::port::Line{}.text("bench ").text(label).end();
-  chatrl_bench_begin();
-  call();
-  chatrl_bench_end();
-}
 
 /// Whole agent steps for up to MEASURED_STEPS of a fresh episode; returns the steps measured.
 template <class A>

@@ -25,6 +25,8 @@
 
 namespace {
 
+using chatrl::port::measure;  // one counting window per call, announced by "bench <label>"
+
 namespace gm = chatrl::models::keepaway_gphat;
 namespace kt = chatrl::models::keepaway_tree;
 namespace mm = chatrl::models::mario_mlp;
@@ -46,15 +48,6 @@ constexpr const char* DEPTH_LABEL[MAX_DEPTH + 1] = {
     "tree_depth_0",  "tree_depth_1",  "tree_depth_2",  "tree_depth_3",  "tree_depth_4",  "tree_depth_5",
     "tree_depth_6",  "tree_depth_7",  "tree_depth_8",  "tree_depth_9",  "tree_depth_10", "tree_depth_11",
     "tree_depth_12", "tree_depth_13", "tree_depth_14", "tree_depth_15", "tree_depth_16"};
-
-/// Runs `call` inside one counting window, announced by a "bench <label>" line.
-template <class Call>
-void measure(const char* label, Call&& call) noexcept {
-  chatrl::port::Line{}.text("bench ").text(label).end();
-  chatrl_bench_begin();
-  call();
-  chatrl_bench_end();
-}
 
 template <std::size_t N>
 std::array<S, N> state_of(const std::int32_t (&raw)[N]) noexcept {

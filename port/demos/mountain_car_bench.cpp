@@ -16,6 +16,8 @@
 
 namespace {
 
+using chatrl::port::measure;  // one counting window per call, announced by "bench <label>"
+
 namespace mc = chatrl::domains::mountain_car;
 using Agent = mc::FixedAgent;
 using State = chatrl::Fixed<std::int32_t, 24>;  // FixedAgent's state scalar
@@ -30,15 +32,6 @@ constexpr std::uint32_t CALIBRATION_WINDOWS = 4;
 
 chatrl::Pcg32 rng(SEED);  // the starts and the agent's choices, as in the demo
 Agent agent(mc::default_params<Weight>(), chatrl::EpsilonGreedy<Unit>({}), rng);  // static storage, as in the demo
-
-/// Runs `call` inside one counting window, announced by a "bench <label>" line.
-template <class Call>
-void measure(const char* label, Call&& call) noexcept {
-  chatrl::port::Line{}.text("bench ").text(label).end();
-  chatrl_bench_begin();
-  call();
-  chatrl_bench_end();
-}
 
 }  // namespace
 

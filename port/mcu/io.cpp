@@ -14,6 +14,7 @@
 namespace {
 
 constexpr std::uintptr_t SYS_OPEN = 0x01;
+constexpr std::uintptr_t SYS_WRITE0 = 0x04;
 constexpr std::uintptr_t SYS_WRITE = 0x05;
 constexpr std::uintptr_t SYS_EXIT_EXTENDED = 0x20;
 constexpr std::uintptr_t OPEN_MODE_W = 4;  // fopen mode "w"
@@ -34,6 +35,8 @@ extern "C" void chatrl_port_exit(int code) {
   }
 }
 
+extern "C" void chatrl_port_diagnostic(const char* text) { static_cast<void>(chatrl_semihost(SYS_WRITE0, text)); }
+
 namespace chatrl::port {
 
 void write(const char* data, std::size_t n) noexcept {
@@ -51,11 +54,3 @@ void write(const char* data, std::size_t n) noexcept {
 void exit(int code) noexcept { chatrl_port_exit(code); }
 
 }  // namespace chatrl::port
-
-// noipa keeps GCC's identical-code folding from merging the two markers into one address.
-extern "C" __attribute__((noinline, noipa, used)) void chatrl_bench_begin(void) noexcept {
-  __asm__ volatile("" ::: "memory");
-}
-extern "C" __attribute__((noinline, noipa, used)) void chatrl_bench_end(void) noexcept {
-  __asm__ volatile("" ::: "memory");
-}

@@ -3,8 +3,9 @@
 // reset code (startup.c on Cortex-M, startup_riscv.c on RISC-V) sets up the stack and any FPU, then calls
 // chatrl_runtime_start(): copy .data from its flash load image, zero .bss, paint the reserved stack, run the C++
 // constructors (__libc_init_array), call main, write the stack high-water mark (SYS_WRITE0: QEMU's stderr, never
-// the compared stdout) and leave through semihosting with main's status. Written in C because ISO C++ forbids
-// calling main. Also defines the runtime symbols a -nostartfiles C++ link expects. Costs about 200 B of flash.
+// the compared stdout) and leave through the console's exit with main's status. Written in C because ISO C++ forbids
+// calling main. Also defines the runtime symbols a -nostartfiles C++ link expects and the instruction-counting
+// markers chatrl_bench_begin/end (declared in <chatrl/port/io.hpp>).
 #include <stddef.h>
 #include <stdint.h>
 
@@ -22,7 +23,6 @@ extern uint32_t __bss_start__;
 extern uint32_t __bss_end__;
 extern char __stack_size[];  // an absolute symbol: its address is the reserved stack size in bytes
 
-enum { SYS_WRITE0 = 0x04 };
 static const uint32_t STACK_PAINT = 0xC5A5C5A5u;
 
 static uint32_t* stack_limit(void) {
@@ -64,7 +64,7 @@ static void report_stack(void) {
   n = append_uint(message, n, (uint32_t)(uintptr_t)__stack_size);
   n = append_text(message, n, " bytes\n");
   message[n] = '\0';
-  (void)chatrl_semihost(SYS_WRITE0, message);
+  chatrl_port_diagnostic(message);
 }
 
 void chatrl_runtime_start(void) {
@@ -86,7 +86,7 @@ void chatrl_report_exception(uint32_t number) {
   n = append_uint(message, n, number);
   n = append_text(message, n, "\n");
   message[n] = '\0';
-  (void)chatrl_semihost(SYS_WRITE0, message);
+  chatrl_port_diagnostic(message);
   chatrl_port_exit(CHATRL_FAULT_EXIT_STATUS);
 }
 
@@ -110,3 +110,7 @@ int __cxa_atexit(void (*destructor)(void*), void* object, void* dso_handle) {
   return 0;
 }
 void __cxa_pure_virtual(void) { chatrl_report_exception(CHATRL_PURE_VIRTUAL_EXCEPTION); }
+
+// noipa keeps GCC's identical-code folding from merging the two markers into one address.
+__attribute__((noinline, noipa, used)) void chatrl_bench_begin(void) { __asm__ volatile("" ::: "memory"); }
+__attribute__((noinline, noipa, used)) void chatrl_bench_end(void) { __asm__ volatile("" ::: "memory"); }

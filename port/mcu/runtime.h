@@ -1,7 +1,8 @@
 /* SPDX-License-Identifier: MIT */
 /* runtime.h: what the core-specific start-up files (startup.c for Cortex-M, startup_riscv.c for RISC-V), the
- * shared runtime (runtime.c) and the console (io.cpp) say to each other. Each core's file defines the semihosting
- * trap and the stack-pointer read; runtime.c defines the rest. A C header, included from C and C++. */
+ * shared runtime (runtime.c) and the console (io.cpp, or a board's port/boards/uart_console.cpp) say to each
+ * other. Each core's file defines the semihosting trap and the stack-pointer read, the console the output, the
+ * diagnostic line and exit; runtime.c the rest. A C header, included from C and C++. */
 #ifndef CHATRL_PORT_MCU_RUNTIME_H
 #define CHATRL_PORT_MCU_RUNTIME_H
 
@@ -21,10 +22,16 @@ enum { CHATRL_FAULT_EXIT_STATUS = 99, CHATRL_PURE_VIRTUAL_EXCEPTION = 999 };
  * r0/r1; RISC-V: the slli/ebreak/srai sequence with a0/a1). Defined by the core's start-up file. */
 uintptr_t chatrl_semihost(uintptr_t op, const void* block);
 
+/* Writes a NUL-terminated diagnostic line (stack high-water mark, fault report) outside the program's output:
+ * semihosting SYS_WRITE0 (QEMU's stderr, never the compared stdout) in io.cpp, the UART on a real board
+ * (port/boards/uart_console.cpp). Defined by the console. */
+void chatrl_port_diagnostic(const char* text);
+
 /* The current stack pointer. Defined by the core's start-up file. */
 uintptr_t chatrl_stack_pointer(void);
 
-/* Ends the run with `code` through SYS_EXIT_EXTENDED. Defined in io.cpp. */
+/* Ends the run with `code` (semihosting SYS_EXIT_EXTENDED in io.cpp; a board parks the core). Defined by the
+ * console. */
 CHATRL_NORETURN void chatrl_port_exit(int code);
 
 /* After the core's reset set-up: .data, .bss, stack paint, constructors, main, exit. Never returns. */

@@ -10,7 +10,8 @@
  * ELF loader read it. */
 
 __stack_top = ORIGIN(RAM) + LENGTH(RAM);
-__stack_size = 16K;   /* checked below: .bss must leave this much below __stack_top */
+/* checked below: .bss must leave this much below __stack_top; a board script may set less before INCLUDE */
+__stack_size = DEFINED(__stack_size) ? __stack_size : 16K;
 
 SECTIONS
 {

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
 // startup_riscv.c: reset and trap handling for chatrl on RV32 (machine mode, no crt0, no interrupts). _start sits
 // in .isr_vector, which sections.ld places first in FLASH: QEMU's `virt` board with -bios none jumps to the start
-// of RAM (0x80000000), a real part to its reset address. It sets sp to the linker script's stack top, points
+// of RAM (0x80000000), a real part to its reset address. It jumps to its link address (absolute, so an image
+// started from an alias of its flash runs where it was linked), sets sp to the linker script's stack top, points
 // mtvec at the trap handler and hands over to runtime.c (.data, .bss, constructors, main, exit). Any trap (illegal
 // instruction, misaligned or faulting access, stray ecall) prints mcause and exits with status 99. Also the RISC-V
 // semihosting trap: `slli x0, x0, 0x1f; ebreak; srai x0, x0, 7`, three uncompressed instructions that must not
@@ -19,6 +20,9 @@ __asm__(
     "  .section .isr_vector, \"ax\", @progbits\n"
     "  .globl _start\n"
     "_start:\n"
+    "  lui t0, %hi(1f)\n"  // to the link address: a part may boot from an alias (GD32VF103: flash at 0x0)
+    "  jalr x0, %lo(1f)(t0)\n"
+    "1:\n"
     "  la sp, __stack_top\n"
     "  la t0, chatrl_riscv_trap_entry\n"
     "  .option push\n"

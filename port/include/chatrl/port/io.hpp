@@ -176,3 +176,17 @@ extern "C" {
 void chatrl_bench_begin(void) noexcept;
 void chatrl_bench_end(void) noexcept;
 }
+
+namespace chatrl::port {
+
+/// Runs `call` inside one instruction-counting window, announced by a "bench <label>" line: bench/mcu/insn-count.sh
+/// pairs the i-th label with the i-th window. The bench programs (port/demos/*_bench.cpp) share it.
+template <class Call>
+void measure(const char* label, Call&& call) noexcept {
+  Line{}.text("bench ").text(label).end();
+  chatrl_bench_begin();
+  call();
+  chatrl_bench_end();
+}
+
+}  // namespace chatrl::port
