@@ -151,7 +151,7 @@ endforeach()
 set(_chatrl_mcu_board_variants
     "rp2040|armv6-m|OFF|chatrl-hello mountain-car-demo cartpole-chat-demo model-bench"
     "stm32u575||ON|chatrl-hello mountain-car-demo keepaway-gphat-demo model-bench"
-    "gd32vf103|rv32|OFF|chatrl-hello mountain-car-sim model-bench")
+    "gd32vf103|rv32|OFF|chatrl-hello mountain-car-sim model-bench mountain-car-small-demo cartpole-small-demo")
 foreach(variant IN LISTS _chatrl_mcu_board_variants)
   string(REPLACE "|" ";" fields "${variant}")
   list(GET fields 0 board)
@@ -169,9 +169,9 @@ foreach(variant IN LISTS _chatrl_mcu_board_variants)
     set(objdump ${CHATRL_RISCV_OBJDUMP})
   endif()
   set(dir ${PROJECT_BINARY_DIR}/mcu/board-${board})
-  # Only the programs that fit; MAKEFLAGS cleared: this step is not the parent make's jobserver client.
+  string(REPLACE ";" " " only "${board_programs}")  # only the programs that fit (chatrl_add_program)
   _chatrl_mcu_sub_build(chatrl-board-${board} ${dir} ${_chatrl_root}/port/boards/${board}/toolchain.cmake
-    BUILD_COMMAND ${CMAKE_COMMAND} -E env MAKEFLAGS= ${CMAKE_COMMAND} --build ${dir} --target ${board_programs})
+                        "-DCHATRL_MCU_ONLY_PROGRAMS=${only}")
   foreach(program IN LISTS board_programs)
     chatrl_add_elf_check(mcu:board:${board}:elf-check:${program} ${dir}/programs/${program}.elf ${nm} ${objdump}
                          ${fpu} "${isa}")

@@ -25,6 +25,10 @@ chatrl_add_program(cartpole-demo SOURCES cartpole_demo.cpp)
 chatrl_add_program(cartpole-chat-demo SOURCES cartpole_chat_demo.cpp)
 chatrl_add_program(cartpole-drop-demo SOURCES cartpole_drop_demo.cpp)
 chatrl_add_program(cartpole-bench SOURCES cartpole_bench.cpp)
+# Small-memory configurations (issue 22 item 4): the Mountain Car and Cartpole demos on 1,024 weights per action,
+# under 24 KiB of static RAM (small_memory.hpp).
+chatrl_add_program(mountain-car-small-demo SOURCES mountain_car_small_demo.cpp)
+chatrl_add_program(cartpole-small-demo SOURCES cartpole_small_demo.cpp)
 # arith-bench: the cost of a 64-bit product, a Q16.16 multiply, a 32-bit division per core (issue 22 item 3).
 chatrl_add_program(arith-bench SOURCES arith_bench.cpp)
 

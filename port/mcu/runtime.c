@@ -2,10 +2,10 @@
 // runtime.c: the core-independent half of chatrl's start-up (no crt0), shared by every MCU target. The core's
 // reset code (startup.c on Cortex-M, startup_riscv.c on RISC-V) sets up the stack and any FPU, then calls
 // chatrl_runtime_start(): copy .data from its flash load image, zero .bss, paint the reserved stack, run the C++
-// constructors (__libc_init_array), call main, write the stack high-water mark (SYS_WRITE0: QEMU's stderr, never
-// the compared stdout) and leave through the console's exit with main's status. Written in C because ISO C++ forbids
-// calling main. Also defines the runtime symbols a -nostartfiles C++ link expects and the instruction-counting
-// markers chatrl_bench_begin/end (declared in <chatrl/port/io.hpp>).
+// constructors (__libc_init_array), call main, write the stack high-water mark on the console's diagnostic line
+// (semihosting SYS_WRITE0: QEMU's stderr, never the compared stdout) and leave through its exit with main's
+// status. Written in C because ISO C++ forbids calling main. Also defines the runtime symbols a -nostartfiles C++
+// link expects and the instruction-counting markers chatrl_bench_begin/end (declared in <chatrl/port/io.hpp>).
 #include <stddef.h>
 #include <stdint.h>
 

@@ -11,13 +11,13 @@
 
 namespace {
 
-constexpr std::uintptr_t RESETS = 0x4000C000;  // RESET +0x0, RESET_DONE +0x8
+constexpr std::uintptr_t RESETS = 0x4000C000;    // RESET +0x0, RESET_DONE +0x8
 constexpr std::uintptr_t ATOMIC_CLEAR = 0x3000;  // every APB register's write-1-to-clear alias
 constexpr std::uint32_t RESET_IO_BANK0 = 1U << 5, RESET_PADS_BANK0 = 1U << 8, RESET_UART0 = 1U << 22;
 constexpr std::uintptr_t XOSC = 0x40024000;  // CTRL +0x0, STATUS +0x4, STARTUP +0xC
 constexpr std::uint32_t XOSC_RANGE_1_15MHZ = 0xAA0, XOSC_ENABLE = 0xFABU << 12, XOSC_STABLE = 1U << 31;
 constexpr std::uint32_t XOSC_STARTUP_DELAY = 47;  // (12 MHz / 1000 + 128) / 256: about 1 ms
-constexpr std::uintptr_t CLOCKS = 0x40008000;  // CLK_REF_CTRL +0x30, CLK_REF_SELECTED +0x38, CLK_PERI_CTRL +0x48
+constexpr std::uintptr_t CLOCKS = 0x40008000;     // CLK_REF_CTRL +0x30, CLK_REF_SELECTED +0x38, CLK_PERI_CTRL +0x48
 constexpr std::uint32_t CLK_REF_SRC_XOSC = 2, CLK_PERI_ENABLE = 1U << 11;  // CLK_PERI AUXSRC 0: clk_sys
 constexpr std::uintptr_t IO_BANK0_GPIO0_CTRL = 0x40014004;
 constexpr std::uint32_t FUNCSEL_UART = 2;
