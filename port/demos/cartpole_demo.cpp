@@ -8,11 +8,11 @@
 // weights, 20 KiB of traces) is a static object; nothing allocates. Cost: 0.4 s of QEMU wall time per run on either
 // CPU (150 episodes, 25,801 steps).
 #include <chatrl/domains/cartpole/spec.hpp>
-#include <chatrl/episode.hpp>
-#include <chatrl/port/io.hpp>
 #include <chatrl/rng.hpp>
 
 #include <cstdint>
+
+#include "learn_loop.hpp"
 
 namespace {
 
@@ -29,29 +29,6 @@ cp::FixedAgent agent = cp::make_agent<chatrl::Q16_16>(rng);
 
 int main() {
   cp::CartPole<cp::State> env;
-  std::uint64_t total_steps = 0;
-  for (std::uint32_t episode = 1; episode <= NUM_EPISODES; ++episode) {
-    env.reset(rng);
-    const std::uint32_t steps = chatrl::run_episode(env, agent, cp::MAX_EPISODE_STEPS).decisions;
-    total_steps += steps;
-    chatrl::port::Line{}
-        .text("episode ")
-        .uint(episode)
-        .text(" steps ")
-        .uint(steps)
-        .text(" weights ")
-        .uint(agent.checksum())
-        .end();
-  }
-  chatrl::port::Line{}
-      .text("final episodes ")
-      .uint(NUM_EPISODES)
-      .text(" total_steps ")
-      .uint(total_steps)
-      .text(" weights ")
-      .uint(agent.checksum())
-      .text(" rng ")
-      .uint(rng.state())
-      .end();
+  chatrl::demos::learn_and_print(env, agent, rng, NUM_EPISODES, cp::MAX_EPISODE_STEPS);
   return 0;
 }

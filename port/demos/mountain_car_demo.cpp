@@ -7,10 +7,11 @@
 // nothing allocates. Cost: 0.25 s of QEMU wall time per run on either CPU (200 episodes, about 34500 steps).
 #include <chatrl/checksum.hpp>
 #include <chatrl/domains/mountain_car/spec.hpp>
-#include <chatrl/port/io.hpp>
 #include <chatrl/rng.hpp>
 
 #include <cstdint>
+
+#include "learn_loop.hpp"
 
 namespace {
 
@@ -27,29 +28,6 @@ mc::FixedAgent agent(mc::default_params<chatrl::Q16_16>(), chatrl::EpsilonGreedy
 
 int main() {
   mc::MountainCar<mc::FixedState> car;
-  std::uint64_t total_steps = 0;
-  for (std::uint32_t episode = 1; episode <= NUM_EPISODES; ++episode) {
-    car.reset(rng);
-    const std::uint32_t steps = chatrl::run_episode(car, agent, mc::MAX_EPISODE_STEPS).decisions;
-    total_steps += steps;
-    chatrl::port::Line{}
-        .text("episode ")
-        .uint(episode)
-        .text(" steps ")
-        .uint(steps)
-        .text(" weights ")
-        .uint(agent.checksum())
-        .end();
-  }
-  chatrl::port::Line{}
-      .text("final episodes ")
-      .uint(NUM_EPISODES)
-      .text(" total_steps ")
-      .uint(total_steps)
-      .text(" weights ")
-      .uint(agent.checksum())
-      .text(" rng ")
-      .uint(rng.state())
-      .end();
+  chatrl::demos::learn_and_print(car, agent, rng, NUM_EPISODES, mc::MAX_EPISODE_STEPS);
   return 0;
 }
