@@ -10,7 +10,7 @@
 // Domain edges are total: results saturate under either overflow policy, log(x <= 0) = min(),
 // sqrt(x < 0) = 0, atan2(0, 0) = 0.
 // Cost (Q16.16): exp ~ 10 multiplies; log one 64-bit divide + 7 multiplies; sin/cos ~ 16 multiplies;
-// atan2 ~ 30 shift-adds.
+// atan2 ~ 21 shift-add steps of CORDIC's 30 (stopped once the rounded answer is known).
 #pragma once
 
 #include "chatrl/fixed.hpp"
@@ -286,12 +286,30 @@ inline constexpr auto ATAN_REST_Q30 = [] {
 }  // namespace detail
 
 /// Angle of (x, y) in radians, in (-pi, pi]; atan2(0, 0) = 0.
+/// The 30 CORDIC steps, stopped as soon as the answer is known (the same value as all 30, for every input and
+/// format: tests/core/test_fixed_math.cpp). After step n the steps left move z by at most ATAN_REST_Q30[n], and
+/// above -pi the clamp and from_q30 (a rounding shift, then saturation) are monotone in z: when z - rest and
+/// z + rest give one value, the full CORDIC gives it too. Q16.16 checks after 20, 22, 24 and 26 steps, where the
+/// rest is under 1/8, 1/32, 1/128 and 1/512 LSB: about 21 steps on average instead of 30.
 template <class R, int F, class O, class Rd>
 constexpr Fixed<R, F, O, Rd> atan2(Fixed<R, F, O, Rd> y, Fixed<R, F, O, Rd> x) noexcept {
   using Fx = Fixed<R, F, O, Rd>;
   if (x.raw() == 0 && y.raw() == 0) return Fx{};
   detail::Cordic c(x.raw(), y.raw());
-  for (int i = 0; i < detail::CORDIC_STEPS; ++i) c.step(i);
+  constexpr int FIRST_CHECK = F + 4 < detail::CORDIC_STEPS ? F + 4 : detail::CORDIC_STEPS;
+  int i = 0;
+  for (; i < FIRST_CHECK; ++i) c.step(i);
+  for (; i < detail::CORDIC_STEPS; i += 2) {
+    if (i <= F + 10) {
+      const std::int64_t rest = detail::ATAN_REST_Q30[static_cast<std::size_t>(i)];
+      if (c.z - rest > -detail::PI_Q30) {
+        const Fx lo = detail::from_q30<Fx>(detail::angle_in_pi(c.z - rest));
+        if (lo == detail::from_q30<Fx>(detail::angle_in_pi(c.z + rest))) return lo;
+      }
+    }
+    c.step(i);
+    if (i + 1 < detail::CORDIC_STEPS) c.step(i + 1);
+  }
   return detail::from_q30<Fx>(detail::angle_in_pi(c.z));
 }
 

@@ -331,6 +331,16 @@ TEST_CASE("players: INV_BOUND brackets every congestion term", "[keepaway][playe
     REQUIRE(lo <= v);
     REQUIRE(v <= hi);
   }
+  // Every bucket starts where inv_bucket says it does, the last one ends at 2^64, and the table is non-increasing.
+  for (std::size_t b = 0; b < Pl::INV_BUCKETS; ++b) {
+    CAPTURE(b);
+    const std::uint64_t s0 = Pl::inv_bucket_start(b);
+    REQUIRE(Pl::inv_bucket(s0) == b);
+    if (b > 0) REQUIRE(Pl::inv_bucket(s0 - 1) == b - 1);
+    REQUIRE(Pl::INV_BOUND[b + 1] <= Pl::INV_BOUND[b]);
+  }
+  REQUIRE(Pl::inv_bucket(~std::uint64_t{0}) == Pl::INV_BUCKETS - 1);
+  REQUIRE(Pl::INV_BOUND[Pl::INV_BUCKETS] == 0);
   // Bucket edges along an axis: s = x^2 for x through every power of two and its neighbours.
   for (int e = 0; e < 31; ++e) {
     for (std::int64_t x : {(std::int64_t{1} << e) - 1, std::int64_t{1} << e, (std::int64_t{1} << e) + 1}) {

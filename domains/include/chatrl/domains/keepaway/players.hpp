@@ -236,27 +236,41 @@ class Players {
     Vec2<S> ball_vel = w.ball.vel;
     for (std::size_t j = 0; j < NUM_PLAYERS; ++j)
       if (j != i && norm2(w.players[j].pos - w.ball.pos) <= P::KICKABLE_AREA_M * P::KICKABLE_AREA_M) ball_vel = {};
-    bool turn_model = false;  // dir and the turn thresholds, computed on first need
+    // Turning, then dashing t - turns cycles, covers |d| = dd less the reach, where turns is 0 if cb = cos(bearing)
+    // >= c0, else 1 if cb >= c1, else 2 if cb >= c2, else 3. Decided as "turns <= most", for the most turns the
+    // dashes left can afford: each threshold (and the body direction behind cb) is formed only when that test
+    // reaches it, once per call. The same answer as forming all of them first.
     Vec2<S> dir{};
-    S c0{}, c1{}, c2{};
-    // Turning, then dashing t - turns cycles, covers |d| = dd less the reach.
+    S speed{}, cap1{}, c1{}, c2{};
+    int formed = 0;  // 1: dir; 2: and c1; 3: and c2
     auto turn_then_dash = [&](int t, Vec2<S> d, S dd) noexcept {
-      if (!turn_model) {
-        turn_model = true;
+      int most = -1;  // the most turns after which t - turns >= 1 dashes still cover dd - reach
+      for (int k = 0; k <= 3 && t - k >= 1 && Kin::DASH_DIST[static_cast<std::size_t>(t - k)] >= dd - reach; ++k) most = k;
+      if (most < 0) return false;
+      if (most == 3) return true;
+      if (formed < 1) {
+        formed = 1;
         dir = polar(S::one(), p.angle);
-        const S speed = norm(p.vel);
-        // The most one turn gives, pi / (1 + 5 |v|), and two (the second at the decayed speed; 5 |v| x 0.4 rounds
-        // once, as (1 + 5 |v| x 0.4) is not turn_divisor(|v| x 0.4) in Fixed).
-        const S cap1 = P::PI / turn_divisor(speed);
-        const S cap2 = cap1 + P::PI / (S::one() + P::INERTIA_MOMENT * speed * P::PLAYER_DECAY);
-        c0 = when_to_turn_cos();
-        c1 = cos(min(cap1, P::PI));
-        c2 = cos(min(cap2, P::PI));
       }
       const S cb = dot(dir, d) / dd;
-      const int turns = cb >= c0 ? 0 : (cb >= c1 ? 1 : (cb >= c2 ? 2 : 3));
-      const int n = t - turns;
-      return n >= 1 && Kin::DASH_DIST[static_cast<std::size_t>(n)] >= dd - reach;
+      if (cb >= when_to_turn_cos()) return true;
+      if (most < 1) return false;
+      if (formed < 2) {
+        formed = 2;
+        speed = norm(p.vel);
+        cap1 = P::PI / turn_divisor(speed);  // the most one turn gives, pi / (1 + 5 |v|)
+        c1 = cos(min(cap1, P::PI));
+      }
+      if (cb >= c1) return true;
+      if (most < 2) return false;
+      if (formed < 3) {
+        formed = 3;
+        // and two (the second at the decayed speed; 5 |v| x 0.4 rounds once, as (1 + 5 |v| x 0.4) is not
+        // turn_divisor(|v| x 0.4) in Fixed)
+        const S cap2 = cap1 + P::PI / (S::one() + P::INERTIA_MOMENT * speed * P::PLAYER_DECAY);
+        c2 = cos(min(cap2, P::PI));
+      }
+      return cb >= c2;
     };
     if constexpr (is_fixed_v<S>) {
       if (rollout_fits(w.ball.pos, ball_vel, p.pos, p.vel)) {
@@ -855,7 +869,7 @@ class Players {
       // its type's initialiser anyway). A keeper's bound sums leave its own term out of the all-player sums
       // (exact integer sums).
       std::array<bool, N> open{}, exact{};
-      std::array<std::array<std::int64_t, NUM_PLAYERS>, N> lo, hi;
+      std::array<std::array<std::int32_t, NUM_PLAYERS>, N> lo, hi;
       std::array<std::int64_t, N> lo_all, hi_all;
       std::array<std::array<S, NUM_PLAYERS>, N> inv;
       const bool fits = open_fits_from(w, from);  // the grid points always fit (GRID_FITS)
@@ -875,7 +889,9 @@ class Players {
         if (!open[k]) continue;
         lo_all[k] = hi_all[k] = 0;
         for (std::size_t j = 0; j < NUM_PLAYERS; ++j) {
-          inv_bounds_of(dx2[j][k / 5] + dy2[j][k % 5], lo[k][j], hi[k][j]);
+          const std::size_t b = inv_bucket(dx2[j][k / 5] + dy2[j][k % 5]);
+          hi[k][j] = INV_BOUND[b];
+          lo[k][j] = INV_BOUND[b + 1];
           lo_all[k] += lo[k][j];
           hi_all[k] += hi[k][j];
         }
@@ -945,36 +961,31 @@ class Players {
       return false;
     }
   }
-  /// Raw bounds lo <= inv_dist_of(d).raw() <= hi from INV_BOUND: s in [2^48, 2^64) has lo = 0.
+  /// Raw bounds lo <= inv_dist_of(d).raw() <= hi from INV_BOUND.
   static void inv_bounds(Vec2<S> d, std::int64_t& lo, std::int64_t& hi) noexcept {
     const std::int64_t x = d.x.raw(), y = d.y.raw();
-    inv_bounds_of(static_cast<std::uint64_t>(x * x) + static_cast<std::uint64_t>(y * y), lo, hi);  // s as norm()
-  }
-  /// inv_bounds of the raw squared length s.
-  static void inv_bounds_of(std::uint64_t s, std::int64_t& lo, std::int64_t& hi) noexcept {
-    const std::size_t b = inv_bucket(s);
+    const std::size_t b = inv_bucket(static_cast<std::uint64_t>(x * x) + static_cast<std::uint64_t>(y * y));  // s as norm()
     hi = INV_BOUND[b];
-    lo = b + 1 < INV_BOUND.size() ? INV_BOUND[b + 1] : 0;
+    lo = INV_BOUND[b + 1];
   }
-  /// Bucket of s: s itself below 32, then 16 per octave up to 2^48, then the last (INV_BUCKETS - 1).
-  static constexpr std::size_t INV_BUCKETS = 32 + 43 * 16 + 1;
+  /// Bucket of the raw squared length s, 16 per octave and branch-free: with e the top bit of s | 16 (e >= 4),
+  /// 16 (e - 4) + (s >> (e - 4)), which is s itself below 32 and grows by 16 an octave up to 975 at 2^64.
+  static constexpr std::size_t INV_BUCKETS = 16 * 59 + 32;
   static constexpr std::size_t inv_bucket(std::uint64_t s) noexcept {
-    if (s < 32) return static_cast<std::size_t>(s);
-    const int e = chatrl::detail::msb_index(s);
-    if (e >= 48) return INV_BUCKETS - 1;
-    return 32 + static_cast<std::size_t>(e - 5) * 16 + static_cast<std::size_t>((s >> (e - 4)) - 16);
+    const int e4 = 63 - 4 - __builtin_clzll(s | 16);
+    return 16 * static_cast<std::size_t>(e4) + static_cast<std::size_t>(s >> e4);
   }
   /// The smallest s of bucket b.
   static constexpr std::uint64_t inv_bucket_start(std::size_t b) noexcept {
-    if (b < 32) return b;
-    const std::size_t e = (b - 32) / 16 + 5, m = (b - 32) % 16 + 16;
-    return static_cast<std::uint64_t>(m) << (e - 4);
+    if (b < 16) return b;
+    return static_cast<std::uint64_t>(b % 16 + 16) << (b / 16 - 1);
   }
   /// inv_dist_of at each bucket's start (raw): by monotonicity the most any s of the bucket gives, and the
-  /// next bucket's entry the least. Fixed only (raw values); 721 x 8 B.
+  /// next bucket's entry the least (the entry past the last bucket is 0). Fixed only (raw values, at most
+  /// 1 / 0.01 m); 977 x 4 B.
   static constexpr auto INV_BOUND = [] {
     if constexpr (prunes_open_grid()) {
-      std::array<std::int64_t, INV_BUCKETS> t{};
+      std::array<std::int32_t, INV_BUCKETS + 1> t{};
       for (std::size_t b = 0; b < INV_BUCKETS; ++b) {
         const std::uint64_t s0 = inv_bucket_start(b);
         S dj = S::from_wide_raw(static_cast<std::int64_t>(chatrl::detail::isqrt_round(s0)));  // norm() of s0
