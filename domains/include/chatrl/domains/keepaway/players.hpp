@@ -282,7 +282,7 @@ class Players {
         constexpr int F = S::FRAC_BITS;
         const std::int64_t bpx = w.ball.pos.x.raw(), bpy = w.ball.pos.y.raw(), bvx = ball_vel.x.raw(), bvy = ball_vel.y.raw();
         const std::int64_t ppx = p.pos.x.raw(), ppy = p.pos.y.raw(), pvx = p.vel.x.raw(), pvy = p.vel.y.raw();
-        for (int t = 0; t <= last_t; ++t) {
+        for (int t = first_candidate(bpx - ppx, bpy - ppy, bvx, bvy, pvx, pvy, last_t); t <= last_t; ++t) {
           const auto ti = static_cast<std::size_t>(t);
           const std::int64_t br = Kin::BALL_ROLL[ti].raw(), pr = Kin::PLAYER_ROLL[ti].raw();
           const std::int64_t bx = bpx + chatrl::detail::shift_round<Rd>(bvx * br, F);
@@ -316,6 +316,42 @@ class Players {
       if (turn_then_dash(t, d, dd)) return {t, b};
     }
     return no_arrival(w, p, ball_vel, last_t);
+  }
+
+  /// Fixed, raw roll-out of intercept_of: the first t <= last_t (last_t + 1 if none) whose squared-distance test
+  /// can pass, by a lower bound on either axis. The loop's dx at t is dx0 + (bvx br - pvx pr) / 2^F to within
+  /// 1 LSB (two rounded products, 1/2 LSB each to nearest, under 1 each for the other roundings: 2 LSB is taken),
+  /// so |dx| >= |dx0| - (|bvx| br + |pvx| pr) / 2^F - 2; the test dx^2 + dy^2 <= R^2 + R (R = reach + DASH_DIST[t])
+  /// needs |dx| <= R on both axes. That bound falls and R grows with t (the roll tables rise), so the t that
+  /// cannot pass come first, and a binary search finds the first that can: 5 probes instead of the loop's steps
+  /// before it. Every t it skips fails the loop's own test; the answer is the same.
+  static int first_candidate(std::int64_t dx0, std::int64_t dy0, std::int64_t bvx, std::int64_t bvy, std::int64_t pvx,
+                             std::int64_t pvy, int last_t) noexcept {
+    constexpr int F = S::FRAC_BITS;
+    static constexpr std::array<std::int64_t, K::INTERCEPT_HORIZON + 1> LIMIT = [] {
+      std::array<std::int64_t, K::INTERCEPT_HORIZON + 1> a{};
+      for (std::size_t t = 0; t < a.size(); ++t)
+        a[t] = (std::int64_t{reach_m().raw()} + Kin::DASH_DIST[t].raw() + 2) * (std::int64_t{1} << F);
+      return a;
+    }();
+    auto mag = [](std::int64_t v) { return v < 0 ? -v : v; };
+    const std::int64_t ax = mag(dx0) * (std::int64_t{1} << F), ay = mag(dy0) * (std::int64_t{1} << F);
+    const std::int64_t bx = mag(bvx), by = mag(bvy), qx = mag(pvx), qy = mag(pvy);
+    const auto cannot = [&](int t) {
+      const auto ti = static_cast<std::size_t>(t);
+      const std::int64_t br = Kin::BALL_ROLL[ti].raw(), pr = Kin::PLAYER_ROLL[ti].raw();
+      return ax - bx * br - qx * pr > LIMIT[ti] || ay - by * br - qy * pr > LIMIT[ti];
+    };
+    int lo = 0, hi = last_t + 1;  // cannot(t) for every t < lo; hi: last_t + 1 or a t that can
+    while (lo < hi) {
+      const int mid = (lo + hi) / 2;
+      if (cannot(mid)) {
+        lo = mid + 1;
+      } else {
+        hi = mid;
+      }
+    }
+    return lo;
   }
 
   /// intercept_of's answer when no t <= last_t arrives: NOT_FASTEST for a search stopped before the horizon, else
