@@ -136,6 +136,12 @@ class Players {
   /// dist_change quantised to 0.02 d and dir_change to 0.1 deg. Deterministic given the true state.
   static World<S, T> perceive(const World<S, T>& w, std::size_t i, const Rules<S>& rules) noexcept {
     World<S, T> v = w;
+    v.ball = perceive_ball(w, i, rules);
+    return v;
+  }
+  /// perceive(w, i, rules).ball without copying the world.
+  static Body<S> perceive_ball(const World<S, T>& w, std::size_t i, const Rules<S>& rules) noexcept {
+    Body<S> v = w.ball;
     if (!rules.quantised_vision) return v;
     const Body<S>& p = w.players[i];
     const Vec2<S> rel = w.ball.pos - p.pos;
@@ -143,7 +149,7 @@ class Players {
     if (d < S::from_ratio(1, 100)) return v;
     const S tenth = S::from_ratio(1, 10);
     Vec2<S> u{};
-    v.ball.pos = p.pos + seen_offset(rel, d, u);
+    v.pos = p.pos + seen_offset(rel, d, u);
     const Vec2<S> n{-u.y, u.x};
     const Vec2<S> vrel = w.ball.vel - p.vel;
     const S step_r = S::from_ratio(2, 100) * d;
@@ -151,7 +157,7 @@ class Players {
     const S vr_q = step_r > S{} ? S::from_int((vr / step_r).round_to_int()) * step_r : vr;
     const S rate_deg = vt / d * P::DEG_PER_RAD;  // deg per cycle
     const S vt_q = S::from_int((rate_deg / tenth).round_to_int()) * tenth * P::RAD_PER_DEG * d;
-    v.ball.vel = p.vel + u * vr_q + n * vt_q;
+    v.vel = p.vel + u * vr_q + n * vt_q;
     return v;
   }
 
@@ -1151,7 +1157,7 @@ class Players {
   /// one cycle with the player's own kick added (the server's ball update without noise, others' kicks unknown).
   static void update_belief(const World<S, T>& w, std::size_t i, const Rules<S>& rules, BallBelief<S>& b) noexcept {
     if (!rules.see_cadence || !b.valid || sees(w.time, i)) {
-      b.ball = perceive(w, i, rules).ball;
+      b.ball = perceive_ball(w, i, rules);
     } else if (b.heard_time == w.time) {
       b.ball = b.heard;  // KA makeSayMessage: the passer's predicted ball, heard one cycle later
     } else {
