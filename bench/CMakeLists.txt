@@ -44,4 +44,11 @@ if(CHATRL_BUILD_TESTS)
            COMMAND ${CMAKE_COMMAND} -E env sh -c "b='$<TARGET_FILE:chat-bench>' && $b eval --domain keepaway --keepers 4 --takers 3 --policy hand --episodes 20 --json --kwy t43.kwy > t43.json && grep -q '\"keepers\": 4, \"takers\": 3, \"region_m\": 20' t43.json && head -3 t43.kwy | tr '\\n' '|' | grep -q '^# Keepers: 4|# Takers:  3|# Region:  20 x 20|$' && $b learn --domain keepaway --keepers 5 --takers 4 --region 30 --hours 0.05 --trials 1 --json --kwy t54.kwy > t54.json && grep -q '\"keepers\": 5, \"takers\": 4, \"region_m\": 30' t54.json && grep -q '^# Region:  30 x 30$' t54.kwy && { $b eval --domain keepaway --keepers 4 --takers 2 2> t42.err; test $? -eq 2; } && grep -q 'the compiled games are 3v2, 4v3 and 5v4' t42.err"
            WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(bench:keepaway-team PROPERTIES TIMEOUT 120 LABELS bench)
+  # Small-memory learning (issue 22 item 4): --memory 256 --tables shared and --table-log2 8 run and say their sizes
+  # (Keepaway's learners below 64 KiB, Mario's agent below 32 KiB); 4v3 with a small table and an odd log2 are
+  # refused with exit 2.
+  add_test(NAME bench:small-memory
+           COMMAND ${CMAKE_COMMAND} -E env sh -c "b='$<TARGET_FILE:chat-bench>' && $b learn --domain keepaway --memory 256 --tables shared --hours 0.05 --trials 1 --json > k.json && grep -q '\"tables\": \"shared\", \"memory\": 256, \"keepers_bytes\": [1-5][0-9][0-9][0-9][0-9],' k.json && $b learn --domain mario --table-log2 8 --episodes 5 --trials 1 --json > m.json && grep -q '\"table_entries\": 256, \"table_bytes\": 12288, \"agent_bytes\": [1-2][0-9][0-9][0-9][0-9],' m.json && { $b learn --domain keepaway --keepers 4 --takers 3 --memory 256 2> k43.err; test $? -eq 2; } && grep -q 'smaller tables are built for 3v2 only' k43.err && { $b learn --domain mario --table-log2 9 2> m9.err; test $? -eq 2; } && grep -q 'must be 8, 10, 12, 14, 16 or 18' m9.err"
+           WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(bench:small-memory PROPERTIES TIMEOUT 120 LABELS bench)
 endif()

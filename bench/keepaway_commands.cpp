@@ -220,6 +220,7 @@ struct LearnOptions {
   Perception perception;
   bool fixed;
   ka::KeeperTables tables;
+  std::size_t memory;  ///< weights per action in each table (--memory; 3v2 only below the default)
   std::string kwy_path, svg_path, rcg_path;
   std::string real_dir;
   std::vector<RealHour> real_hours;  ///< --real DIR: the real server's learning run
@@ -233,6 +234,7 @@ struct Trial {
   double wall_s = 0, sim_h = 0;
   std::string kwy;
   std::shared_ptr<chatrl::host_io::StagedFile> rcg;  ///< trial 0 with --rcg: the game log, published by report()
+  std::size_t keepers_bytes = 0;  ///< sizeof the keepers' learners (their weight tables and traces)
 };
 
 template <class S, class Keepers>
@@ -242,6 +244,7 @@ Trial run_learning_trial_with(const LearnOptions& o, std::int64_t trial, bool wa
   o.perception.apply(game->sim().rules_mut());
   auto keepers = std::make_unique<Keepers>(Keepers::params_of(o.params), seed);  // ~0.9 MB: on the heap
   Trial t;
+  t.keepers_bytes = sizeof(Keepers);
   if (want_kwy) t.kwy = ka::kwy_header<typename Keepers::Team>();
   const auto log = open_rcg(trial == 0 ? o.rcg_path : std::string(), *game);
   const auto limit = static_cast<std::int64_t>(o.hours * static_cast<double>(ka::CYCLES_PER_HOUR));
@@ -262,13 +265,25 @@ Trial run_learning_trial_with(const LearnOptions& o, std::int64_t trial, bool wa
   return t;
 }
 
+template <class S, class W, class T, std::size_t Memory>
+Trial run_learning_trial_sized(const LearnOptions& o, std::int64_t trial, bool want_kwy, runner::Counter& cycles) {
+  if (o.tables == ka::KeeperTables::shared)
+    return run_learning_trial_with<S, ka::LearningKeepers<W, Memory, ka::KeeperTables::shared, T>>(o, trial, want_kwy,
+                                                                                                  cycles);
+  return run_learning_trial_with<S, ka::LearningKeepers<W, Memory, ka::KeeperTables::per_keeper, T>>(o, trial, want_kwy,
+                                                                                                    cycles);
+}
+
+/// The table sizes --memory offers (weights per action): the default, and three smaller ones for the small-memory
+/// question of issue 22 (the MCU demos use 1,024); 3v2 only below the default, which parse() checks.
 template <class S, class W, class T = ka::Team3v2>
 Trial run_learning_trial(const LearnOptions& o, std::int64_t trial, bool want_kwy, runner::Counter& cycles) {
-  if (o.tables == ka::KeeperTables::shared)
-    return run_learning_trial_with<S, ka::LearningKeepers<W, ka::DEFAULT_MEMORY, ka::KeeperTables::shared, T>>(
-        o, trial, want_kwy, cycles);
-  return run_learning_trial_with<S, ka::LearningKeepers<W, ka::DEFAULT_MEMORY, ka::KeeperTables::per_keeper, T>>(
-      o, trial, want_kwy, cycles);
+  if constexpr (std::is_same_v<T, ka::Team3v2>) {
+    if (o.memory == 4096) return run_learning_trial_sized<S, W, T, 4096>(o, trial, want_kwy, cycles);
+    if (o.memory == 1024) return run_learning_trial_sized<S, W, T, 1024>(o, trial, want_kwy, cycles);
+    if (o.memory == 256) return run_learning_trial_sized<S, W, T, 256>(o, trial, want_kwy, cycles);
+  }
+  return run_learning_trial_sized<S, W, T, ka::DEFAULT_MEMORY>(o, trial, want_kwy, cycles);
 }
 
 /// Mean episode duration per simulated hour (episodes binned by their start time), hours [0, H).
@@ -321,11 +336,11 @@ struct KeepawayLearn {
         "usage: chat-bench learn --domain keepaway --method no-prior [--hours H=20] [--trials K=5] [--seed S=1]\n"
         "         [--params paper|framework] [--era v19|2003] [--vision quantised|exact|all] [--see cycle|150ms=150ms]\n"
         "         [--held-ball-belief off|on=off] [--scalar fixed|double] [--tables per-keeper|shared=per-keeper]\n"
-        "         [--threads T=2] [--kwy FILE] [--rcg FILE] [--svg FILE] [--real DIR] [--json]\n"
-        "         [--keepers 3|4|5=3 --takers N-1 --region 20|30=20]\n"
+        "         [--memory 16384|4096|1024|256=16384] [--threads T=2] [--kwy FILE] [--rcg FILE] [--svg FILE]\n"
+        "         [--real DIR] [--json] [--keepers 3|4|5=3 --takers N-1 --region 20|30=20]\n"
         "SMDP SARSA keepers (13 variables x 32 tilings; N v M: 4N + 2M - 3); paper: alpha 0.05, epsilon 0.1; framework: alpha 0.125,\n"
         "epsilon 0.01; gamma 1, lambda 0. --tables shared: one weight table for the three keepers (the framework's\n"
-        "hive mind). Curves: mean duration per simulated hour, and the winsum 1000 0.01 curve. --rcg FILE: the first\n"
+        "hive mind). --memory: weights per action in each table (3v2 only below 16384; the MCU demos use 1024). Curves: mean duration per simulated hour, and the winsum 1000 0.01 curve. --rcg FILE: the first\n"
         "trial's soccer-server game log (3v2; about 2 KB per cycle, 1.4 GB for 20 h). --real DIR: the real server's learning run (DIR/learning_by_hour.csv) on\n"
         "the plot and in the JSON.\n";
   }
@@ -343,6 +358,7 @@ struct KeepawayLearn {
     o.fixed = args.choice("scalar", "fixed", {"fixed", "double"}) == "fixed";
     o.tables = args.choice("tables", "per-keeper", {"per-keeper", "shared"}) == "shared" ? ka::KeeperTables::shared
                                                                                           : ka::KeeperTables::per_keeper;
+    o.memory = static_cast<std::size_t>(std::stoull(args.choice("memory", "16384", {"16384", "4096", "1024", "256"})));
     o.kwy_path = args.str("kwy", "");
     o.rcg_path = args.str("rcg", "");
     o.svg_path = args.str("svg", "");
@@ -350,6 +366,8 @@ struct KeepawayLearn {
     o.json = args.flag("json");
     o.team = parse_team(args);
     check_rcg(o.rcg_path, o.team);
+    if (o.memory != ka::DEFAULT_MEMORY && !o.team.is_default())
+      throw UsageError("--memory " + std::to_string(o.memory) + ": smaller tables are built for 3v2 only (--keepers 3)");
     if (!o.real_dir.empty()) o.real_hours = read_real_learning(o.real_dir);  // checked before the run
     args.reject_unused();
     return o;
@@ -467,11 +485,12 @@ struct KeepawayLearn {
         takeover.push_back(static_cast<double>(t.taken) / static_cast<double>(t.duration_s.size()));
       }
       std::printf("{\"domain\": \"keepaway\", %s\"method\": \"no-prior\", \"params\": \"%s\", \"era\": \"%s\", "
-                  "\"vision\": \"%s\", \"see\": \"%s\",%s \"scalar\": \"%s\", \"tables\": \"%s\", \"hours\": %s, \"trials\": %lld, "
-                  "\"seed\": %llu,\n",
+                  "\"vision\": \"%s\", \"see\": \"%s\",%s \"scalar\": \"%s\", \"tables\": \"%s\", \"memory\": %zu, "
+                  "\"keepers_bytes\": %zu, \"hours\": %s, \"trials\": %lld, \"seed\": %llu,\n",
                   o.team.json().c_str(), ka::to_string(o.params), ka::to_string(o.era), o.perception.vision.c_str(), o.perception.see_150ms ? "150ms" : "cycle",
                   o.perception.held_ball_belief ? " \"held_ball_belief\": \"on\"," : "",
-                  o.fixed ? "fixed" : "double", ka::to_string(o.tables), json_number(o.hours).c_str(), static_cast<long long>(o.trials),
+                  o.fixed ? "fixed" : "double", ka::to_string(o.tables), o.memory, trials[0].keepers_bytes,
+                  json_number(o.hours).c_str(), static_cast<long long>(o.trials),
                   static_cast<unsigned long long>(o.seed));
       std::printf(" \"curve\": %s,\n \"curve_winsum\": %s,\n", curve.c_str(), winsum.c_str());
       std::printf(" \"mean_hourly_duration_s\": %s,\n", json_array(mean_hourly).c_str());
@@ -491,9 +510,10 @@ struct KeepawayLearn {
       std::printf(" \"simulated_hours_per_s_per_core\": %s, \"wall_s\": %s}\n", json_number(speed).c_str(),
                   json_number(wall).c_str());
     } else {
-      std::printf("Keepaway %s SMDP SARSA, %s parameters, %s rules, %s tables, %lld trials of %.1f h\n\n",
-                  team_name(o.team).c_str(), ka::to_string(o.params), ka::to_string(o.era), ka::to_string(o.tables), static_cast<long long>(o.trials),
-                  o.hours);
+      std::printf("Keepaway %s SMDP SARSA, %s parameters, %s rules, %s tables of %zu weights per action (%zu B of "
+                  "learners), %lld trials of %.1f h\n\n",
+                  team_name(o.team).c_str(), ka::to_string(o.params), ka::to_string(o.era), ka::to_string(o.tables),
+                  o.memory, trials[0].keepers_bytes, static_cast<long long>(o.trials), o.hours);
       std::printf("| hour | mean duration (s) |\n|---|---|\n");
       for (int h = 0; h < hours; ++h) std::printf("| %d | %s |\n", h, fmt1(mean_hourly[static_cast<std::size_t>(h)]).c_str());
       std::printf("\narea %.1f s h (sd %.1f), first 5 h %.1f s h, final hour %.2f s; %.1f simulated h/s per core\n",

@@ -24,14 +24,17 @@ command -v python3 >/dev/null 2>&1 || die "python3 not found"
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
 
-# strip F: the JSON file F without any key that measures wall-clock time, re-serialised with sorted keys
+# strip F: the JSON file F without any key that measures wall-clock time or how the run was built (memory,
+# keepers_bytes), re-serialised with sorted keys
 strip() {
   python3 - "$1" <<'PY'
 import json, re, sys
 wall = re.compile(r'(^|_)wall(_|$)|per_s|speed|seconds_wall|elapsed')
+# fields that say how the run was built, not what it simulated (sizeof differs by host; the table size is an echo)
+built = {'memory', 'keepers_bytes'}
 def clean(v):
     if isinstance(v, dict):
-        return {k: clean(x) for k, x in v.items() if not wall.search(k)}
+        return {k: clean(x) for k, x in v.items() if not wall.search(k) and k not in built}
     if isinstance(v, list):
         return [clean(x) for x in v]
     return v

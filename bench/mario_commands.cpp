@@ -64,6 +64,7 @@ double engine_speed(std::int64_t episodes, std::uint64_t seed, std::int32_t diff
 struct LearnCurve {
   std::vector<double> scores, wins, ticks;
   double seconds = 0;
+  std::size_t agent_bytes = 0;  ///< sizeof the agent: its Q-table, the learner's trace index and scratch
 };
 
 template <std::size_t Memory>
@@ -81,6 +82,7 @@ struct LearnRun {
     Pcg32 rng(seed, AGENT_STREAM + static_cast<std::uint64_t>(t));
     auto agent = std::make_unique<Agent>(p, EpsilonGreedy<Unit>(Unit::from_double(epsilon), ties), rng);
     Curve c;
+    c.agent_bytes = sizeof(Agent);
     const auto t0 = std::chrono::steady_clock::now();
     for (std::int64_t e = 0; e < episodes; ++e) {
       const auto r = mario::run_episode(*env, level, *agent);
@@ -109,7 +111,7 @@ struct MarioLearn {
   static const char* help() {
     return
         "usage: chat-bench learn --domain mario [--method no-prior] [--episodes N=3000] [--trials K=5] [--seed S=1]\n"
-        "         [--block B=1000] [--level-seed L=0] [--difficulty D=0] [--table-log2 12|14|16|18=16]\n"
+        "         [--block B=1000] [--level-seed L=0] [--difficulty D=0] [--table-log2 8|10|12|14|16|18=16]\n"
         "         [--alpha A=0.003125] [--epsilon E=0.1] [--gamma G=0.9] [--ties random|lowest=random]\n"
         "         [--threads T=2] [--json]\n"
         "Q-learning on the 27-feature state hashed into 2^table-log2 entries per action, one fixed level.\n";
@@ -123,7 +125,7 @@ struct MarioLearn {
     o.block = args.integer("block", 1000, 1, 10000000);
     const auto level_seed = static_cast<std::uint64_t>(args.integer("level-seed", 0, 0, INT64_MAX));
     const auto difficulty = static_cast<std::int32_t>(args.integer("difficulty", 0, 0, 30));
-    o.table_log2 = args.integer("table-log2", 16, 12, 18);
+    o.table_log2 = args.integer("table-log2", 16, 8, 18);
     o.alpha = args.real("alpha", 1.0 / 320.0, 0.0, 1.0);
     o.epsilon = args.real("epsilon", 0.1, 0.0, 1.0);
     o.gamma = args.real("gamma", 0.9, 0.0, 1.0);
@@ -132,7 +134,7 @@ struct MarioLearn {
     o.json = args.flag("json");
     args.reject_unused();
     if (o.table_log2 % 2 != 0)
-      throw UsageError("--table-log2 must be 12, 14, 16 or 18, got " + std::to_string(o.table_log2));
+      throw UsageError("--table-log2 must be 8, 10, 12, 14, 16 or 18, got " + std::to_string(o.table_log2));
     o.ties = ties == "random" ? mario::TieBreak::random : mario::TieBreak::lowest;
     auto level = std::make_shared<mario::Level>();
     mario::generate_level(*level, {level_seed, difficulty, mario::MAX_LENGTH_TILES, true});
@@ -152,6 +154,8 @@ struct MarioLearn {
   }
   static Trial run_trial(const Options& o, std::int64_t t, runner::Counter& done) {
     switch (o.table_log2) {
+      case 8: return trial_with<std::size_t{1} << 8>(o, t, done);
+      case 10: return trial_with<std::size_t{1} << 10>(o, t, done);
       case 12: return trial_with<std::size_t{1} << 12>(o, t, done);
       case 14: return trial_with<std::size_t{1} << 14>(o, t, done);
       case 16: return trial_with<std::size_t{1} << 16>(o, t, done);
@@ -161,6 +165,8 @@ struct MarioLearn {
   /// The table's entries per action and the agent's RAM (mario::RAM_BYTES) at --table-log2.
   static std::pair<std::size_t, std::size_t> table_size(const Options& o) {
     switch (o.table_log2) {
+      case 8: return {std::size_t{1} << 8, mario::RAM_BYTES<Q16_16, std::size_t{1} << 8>};
+      case 10: return {std::size_t{1} << 10, mario::RAM_BYTES<Q16_16, std::size_t{1} << 10>};
       case 12: return {std::size_t{1} << 12, mario::RAM_BYTES<Q16_16, std::size_t{1} << 12>};
       case 14: return {std::size_t{1} << 14, mario::RAM_BYTES<Q16_16, std::size_t{1} << 14>};
       case 16: return {std::size_t{1} << 16, mario::RAM_BYTES<Q16_16, std::size_t{1} << 16>};
@@ -196,10 +202,10 @@ struct MarioLearn {
     const double rate = secs > 0 ? ticks / secs : 0.0;
     if (o.json) {
       std::printf("{\"domain\": \"mario\", \"method\": \"no-prior\", \"episodes\": %lld, \"trials\": %lld, \"seed\": %llu, "
-                  "\"block\": %lld, %s, \"table_entries\": %zu, \"table_bytes\": %zu, \"alpha\": %s, \"epsilon\": %s, "
-                  "\"gamma\": %s, \"ties\": \"%s\",\n",
+                  "\"block\": %lld, %s, \"table_entries\": %zu, \"table_bytes\": %zu, \"agent_bytes\": %zu, \"alpha\": %s, "
+                  "\"epsilon\": %s, \"gamma\": %s, \"ties\": \"%s\",\n",
                   static_cast<long long>(episodes), static_cast<long long>(trials), static_cast<unsigned long long>(seed),
-                  static_cast<long long>(block), o.level_text.c_str(), entries, ram_bytes,
+                  static_cast<long long>(block), o.level_text.c_str(), entries, ram_bytes, curves[0].agent_bytes,
                   json_number(alpha).c_str(), json_number(epsilon).c_str(), json_number(gamma).c_str(),
                   ties == mario::TieBreak::random ? "random" : "lowest");
       std::printf(" \"mean_score_last_block\": %s, \"std_score_last_block\": %s, \"block_mean_score\": %s, "
