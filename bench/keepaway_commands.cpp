@@ -265,13 +265,16 @@ Trial run_learning_trial_with(const LearnOptions& o, std::int64_t trial, bool wa
   return t;
 }
 
+/// Memory weights per action; below the default, the smallest trace list (one state's tiles: the same bits at the
+/// parameter sets' lambda = 0, less RAM), as the small-memory MCU demo has.
 template <class S, class W, class T, std::size_t Memory>
 Trial run_learning_trial_sized(const LearnOptions& o, std::int64_t trial, bool want_kwy, runner::Counter& cycles) {
+  constexpr std::size_t TRACES = Memory == ka::DEFAULT_MEMORY ? ka::TRACE_CAPACITY : ka::ONE_STATE_TRACES<Memory, T>;
   if (o.tables == ka::KeeperTables::shared)
-    return run_learning_trial_with<S, ka::LearningKeepers<W, Memory, ka::KeeperTables::shared, T>>(o, trial, want_kwy,
-                                                                                                  cycles);
-  return run_learning_trial_with<S, ka::LearningKeepers<W, Memory, ka::KeeperTables::per_keeper, T>>(o, trial, want_kwy,
-                                                                                                    cycles);
+    return run_learning_trial_with<S, ka::LearningKeepers<W, Memory, ka::KeeperTables::shared, T, TRACES>>(
+        o, trial, want_kwy, cycles);
+  return run_learning_trial_with<S, ka::LearningKeepers<W, Memory, ka::KeeperTables::per_keeper, T, TRACES>>(
+      o, trial, want_kwy, cycles);
 }
 
 /// The table sizes --memory offers (weights per action): the default, and three smaller ones for the small-memory
@@ -367,7 +370,8 @@ struct KeepawayLearn {
     o.team = parse_team(args);
     check_rcg(o.rcg_path, o.team);
     if (o.memory != ka::DEFAULT_MEMORY && !o.team.is_default())
-      throw UsageError("--memory " + std::to_string(o.memory) + ": smaller tables are built for 3v2 only (--keepers 3)");
+      throw UsageError("--memory " + std::to_string(o.memory) +
+                       ": smaller tables are built for 3v2 only (--keepers 3)");
     if (!o.real_dir.empty()) o.real_hours = read_real_learning(o.real_dir);  // checked before the run
     args.reject_unused();
     return o;

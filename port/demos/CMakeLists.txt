@@ -29,6 +29,8 @@ chatrl_add_program(cartpole-bench SOURCES cartpole_bench.cpp)
 # under 24 KiB of static RAM (small_memory.hpp).
 chatrl_add_program(mountain-car-small-demo SOURCES mountain_car_small_demo.cpp)
 chatrl_add_program(cartpole-small-demo SOURCES cartpole_small_demo.cpp)
+# keepaway-small-demo: Keepaway's smallest learning size measured, 256 shared weights per action.
+chatrl_add_program(keepaway-small-demo SOURCES keepaway_small_demo.cpp)
 # arith-bench: the cost of a 64-bit product, a Q16.16 multiply, a 32-bit division per core (issue 22 item 3).
 chatrl_add_program(arith-bench SOURCES arith_bench.cpp)
 

@@ -5,8 +5,8 @@
 // learner per keeper, 2^10 hashed weights per action) learning NUM_EPISODES episodes from seed SEED. Each episode
 // prints one line of integers: its .kwy fields (episode, start and end cycle, duration; cause 1 = out,
 // 2 = taken), the keepers' decisions so far and the FNV-1a checksum of keeper 0's raw weight table. The host
-// build prints the same bytes (mcu:<cpu>:keepaway-demo). RAM: LearningKeepers<Q16_16, 1024> ~65 KiB, the game
-// ~0.6 KiB, all static; nothing allocates.
+// build prints the same bytes (mcu:<cpu>:keepaway-demo). RAM: LearningKeepers<Q16_16, 1024> 90,632 B (M4), the
+// game ~0.6 KiB, all static; nothing allocates.
 #include "keepaway_demo.hpp"
 
 #include <chatrl/domains/keepaway/agent.hpp>

@@ -56,16 +56,22 @@ constexpr const char* to_string(ParamSet p) noexcept {
   return "invalid params";
 }
 
-/// A keeper's agent spec: SARSA on team T's Keepaway CMAC, weights in W.
-template <class W, std::size_t Memory, class T = Team3v2>
+/// A keeper's agent spec: SARSA on team T's Keepaway CMAC, weights in W, a trace list of TraceCapacity entries.
+template <class W, std::size_t Memory, class T = Team3v2, std::size_t TraceCapacity = TRACE_CAPACITY>
 struct KeeperSpec {
   using Weight = W;
   using Coder = TileCoder<KeepawayCmac<Memory, T>>;
   static constexpr std::size_t NUM_ACTIONS = T::NUM_ACTIONS;
-  static_assert(Coder::NUM_ACTIVE <= keepaway::TRACE_CAPACITY, "lambda = 0 traces hold one state's active tiles");
+  static_assert(Coder::NUM_ACTIVE <= TraceCapacity, "lambda = 0 traces hold one state's active tiles");
   static constexpr LearnerKind LEARNER = LearnerKind::sarsa;
-  static constexpr std::size_t TRACE_CAPACITY = keepaway::TRACE_CAPACITY;
+  static constexpr std::size_t TRACE_CAPACITY = TraceCapacity;
 };
+
+/// The smallest trace list a keeper can have: one state's active tiles. Both parameter sets have lambda = 0, where
+/// the learner's one-step path never reads the list, so a keeper learns the same bits with it as with
+/// TRACE_CAPACITY (the small-memory configurations of port/README.md use it: 608 entries less per keeper in 3v2).
+template <std::size_t Memory, class T = Team3v2>
+inline constexpr std::size_t ONE_STATE_TRACES = TileCoder<KeepawayCmac<Memory, T>>::NUM_ACTIVE;
 
 /// Learning parameters and exploration of a keeper.
 template <class Unit>
@@ -98,13 +104,14 @@ using keeper_table_t = std::conditional_t<Tables == KeeperTables::shared, Shared
 
 /// The team's keepers as a Brain: keeper k's decisions go to agent k. When learning is off, each decision is the
 /// agent's greedy action (random ties) and nothing is learned (the framework's "learned" policy).
-template <class W, std::size_t Memory, KeeperTables Tables, class Selector, class T = Team3v2>
+template <class W, std::size_t Memory, KeeperTables Tables, class Selector, class T = Team3v2,
+          std::size_t TraceCapacity = TRACE_CAPACITY>
 class Keepers : private detail::HiveTable<QFunction<W, T::NUM_ACTIONS, Memory>, Tables> {
   static constexpr int NUM_KEEPERS = T::NUM_KEEPERS;
 
  public:
   using Team = T;
-  using Spec = KeeperSpec<W, Memory, T>;
+  using Spec = KeeperSpec<W, Memory, T, TraceCapacity>;
   using Table = QFunction<W, T::NUM_ACTIONS, Memory>;
   using Agent = chatrl::Agent<Spec, Selector, detail::keeper_table_t<W, Memory, Tables, T>>;
   using Cmac = KeepawayCmac<Memory, T>;
@@ -200,9 +207,9 @@ class Keepers : private detail::HiveTable<QFunction<W, T::NUM_ACTIONS, Memory>, 
 /// Learning with no prior: epsilon-greedy keepers. W: weight and Q format (Q16.16 on the MCU path, Real<double>
 /// as reference); Tables: per keeper or shared.
 template <class W, std::size_t Memory = DEFAULT_MEMORY, KeeperTables Tables = KeeperTables::per_keeper,
-          class T = Team3v2>
-class LearningKeepers : public Keepers<W, Memory, Tables, EpsilonGreedy<unit_t<W>>, T> {
-  using Base = Keepers<W, Memory, Tables, EpsilonGreedy<unit_t<W>>, T>;
+          class T = Team3v2, std::size_t TraceCapacity = TRACE_CAPACITY>
+class LearningKeepers : public Keepers<W, Memory, Tables, EpsilonGreedy<unit_t<W>>, T, TraceCapacity> {
+  using Base = Keepers<W, Memory, Tables, EpsilonGreedy<unit_t<W>>, T, TraceCapacity>;
 
  public:
   using Unit = typename Base::Unit;
