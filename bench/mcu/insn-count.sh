@@ -13,6 +13,7 @@
 set -euo pipefail
 
 here="$(cd "$(dirname "$0")" && pwd)"
+. "$here/qemu-machine.sh"
 program=mountain-car-bench
 plugin=""
 cc_tool="${CC:-cc}"
@@ -56,15 +57,11 @@ results=()   # label|cpu|calls|min|mean|max
 for build in "${builds[@]}"; do
   cpu="${build%%=*}"
   elf="${build#*=}/programs/$program.elf"
-  emulator="$qemu"; nm_cpu="$nm_tool"
-  case "$cpu" in
-    m4) machine=(-M mps2-an386) ;;
-    m3|m0plus) machine=(-M mps2-an385) ;;  # Armv6-M runs unchanged on the M3 (port/README.md)
-    m33) machine=(-M mps2-an505) ;;
-    m7) machine=(-M mps2-an500) ;;
-    rv32) machine=(-M virt -bios none); emulator="$qemu_riscv32"; nm_cpu="$nm_riscv" ;;
-    *) echo "insn-count.sh: error: unknown cpu '$cpu' (m4 m3 m0plus m33 m7 rv32)" >&2; exit 2 ;;
-  esac
+  if ! qemu_machine "$cpu" "$qemu" "$qemu_riscv32"; then
+    echo "insn-count.sh: error: unknown cpu '$cpu' (m4 m3 m0plus m33 m7 rv32)" >&2; exit 2
+  fi
+  nm_cpu="$nm_tool"
+  [ "$cpu" = rv32 ] && nm_cpu="$nm_riscv"
   if [ ! -f "$elf" ]; then
     echo "insn-count.sh: error: $elf: no such file (build the MCU programs first)" >&2; exit 1
   fi

@@ -10,6 +10,7 @@
 set -euo pipefail
 
 here="$(cd "$(dirname "$0")" && pwd)"
+. "$here/qemu-machine.sh"
 program=keepaway-demo
 plugin=""
 cc_tool="${CC:-cc}"
@@ -43,15 +44,8 @@ fi
 
 # total <cpu> <elf> <out>: the program's whole instruction count (the plugin's markers at addresses never run)
 total() {
-  local cpu="$1" elf="$2" out="$3" emulator=qemu-system-arm machine
-  case "$cpu" in
-    m4) machine=(-M mps2-an386) ;;
-    m3|m0plus) machine=(-M mps2-an385) ;;
-    m33) machine=(-M mps2-an505) ;;
-    m7) machine=(-M mps2-an500) ;;
-    rv32) machine=(-M virt -bios none); emulator=qemu-system-riscv32 ;;
-    *) die "unknown cpu '$cpu' (m4 m3 m0plus m33 m7 rv32)" ;;
-  esac
+  local cpu="$1" elf="$2" out="$3" emulator machine
+  qemu_machine "$cpu" qemu-system-arm qemu-system-riscv32 || die "unknown cpu '$cpu' (m4 m3 m0plus m33 m7 rv32)"
   [ -f "$elf" ] || die "$elf: no such file (build the MCU programs first)"
   if ! timeout 900 "$emulator" "${machine[@]}" -nographic -monitor none -semihosting-config enable=on,target=native \
       -plugin "$plugin,begin=0x2,end=0x4" -d plugin -D "$out.log" -kernel "$elf" </dev/null >"$out" 2>"$out.err"; then

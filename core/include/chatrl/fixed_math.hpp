@@ -283,43 +283,50 @@ inline constexpr auto ATAN_REST_Q30 = [] {
   return r;
 }();
 
+/// rounded(angle_in_pi(z)) of the full CORDIC of (x, y), for a `rounded` monotone in z, with the steps stopped
+/// once the answer is known. Before step n (n = First, First + Stride, ... up to Last, below CORDIC_STEPS) the
+/// steps left move z by at most ATAN_REST_Q30[n], and above -pi the clamp angle_in_pi is monotone too: when
+/// z - rest and z + rest give one value, the full CORDIC gives it. The one early stop of atan2 and atan2_round.
+template <int First, int Last, int Stride, class Rounded>
+[[gnu::always_inline]] constexpr auto cordic_rounded(std::int64_t x, std::int64_t y, Rounded rounded) noexcept {
+  static_assert(First >= 0 && Stride > 0, "checks from step First on, every Stride steps");
+  Cordic c(x, y);
+  constexpr int UNCHECKED = First < CORDIC_STEPS ? First : CORDIC_STEPS;
+  int i = 0;
+  for (; i < UNCHECKED; ++i) c.step(i);  // a constant count: the compiler unrolls it
+  for (; i < CORDIC_STEPS; i += Stride) {
+    if (i <= Last) {
+      const std::int64_t rest = ATAN_REST_Q30[static_cast<std::size_t>(i)];
+      if (c.z - rest > -PI_Q30) {
+        const auto lo = rounded(angle_in_pi(c.z - rest));
+        if (lo == rounded(angle_in_pi(c.z + rest))) return lo;
+      }
+    }
+    for (int k = 0; k < Stride && i + k < CORDIC_STEPS; ++k) c.step(i + k);
+  }
+  return rounded(angle_in_pi(c.z));
+}
+
 }  // namespace detail
 
 /// Angle of (x, y) in radians, in (-pi, pi]; atan2(0, 0) = 0.
-/// The 30 CORDIC steps, stopped as soon as the answer is known (the same value as all 30, for every input and
-/// format: tests/core/test_fixed_math.cpp). After step n the steps left move z by at most ATAN_REST_Q30[n], and
-/// above -pi the clamp and from_q30 (a rounding shift, then saturation) are monotone in z: when z - rest and
-/// z + rest give one value, the full CORDIC gives it too. Q16.16 checks after 20, 22, 24 and 26 steps, where the
-/// rest is under 1/8, 1/32, 1/128 and 1/512 LSB: about 21 steps on average instead of 30.
+/// The 30 CORDIC steps, stopped once the answer is known (detail::cordic_rounded; the same value as all 30 for
+/// every input and format: tests/core/test_fixed_math.cpp): from_q30 (a rounding shift, then saturation) is
+/// monotone. Q16.16 checks after 20, 22, 24 and 26 steps, where the rest is under 1/8, 1/32, 1/128 and 1/512 LSB:
+/// about 21 steps on average instead of 30.
 template <class R, int F, class O, class Rd>
 constexpr Fixed<R, F, O, Rd> atan2(Fixed<R, F, O, Rd> y, Fixed<R, F, O, Rd> x) noexcept {
   using Fx = Fixed<R, F, O, Rd>;
   if (x.raw() == 0 && y.raw() == 0) return Fx{};
-  detail::Cordic c(x.raw(), y.raw());
-  constexpr int FIRST_CHECK = F + 4 < detail::CORDIC_STEPS ? F + 4 : detail::CORDIC_STEPS;
-  int i = 0;
-  for (; i < FIRST_CHECK; ++i) c.step(i);
-  for (; i < detail::CORDIC_STEPS; i += 2) {
-    if (i <= F + 10) {
-      const std::int64_t rest = detail::ATAN_REST_Q30[static_cast<std::size_t>(i)];
-      if (c.z - rest > -detail::PI_Q30) {
-        const Fx lo = detail::from_q30<Fx>(detail::angle_in_pi(c.z - rest));
-        if (lo == detail::from_q30<Fx>(detail::angle_in_pi(c.z + rest))) return lo;
-      }
-    }
-    c.step(i);
-    if (i + 1 < detail::CORDIC_STEPS) c.step(i + 1);
-  }
-  return detail::from_q30<Fx>(detail::angle_in_pi(c.z));
+  return detail::cordic_rounded<F + 4, F + 10, 2>(x.raw(), y.raw(),
+                                                 [](std::int64_t z) { return detail::from_q30<Fx>(z); });
 }
 
 /// (atan2(y, x) * scale).round_to_int() for scale >= 0 (a heading in whole degrees, say), by atan2's own CORDIC
-/// stopped as soon as the answer is known. After step n the steps left move z by at most ATAN_REST_Q30[n], and
-/// above -pi the clamp, the conversion to Fixed, the saturating product by scale >= 0 and the rounding are all
-/// monotone in z: when z - rest and z + rest give one integer, the full CORDIC gives it too. Otherwise the steps
-/// go on (checked after steps 11, 15 and 19; about 13 steps on average instead of 30). The same value as the
-/// expression for every input (tests/core/test_fixed_math.cpp); for wrapping Fixed, which is not monotone, the
-/// expression itself.
+/// stopped as soon as the answer is known (detail::cordic_rounded): the conversion to Fixed, the saturating
+/// product by scale >= 0 and the rounding are all monotone in z. Checked after 11, 15 and 19 steps: about 13
+/// steps on average instead of 30. The same value as the expression for every input (tests/core/test_fixed_math.cpp);
+/// for wrapping Fixed, which is not monotone, the expression itself.
 template <class R, int F, class O, class Rd>
 constexpr std::int32_t atan2_round(Fixed<R, F, O, Rd> y, Fixed<R, F, O, Rd> x, Fixed<R, F, O, Rd> scale) noexcept {
   using Fx = Fixed<R, F, O, Rd>;
@@ -327,21 +334,9 @@ constexpr std::int32_t atan2_round(Fixed<R, F, O, Rd> y, Fixed<R, F, O, Rd> x, F
     return (atan2(y, x) * scale).round_to_int();
   } else {
     if ((x.raw() == 0 && y.raw() == 0) || scale.raw() < 0) return (atan2(y, x) * scale).round_to_int();
-    const auto rounded = [scale](std::int64_t z) {
-      return (detail::from_q30<Fx>(detail::angle_in_pi(z)) * scale).round_to_int();
-    };
-    detail::Cordic c(x.raw(), y.raw());
-    for (int i = 0; i < detail::CORDIC_STEPS; ++i) {
-      if (i == 11 || i == 15 || i == 19) {
-        const std::int64_t rest = detail::ATAN_REST_Q30[static_cast<std::size_t>(i)];
-        if (c.z - rest > -detail::PI_Q30) {
-          const std::int32_t a = rounded(c.z - rest);
-          if (a == rounded(c.z + rest)) return a;
-        }
-      }
-      c.step(i);
-    }
-    return rounded(c.z);
+    return detail::cordic_rounded<11, 19, 4>(x.raw(), y.raw(), [scale](std::int64_t z) {
+      return (detail::from_q30<Fx>(z) * scale).round_to_int();
+    });
   }
 }
 

@@ -931,9 +931,7 @@ class Players {
         if (!open[k]) continue;
         lo_all[k] = hi_all[k] = 0;
         for (std::size_t j = 0; j < NUM_PLAYERS; ++j) {
-          const std::size_t b = inv_bucket(dx2[j][k / 5] + dy2[j][k % 5]);
-          hi[k][j] = INV_BOUND[b];
-          lo[k][j] = INV_BOUND[b + 1];
+          inv_bounds_of(dx2[j][k / 5] + dy2[j][k % 5], lo[k][j], hi[k][j]);
           lo_all[k] += lo[k][j];
           hi_all[k] += hi[k][j];
         }
@@ -1006,7 +1004,14 @@ class Players {
   /// Raw bounds lo <= inv_dist_of(d).raw() <= hi from INV_BOUND.
   static void inv_bounds(Vec2<S> d, std::int64_t& lo, std::int64_t& hi) noexcept {
     const std::int64_t x = d.x.raw(), y = d.y.raw();
-    const std::size_t b = inv_bucket(static_cast<std::uint64_t>(x * x) + static_cast<std::uint64_t>(y * y));  // s as norm()
+    std::int32_t l = 0, h = 0;
+    inv_bounds_of(static_cast<std::uint64_t>(x * x) + static_cast<std::uint64_t>(y * y), l, h);  // s as norm()
+    lo = l;
+    hi = h;
+  }
+  /// inv_bounds of the raw squared length s.
+  static void inv_bounds_of(std::uint64_t s, std::int32_t& lo, std::int32_t& hi) noexcept {
+    const std::size_t b = inv_bucket(s);
     hi = INV_BOUND[b];
     lo = INV_BOUND[b + 1];
   }
