@@ -7,6 +7,9 @@
 // copied from QEMU's include/qemu/qemu-plugin.h (GPL-2.0-or-later, hence this file's licence; it is a host tool
 // and is never linked into chatrl). Build: cc -O2 -shared -fPIC -fvisibility=hidden -o libinsncount.so insncount.c
 // Run: qemu-system-arm ... -plugin ./libinsncount.so,begin=0x<addr>,end=0x<addr> -d plugin -D insns.log
+// Profile mode (profile=on, no markers): every instruction also adds 1 to its own address's counter, and the exit
+// prints "chatrl-insncount insn 0x<addr> <count>" for each address executed, in address order (bench/mcu/
+// insn-profile.sh sums them per function).
 #include <inttypes.h>
 #include <stddef.h>
 #include <stdint.h>
@@ -47,6 +50,67 @@ static int window_open;
 static unsigned long windows;
 static unsigned long unmatched_ends;
 
+// Profile mode: one counter per translated instruction, in chunks that never move (the inline adds point into
+// them); a re-translated address gets a second counter, summed at exit.
+struct insn_slot {
+  uint64_t vaddr;
+  uint64_t count;
+};
+enum { SLOTS_PER_CHUNK = 4096 };
+struct slot_chunk {
+  struct insn_slot slot[SLOTS_PER_CHUNK];
+  struct slot_chunk* next;
+};
+static int profile;
+static struct slot_chunk* chunks;  // the newest first
+static size_t used_in_newest = SLOTS_PER_CHUNK;
+static size_t slots_total;
+
+static struct insn_slot* new_slot(uint64_t vaddr) {
+  if (used_in_newest == SLOTS_PER_CHUNK) {
+    struct slot_chunk* c = calloc(1, sizeof *c);
+    if (c == NULL) return NULL;
+    c->next = chunks;
+    chunks = c;
+    used_in_newest = 0;
+  }
+  struct insn_slot* s = &chunks->slot[used_in_newest++];
+  s->vaddr = vaddr;
+  ++slots_total;
+  return s;
+}
+
+static int by_vaddr(const void* a, const void* b) {
+  const uint64_t x = ((const struct insn_slot*)a)->vaddr, y = ((const struct insn_slot*)b)->vaddr;
+  return x < y ? -1 : (x > y ? 1 : 0);
+}
+
+static void print_profile(void) {
+  struct insn_slot* all = malloc((slots_total ? slots_total : 1) * sizeof *all);
+  if (all == NULL) {
+    qemu_plugin_outs("chatrl-insncount error: no memory for the profile\n");
+    return;
+  }
+  size_t n = 0;
+  for (struct slot_chunk* c = chunks; c != NULL; c = c->next) {
+    const size_t used = c == chunks ? used_in_newest : SLOTS_PER_CHUNK;
+    for (size_t i = 0; i < used; ++i) all[n++] = c->slot[i];
+  }
+  qsort(all, n, sizeof *all, by_vaddr);
+  char line[96];
+  for (size_t i = 0; i < n;) {
+    uint64_t count = 0;
+    size_t j = i;
+    for (; j < n && all[j].vaddr == all[i].vaddr; ++j) count += all[j].count;
+    if (count != 0) {
+      snprintf(line, sizeof line, "chatrl-insncount insn 0x%" PRIx64 " %" PRIu64 "\n", all[i].vaddr, count);
+      qemu_plugin_outs(line);
+    }
+    i = j;
+  }
+  free(all);
+}
+
 static void on_begin(unsigned int vcpu_index, void* userdata) {
   (void)vcpu_index;
   (void)userdata;
@@ -78,6 +142,10 @@ static void on_tb_translate(qemu_plugin_id_t id, struct qemu_plugin_tb* tb) {
     if (vaddr == begin_addr) qemu_plugin_register_vcpu_insn_exec_cb(insn, on_begin, QEMU_PLUGIN_CB_NO_REGS, NULL);
     if (vaddr == end_addr) qemu_plugin_register_vcpu_insn_exec_cb(insn, on_end, QEMU_PLUGIN_CB_NO_REGS, NULL);
     qemu_plugin_register_vcpu_insn_exec_inline(insn, QEMU_PLUGIN_INLINE_ADD_U64, &insn_count, 1);
+    if (profile) {
+      struct insn_slot* slot = new_slot(vaddr);
+      if (slot != NULL) qemu_plugin_register_vcpu_insn_exec_inline(insn, QEMU_PLUGIN_INLINE_ADD_U64, &slot->count, 1);
+    }
   }
 }
 
@@ -88,6 +156,7 @@ static void on_plugin_exit(qemu_plugin_id_t id, void* userdata) {
   snprintf(line, sizeof line, "chatrl-insncount total %" PRIu64 " windows %lu unmatched-ends %lu%s\n", insn_count,
            windows, unmatched_ends, window_open ? " (last window still open)" : "");
   qemu_plugin_outs(line);
+  if (profile) print_profile();
 }
 
 static int parse_address(const char* text, uint64_t* out) {
@@ -105,13 +174,15 @@ EXPORT int qemu_plugin_install(qemu_plugin_id_t id, const void* info, int argc, 
     int ok = 0;
     if (strncmp(arg, "begin=", 6) == 0) ok = parse_address(arg + 6, &begin_addr);
     if (strncmp(arg, "end=", 4) == 0) ok = parse_address(arg + 4, &end_addr);
+    if (strcmp(arg, "profile=on") == 0) ok = profile = 1;
     if (!ok) {
-      fprintf(stderr, "insncount: error: bad argument '%s' (expected begin=0x<addr> and end=0x<addr>)\n", arg);
+      fprintf(stderr, "insncount: error: bad argument '%s' (expected begin=0x<addr> and end=0x<addr>, or profile=on)\n",
+              arg);
       return -1;
     }
   }
-  if (begin_addr == UINT64_MAX || end_addr == UINT64_MAX || begin_addr == end_addr) {
-    fprintf(stderr, "insncount: error: need two different addresses begin=0x<addr>,end=0x<addr>\n");
+  if (!profile && (begin_addr == UINT64_MAX || end_addr == UINT64_MAX || begin_addr == end_addr)) {
+    fprintf(stderr, "insncount: error: need two different addresses begin=0x<addr>,end=0x<addr> (or profile=on)\n");
     return -1;
   }
   qemu_plugin_register_vcpu_tb_trans_cb(id, on_tb_translate);

@@ -33,6 +33,44 @@ TEST_CASE("fixed: addition and subtraction saturate at the limits", "[fixed]") {
   CHECK((mn - mx) == mn);
 }
 
+static_assert((Q16_16::max() + Q16_16::lsb()) == Q16_16::max() && (Q16_16::min() - Q16_16::lsb()) == Q16_16::min(),
+              "constexpr saturating add and subtract");
+
+namespace {
+/// a + b and a - b against the exact int64 sum and difference narrowed (the form before the overflow builtins).
+template <class F>
+bool add_sub_exact(typename F::rep a, typename F::rep b) {
+  const F fa = F::from_raw(a), fb = F::from_raw(b);
+  return (fa + fb) == F::from_wide_raw(std::int64_t{a} + std::int64_t{b}) &&
+         (fa - fb) == F::from_wide_raw(std::int64_t{a} - std::int64_t{b});
+}
+}  // namespace
+
+TEST_CASE("fixed: add and subtract equal the exact sum narrowed, for every Rep and policy", "[fixed]") {
+  using Q4_int8 = Fixed<std::int8_t, 4>;
+  using Q4_int8_wrap = Fixed<std::int8_t, 4, chatrl::wrap>;
+  for (int a = -128; a <= 127; ++a)
+    for (int b = -128; b <= 127; ++b) {
+      CAPTURE(a, b);
+      REQUIRE(add_sub_exact<Q4_int8>(static_cast<std::int8_t>(a), static_cast<std::int8_t>(b)));
+      REQUIRE(add_sub_exact<Q4_int8_wrap>(static_cast<std::int8_t>(a), static_cast<std::int8_t>(b)));
+    }
+  chatrl::Pcg32 rng(5, 1);
+  for (int i = 0; i < 1000000; ++i) {
+    const auto a = static_cast<std::int32_t>(rng.next_u32()) >> rng.below(32);
+    const auto b = static_cast<std::int32_t>(rng.next_u32()) >> rng.below(32);
+    CAPTURE(a, b);
+    REQUIRE(add_sub_exact<Q16_16>(a, b));
+    REQUIRE(add_sub_exact<Fixed<std::int32_t, 16, chatrl::wrap>>(a, b));
+    REQUIRE(add_sub_exact<Fixed<std::int16_t, 8>>(static_cast<std::int16_t>(a >> 16), static_cast<std::int16_t>(b)));
+  }
+  for (std::int32_t a : {INT32_MIN, INT32_MIN + 1, -1, 0, 1, INT32_MAX - 1, INT32_MAX})
+    for (std::int32_t b : {INT32_MIN, INT32_MIN + 1, -1, 0, 1, INT32_MAX - 1, INT32_MAX}) {
+      CAPTURE(a, b);
+      REQUIRE(add_sub_exact<Q16_16>(a, b));
+    }
+}
+
 TEST_CASE("fixed: multiplication saturates and rounds to nearest, ties away from zero", "[fixed]") {
   const auto mx = Q16_16::max(), mn = Q16_16::min();
   CHECK((mx * Q16_16::from_int(2)) == mx);

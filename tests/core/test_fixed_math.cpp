@@ -98,6 +98,37 @@ constexpr std::int64_t shift_round_nearest(std::int64_t v, int shift) noexcept {
   const std::int64_t half = std::int64_t{1} << (shift - 1);
   return v >= 0 ? (v + half) >> shift : -((-v + half) >> shift);
 }
+/// sin_cos_q30 before its polynomial ran in 32 bits: every value in int64.
+template <class R, int Fr, class O, class Rd>
+constexpr void sin_cos_q30(Fixed<R, Fr, O, Rd> angle, std::int64_t& s, std::int64_t& c) noexcept {
+  using namespace chatrl::detail;
+  const std::int64_t raw = angle.raw();
+  std::int64_t q = 0, r40 = 0;
+  if (Fr + 15 >= 31 || (raw < (std::int64_t{1} << (Fr + 15)) && raw > -(std::int64_t{1} << (Fr + 15)))) {
+    q = shift_round<chatrl::round_nearest>(raw * TWO_OVER_PI_Q32, Fr + 32);
+    r40 = raw * (std::int64_t{1} << (40 - Fr)) - q * HALF_PI_Q40;
+  } else {
+    std::int64_t a = raw * (std::int64_t{1} << (30 - Fr));
+    std::int64_t turns = (a + PI_Q30) / TWO_PI_Q30;
+    if ((a + PI_Q30) % TWO_PI_Q30 != 0 && a + PI_Q30 < 0) --turns;
+    a -= turns * TWO_PI_Q30;
+    q = div_round<chatrl::round_nearest>(a, HALF_PI_Q30);
+    r40 = a * (std::int64_t{1} << 10) - q * HALF_PI_Q40;
+  }
+  const std::int64_t r = shift_round<chatrl::round_nearest>(r40, 10);
+  const std::int64_t z = mul_q30(r, r);
+  std::int64_t ps = SIN_TAYLOR_Q30[6];
+  for (int k = 5; k >= 0; --k) ps = SIN_TAYLOR_Q30[k] + mul_q30(ps, z);
+  std::int64_t pc = COS_TAYLOR_Q30[7];
+  for (int k = 6; k >= 0; --k) pc = COS_TAYLOR_Q30[k] + mul_q30(pc, z);
+  const std::int64_t sr = mul_q30(ps, r), cr = pc;
+  switch (q & 3) {
+    case 0: s = sr; c = cr; break;
+    case 1: s = cr; c = -sr; break;
+    case 2: s = -sr; c = -cr; break;
+    default: s = -cr; c = sr; break;
+  }
+}
 }  // namespace before
 
 /// atan2 against the branching CORDIC in format F: every pair of raws in [-R, R]^2, then random pairs whose
@@ -129,6 +160,30 @@ void check_atan2_equals_before(std::int32_t range, int random_pairs, std::uint64
       REQUIRE(chatrl::atan2(F::from_raw(y), F::from_raw(x)) == before::atan2(F::from_raw(y), F::from_raw(x)));
     }
   }
+}
+/// The bounds detail::Cordic's 32-bit y and angle sum rest on, checked on the 64-bit iteration (before::atan2's)
+/// from raw x, y (from detail::Cordic's start): X >= 0 and X < 2^33, X >> i < 2^31 and |Y| < 2^31 at every step, and |sum of the angles| < 2^31.
+bool cordic_fits_32(std::int64_t x, std::int64_t y) {
+  namespace detail = chatrl::detail;
+  const detail::Cordic start(x, y);  // the reflected, scaled start
+  std::int64_t X = start.x, Y = start.y;
+  constexpr std::int64_t LIM = std::int64_t{1} << 31;
+  std::int64_t acc = 0;
+  for (int i = 0; i < detail::CORDIC_STEPS; ++i) {
+    if (X < 0 || X >= (std::int64_t{1} << 33) || (X >> i) >= LIM || Y >= LIM || Y <= -LIM) return false;
+    const std::int64_t dx = Y >> i, dy = X >> i;
+    if (Y > 0) {
+      X += dx;
+      Y -= dy;
+      acc += detail::ATAN_POW2_Q30[i];
+    } else {
+      X -= dx;
+      Y += dy;
+      acc -= detail::ATAN_POW2_Q30[i];
+    }
+    if (acc >= LIM || acc <= -LIM) return false;
+  }
+  return X >= 0 && X < (std::int64_t{1} << 33) && Y < LIM && Y > -LIM;
 }
 }  // namespace
 
@@ -298,6 +353,55 @@ TEST_CASE("fixed_math: branch-free atan2 equals the branching CORDIC in every fo
   check_atan2_equals_before<Fixed<std::int32_t, 30, chatrl::wrap>>(64, 300000, 3);
   check_atan2_equals_before<Fixed<std::int32_t, 16, chatrl::wrap, chatrl::truncate>>(64, 300000, 4);
   check_atan2_equals_before<Fixed<std::int32_t, 4>>(64, 300000, 5);
+}
+
+TEST_CASE("fixed_math: CORDIC's 64-bit iteration fits the 32-bit y and angle sum of detail::Cordic", "[fixed_math]") {
+  // The largest x: the largest start (both magnitudes at the top, at 45 degrees in each quadrant); then the raw
+  // edges and random pairs over every octave and angle.
+  const std::int64_t edges[] = {INT32_MIN, INT32_MIN + 1, -(std::int64_t{1} << 30), -1, 0, 1, std::int64_t{1} << 30,
+                                INT32_MAX - 1, INT32_MAX};
+  for (std::int64_t y : edges)
+    for (std::int64_t x : edges) {
+      CAPTURE(y, x);
+      REQUIRE(cordic_fits_32(x, y));
+    }
+  chatrl::Pcg32 rng(11, 3);
+  for (int i = 0; i < 2000000; ++i) {
+    const std::int64_t y = static_cast<std::int32_t>(rng.next_u32()) >> rng.below(32);
+    const std::int64_t x = static_cast<std::int32_t>(rng.next_u32()) >> rng.below(32);
+    if (!cordic_fits_32(x, y)) {
+      CAPTURE(y, x);
+      REQUIRE(cordic_fits_32(x, y));
+    }
+  }
+}
+
+TEST_CASE("fixed_math: sin_cos_q30's 32-bit polynomial equals the 64-bit one", "[fixed_math]") {
+  const auto same = [](auto angle) {
+    std::int64_t s = 0, c = 0, s0 = 0, c0 = 0;
+    chatrl::detail::sin_cos_q30(angle, s, c);
+    before::sin_cos_q30(angle, s0, c0);
+    return s == s0 && c == c0;
+  };
+  for (std::int32_t raw = -(1 << 19); raw <= (1 << 19); ++raw)  // every Q16.16 angle within 8 rad
+    if (!same(Q16_16::from_raw(raw))) {
+      CAPTURE(raw);
+      REQUIRE(same(Q16_16::from_raw(raw)));
+    }
+  chatrl::Pcg32 rng(17, 5);
+  for (int i = 0; i < 1000000; ++i) {
+    const auto raw = static_cast<std::int32_t>(rng.next_u32()) >> rng.below(32);
+    CAPTURE(raw);
+    REQUIRE(same(Q16_16::from_raw(raw)));
+    REQUIRE(same(chatrl::Q8_24::from_raw(raw)));
+    REQUIRE(same(Fixed<std::int32_t, 30>::from_raw(raw)));
+    REQUIRE(same(Fixed<std::int32_t, 4>::from_raw(raw)));  // reduced by the division first
+  }
+  for (std::int32_t raw : {INT32_MIN, INT32_MIN + 1, -1, 0, 1, INT32_MAX}) {
+    CAPTURE(raw);
+    REQUIRE(same(Q16_16::from_raw(raw)));
+    REQUIRE(same(Fixed<std::int32_t, 4>::from_raw(raw)));
+  }
 }
 
 TEST_CASE("fixed_math: the branch-free rounding shift equals the sign-branching one", "[fixed_math]") {

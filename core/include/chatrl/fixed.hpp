@@ -4,7 +4,8 @@
 // rounded (round_nearest: half away from zero; truncate: toward -inf) and narrowed (saturate, the
 // default, or wrap, two's complement). No operation has undefined behaviour: overflow saturates or
 // wraps, division by zero saturates toward the dividend's sign (0/0 = 0), NaN converts to 0.
-// Cost: an add is one integer add and a clamp; a multiply one 32x32->64 multiply and a shift.
+// Cost: an add is one integer add and an overflow branch (saturate) or a clamp (wrap); a multiply one 32x32->64
+// multiply, a rounding shift and a clamp.
 #pragma once
 
 #include <cstdint>
@@ -23,7 +24,7 @@ struct truncate {};
 namespace detail {
 
 template <class Rep, class Overflow>
-constexpr Rep narrow(std::int64_t v) noexcept {
+[[gnu::always_inline]] constexpr Rep narrow(std::int64_t v) noexcept {
   if constexpr (std::is_same_v<Overflow, saturate>) {
     if (v > std::numeric_limits<Rep>::max()) return std::numeric_limits<Rep>::max();
     if (v < std::numeric_limits<Rep>::min()) return std::numeric_limits<Rep>::min();
@@ -92,9 +93,9 @@ class Fixed {
 
   constexpr Fixed() noexcept = default;
 
-  static constexpr Fixed from_raw(Rep raw) noexcept { return Fixed(raw, raw_tag{}); }
+  [[gnu::always_inline]] static constexpr Fixed from_raw(Rep raw) noexcept { return Fixed(raw, raw_tag{}); }
   /// Saturating (or wrapping) conversion from a 64-bit integer value.
-  static constexpr Fixed from_wide_raw(std::int64_t raw) noexcept {
+  [[gnu::always_inline]] static constexpr Fixed from_wide_raw(std::int64_t raw) noexcept {
     return from_raw(detail::narrow<Rep, Overflow>(raw));
   }
   static constexpr Fixed from_int(std::int64_t v) noexcept {
@@ -155,11 +156,26 @@ class Fixed {
     }
   }
 
-  friend constexpr Fixed operator+(Fixed a, Fixed b) noexcept {
-    return from_wide_raw(std::int64_t{a.raw_} + std::int64_t{b.raw_});
+  /// Saturating: the Rep's own add with an overflow test (one add and a branch, also on a 32-bit core), which
+  /// overflows exactly when the exact sum is outside the Rep, above it iff b > 0. Wrapping: the low bits.
+  [[gnu::always_inline]] friend constexpr Fixed operator+(Fixed a, Fixed b) noexcept {
+    if constexpr (std::is_same_v<Overflow, saturate>) {
+      Rep r{};
+      if (__builtin_add_overflow(a.raw_, b.raw_, &r)) return b.raw_ > 0 ? max() : min();
+      return from_raw(r);
+    } else {
+      return from_wide_raw(std::int64_t{a.raw_} + std::int64_t{b.raw_});
+    }
   }
-  friend constexpr Fixed operator-(Fixed a, Fixed b) noexcept {
-    return from_wide_raw(std::int64_t{a.raw_} - std::int64_t{b.raw_});
+  /// As operator+: the exact difference is above the Rep iff b < 0.
+  [[gnu::always_inline]] friend constexpr Fixed operator-(Fixed a, Fixed b) noexcept {
+    if constexpr (std::is_same_v<Overflow, saturate>) {
+      Rep r{};
+      if (__builtin_sub_overflow(a.raw_, b.raw_, &r)) return b.raw_ < 0 ? max() : min();
+      return from_raw(r);
+    } else {
+      return from_wide_raw(std::int64_t{a.raw_} - std::int64_t{b.raw_});
+    }
   }
   friend constexpr Fixed operator-(Fixed a) noexcept { return from_wide_raw(-std::int64_t{a.raw_}); }
   friend constexpr Fixed operator*(Fixed a, Fixed b) noexcept {
@@ -178,8 +194,8 @@ class Fixed {
     if (k == 0) return a.raw_ > 0 ? max() : (a.raw_ < 0 ? min() : Fixed{});
     return from_wide_raw(detail::div_round<Rounding>(a.raw_, k));
   }
-  constexpr Fixed& operator+=(Fixed b) noexcept { return *this = *this + b; }
-  constexpr Fixed& operator-=(Fixed b) noexcept { return *this = *this - b; }
+  [[gnu::always_inline]] constexpr Fixed& operator+=(Fixed b) noexcept { return *this = *this + b; }
+  [[gnu::always_inline]] constexpr Fixed& operator-=(Fixed b) noexcept { return *this = *this - b; }
   constexpr Fixed& operator*=(Fixed b) noexcept { return *this = *this * b; }
   constexpr Fixed& operator/=(Fixed b) noexcept { return *this = *this / b; }
 

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
 // fixed_math.hpp: exp, log, sqrt, sin, cos and atan2 on Fixed, integer-only and bit-exact on every target.
-// Internals run in Q30 (or Q32) inside int64_t: exp reduces x = k ln2 + r, |r| <= ln2/2, and evaluates a
-// degree-8 Taylor polynomial; log normalises to m in [1/sqrt2, sqrt2) and sums the atanh series of
+// Internals run in Q30 (or Q32) inside int64_t, in int32 where the values provably fit (the sin/cos polynomials,
+// CORDIC's y and angle sum: one instruction each on a 32-bit core). exp reduces x = k ln2 + r, |r| <= ln2/2, and
+// evaluates a degree-8 Taylor polynomial; log normalises to m in [1/sqrt2, sqrt2) and sums the atanh series of
 // (m-1)/(m+1); sqrt is an exact rounded integer square root (table + Newton, integer-corrected); sin and
 // cos reduce by multiples of pi/2 and evaluate Taylor polynomials; atan2 is 30-step CORDIC vectoring.
 // Accuracy: exp within 1 LSB of the correctly rounded value on [-16, 0] (checked exhaustively for Q16.16),
@@ -46,6 +47,11 @@ inline constexpr std::int64_t INV_ODD_Q30[6] = {  // 2^30 / (2n + 1)
 
 constexpr std::int64_t mul_q30(std::int64_t a, std::int64_t b) noexcept {
   return shift_round<round_nearest>(a * b, 30);
+}
+
+/// mul_q30 of two values whose product, shifted, fits 32 bits (|a|, |b| <= 2^30 say).
+constexpr std::int32_t mul_q30_32(std::int32_t a, std::int32_t b) noexcept {
+  return static_cast<std::int32_t>(shift_round<round_nearest>(std::int64_t{a} * std::int64_t{b}, 30));
 }
 
 /// Index of the highest set bit of v > 0 (-1 for v = 0). One count-leading-zeros instruction (CLZ on Cortex-M3/M4,
@@ -149,13 +155,15 @@ constexpr void sin_cos_q30(Fixed<R, Fr, O, Rd> angle, std::int64_t& s, std::int6
     q = div_round<round_nearest>(a, HALF_PI_Q30);
     r40 = a * (std::int64_t{1} << 10) - q * HALF_PI_Q40;
   }
-  const std::int64_t r = shift_round<round_nearest>(r40, 10);
-  const std::int64_t z = mul_q30(r, r);
-  std::int64_t ps = SIN_TAYLOR_Q30[6];
-  for (int k = 5; k >= 0; --k) ps = SIN_TAYLOR_Q30[k] + mul_q30(ps, z);
-  std::int64_t pc = COS_TAYLOR_Q30[7];
-  for (int k = 6; k >= 0; --k) pc = COS_TAYLOR_Q30[k] + mul_q30(pc, z);
-  const std::int64_t sr = mul_q30(ps, r), cr = pc;
+  // From here every value is below 2^30 in magnitude (|r| <= pi/4 + 2^-25, the polynomials at most 1), so the
+  // products are 32 x 32 -> 64 (one instruction on a 32-bit core) and the sums 32-bit: the same integers as int64.
+  const auto r = static_cast<std::int32_t>(shift_round<round_nearest>(r40, 10));
+  const std::int32_t z = mul_q30_32(r, r);
+  std::int32_t ps = SIN_TAYLOR_Q30[6];
+  for (int k = 5; k >= 0; --k) ps = static_cast<std::int32_t>(SIN_TAYLOR_Q30[k]) + mul_q30_32(ps, z);
+  std::int32_t pc = COS_TAYLOR_Q30[7];
+  for (int k = 6; k >= 0; --k) pc = static_cast<std::int32_t>(COS_TAYLOR_Q30[k]) + mul_q30_32(pc, z);
+  const std::int64_t sr = mul_q30_32(ps, r), cr = pc;
   switch (q & 3) {
     case 0: s = sr; c = cr; break;
     case 1: s = cr; c = -sr; break;
@@ -237,36 +245,50 @@ constexpr Fixed<R, F, O, Rd> cos(Fixed<R, F, O, Rd> angle) noexcept {
 namespace detail {
 
 /// atan2's CORDIC on raw values (vectoring mode): (x, y) reflected into the right half plane (z starts at
-/// +-pi there) and scaled so the larger magnitude has its top bit at 30, so CORDIC's gain (1.65) stays far below
-/// int64; then step(i) for i = 0 .. CORDIC_STEPS - 1 drives y to 0 and sums the angles in z (Q30).
+/// +-pi there) and scaled so the larger magnitude has its top bit at 30; then step(i) for i = 0 .. CORDIC_STEPS - 1
+/// drives y to 0 and sums the angles (Q30). Only x needs 64 bits, so a 32-bit core does one 64-bit add a step:
+/// - x >= 0 only grows, and stays below 2^33 (the start's norm is below 2^31.5 and CORDIC's gain is 1.65);
+/// - x >> i is below 2^31 at every step (x < 2^31 at step 0, x < 2^32 at step 1, x < 2^33 after);
+/// - |y| stays below 2^31: a step subtracts from y a value of at most x >> i and of y's sign, so |y| <= max(|y|, x >> i);
+/// - the sum of the angles, acc, is at most the sum of all ATAN_POW2_Q30 (1.74 rad < 2 rad) in magnitude; z()
+///   adds the start's +-pi in 64 bits.
+/// The same integers as the 64-bit iteration (tests/core/test_fixed_math.cpp checks the bounds on it).
 struct Cordic {
-  std::int64_t x = 0, y = 0, z = 0;
-  constexpr Cordic(std::int64_t x0, std::int64_t y0) noexcept : x(x0), y(y0) {
-    if (x < 0) {
-      z = y >= 0 ? PI_Q30 : -PI_Q30;
-      x = -x;
-      y = -y;
+  std::int64_t x = 0;
+  std::int32_t y = 0;
+  std::int32_t acc = 0;
+  std::int64_t base = 0;
+  constexpr Cordic(std::int64_t x0, std::int64_t y0) noexcept {
+    if (x0 < 0) {
+      base = y0 >= 0 ? PI_Q30 : -PI_Q30;
+      x0 = -x0;
+      y0 = -y0;
     }
-    const std::int64_t ax = x, ay = y < 0 ? -y : y;
-    const int top = msb_index(static_cast<std::uint64_t>(ax > ay ? ax : ay));
+    const std::int64_t ay = y0 < 0 ? -y0 : y0;
+    const int top = msb_index(static_cast<std::uint64_t>(x0 > ay ? x0 : ay));
     if (top < 30) {
-      x *= std::int64_t{1} << (30 - top);
-      y *= std::int64_t{1} << (30 - top);
+      x0 *= std::int64_t{1} << (30 - top);
+      y0 *= std::int64_t{1} << (30 - top);
     } else {
-      x >>= (top - 30);
-      y >>= (top - 30);
+      x0 >>= (top - 30);
+      y0 >>= (top - 30);
     }
+    x = x0;
+    y = static_cast<std::int32_t>(y0);  // |y0| < 2^31 after the scaling
   }
   /// Branch-free: the sign of y flips about every other step, so a branch on it mispredicts half the time
-  /// (about 3x slower). neg is 0 where y > 0 (rotate clockwise: x += dx, y -= dy, z += a) and -1 elsewhere, and
-  /// (v ^ neg) - neg is v or -v: the same sums as the branches, exactly (|v| < 2^33, so -v cannot overflow).
-  constexpr void step(int i) noexcept {
-    const std::int64_t neg = -static_cast<std::int64_t>(y <= 0);
-    const std::int64_t dx = y >> i, dy = x >> i;
+  /// (about 3x slower). neg is 0 where y > 0 (rotate clockwise: x += dx, y -= dy, acc += a) and -1 elsewhere, and
+  /// (v ^ neg) - neg is v or -v: the same sums as the branches, exactly (no v here is -2^31).
+  [[gnu::always_inline]] constexpr void step(int i) noexcept {
+    const std::int32_t neg = -static_cast<std::int32_t>(y <= 0);
+    const std::int32_t dx = y >> i;
+    const auto dy = static_cast<std::int32_t>(x >> i);
     x += (dx ^ neg) - neg;
     y -= (dy ^ neg) - neg;
-    z += (ATAN_POW2_Q30[i] ^ neg) - neg;
+    acc += (static_cast<std::int32_t>(ATAN_POW2_Q30[i]) ^ neg) - neg;
   }
+  /// The angle so far, Q30.
+  constexpr std::int64_t z() const noexcept { return base + acc; }
 };
 
 /// z in (-pi, pi]: CORDIC's sum clamped at pi, and -pi as pi.
@@ -297,14 +319,15 @@ template <int First, int Last, int Stride, class Rounded>
   for (; i < CORDIC_STEPS; i += Stride) {
     if (i <= Last) {
       const std::int64_t rest = ATAN_REST_Q30[static_cast<std::size_t>(i)];
-      if (c.z - rest > -PI_Q30) {
-        const auto lo = rounded(angle_in_pi(c.z - rest));
-        if (lo == rounded(angle_in_pi(c.z + rest))) return lo;
+      const std::int64_t z = c.z();
+      if (z - rest > -PI_Q30) {
+        const auto lo = rounded(angle_in_pi(z - rest));
+        if (lo == rounded(angle_in_pi(z + rest))) return lo;
       }
     }
     for (int k = 0; k < Stride && i + k < CORDIC_STEPS; ++k) c.step(i + k);
   }
-  return rounded(angle_in_pi(c.z));
+  return rounded(angle_in_pi(c.z()));
 }
 
 }  // namespace detail

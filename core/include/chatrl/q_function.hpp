@@ -35,7 +35,7 @@ class QFunction {
     const auto& w = weights_[clamp_action(action)];
     if constexpr (BOUNDED) {
       if (sums_fit(N)) {
-        std::int64_t sum = 0;
+        std::int32_t sum = 0;  // every partial sum within the Rep (sums_fit): 32-bit adds, also on a 32-bit core
         for (std::uint32_t t : tiles) sum += w[clamp_index(t)].raw();
         return Weight::from_raw(static_cast<typename Weight::rep>(sum));
       }
@@ -51,7 +51,7 @@ class QFunction {
   constexpr void values(const std::array<std::uint32_t, N>& tiles, std::array<Weight, NumActions>& out) const noexcept {
     if constexpr (BOUNDED) {
       if (sums_fit(N)) {
-        std::array<std::int64_t, NumActions> sum{};
+        std::array<std::int32_t, NumActions> sum{};
         for (std::uint32_t t : tiles) {
           const std::uint32_t i = clamp_index(t);
           for (std::size_t a = 0; a < NumActions; ++a) sum[a] += weights_[a][i].raw();
@@ -71,7 +71,7 @@ class QFunction {
   constexpr Weight weight(std::size_t action, std::uint32_t index) const noexcept {
     return weights_[clamp_action(action)][clamp_index(index)];
   }
-  constexpr void add(std::size_t action, std::uint32_t index, Weight delta) noexcept {
+  [[gnu::always_inline]] constexpr void add(std::size_t action, std::uint32_t index, Weight delta) noexcept {
     auto& w = weights_[clamp_action(action)][clamp_index(index)];
     w += delta;
     widen(w);
@@ -115,10 +115,11 @@ class QFunction {
       return false;
     }
   }
-  constexpr void widen(Weight w) noexcept {
+  [[gnu::always_inline]] constexpr void widen(Weight w) noexcept {
     if constexpr (BOUNDED) {
-      const std::int64_t r = w.raw();
-      const std::int64_t m = r < 0 ? -r : r;
+      // |raw| in 32 bits (the Rep has at most 32): one compare with the bound's low word on a 32-bit core
+      const auto r = static_cast<std::uint32_t>(w.raw());
+      const std::uint32_t m = w.raw() < 0 ? 0u - r : r;
       if (m > bound_) bound_ = m;
     }
   }

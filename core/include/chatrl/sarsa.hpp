@@ -174,12 +174,13 @@ class LinearLearner {
       if constexpr (NumActive == 1) {
         q_.add(last_action_, last_tiles_[0], step);
       } else {
+        const std::size_t action = last_action_;  // a local: the stores to the table cannot alias it
         for (std::uint32_t t : last_tiles_) {
           const std::uint32_t i = clamp_index(t);
           const std::uint32_t bit = std::uint32_t{1} << (i % 32);
           if ((seen_[i / 32] & bit) == 0) {
             seen_[i / 32] |= bit;
-            q_.add(last_action_, i, step);
+            q_.add(action, i, step);
           }
         }
         for (std::uint32_t t : last_tiles_) seen_[clamp_index(t) / 32] = 0;
