@@ -25,7 +25,9 @@ if(CMAKE_CROSSCOMPILING)
   # OBJECT library: the vector table is referenced by nothing, so it must not sit in an archive member
   # that the linker would skip; --gc-sections still drops whatever is unused.
   if(CMAKE_SYSTEM_PROCESSOR MATCHES "^riscv")
-    set(_core_startup mcu/startup_riscv.c)
+    # and a word-wise memcpy in place of picolibc's byte loop (mcu/memcpy_riscv.c)
+    set(_core_startup mcu/startup_riscv.c mcu/memcpy_riscv.c)
+    set_source_files_properties(mcu/memcpy_riscv.c PROPERTIES COMPILE_OPTIONS -fno-tree-loop-distribute-patterns)
   else()
     set(_core_startup mcu/startup.c)  # every Cortex-M
   endif()
