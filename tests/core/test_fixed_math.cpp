@@ -404,6 +404,54 @@ TEST_CASE("fixed_math: sin_cos_q30's 32-bit polynomial equals the 64-bit one", "
   }
 }
 
+TEST_CASE("fixed_math: atan2's estimate is within its bound of CORDIC's sum, and atan_ratio_q30 of atan", "[fixed_math]") {
+  namespace detail = chatrl::detail;
+  // The CORDIC sum of before::atan2's 30 steps, before its clamp, on the estimate's branch.
+  const auto cordic_z = [](std::int64_t x, std::int64_t y) {
+    detail::Cordic c(x, y);
+    for (int i = 0; i < detail::CORDIC_STEPS; ++i) c.step(i);
+    return c.z();
+  };
+  std::int64_t worst = 0;
+  const auto check = [&](std::int64_t x, std::int64_t y) {
+    if (x == 0 && y == 0) return;
+    const std::int64_t d = detail::cordic_estimate_q30(x, y) - cordic_z(x, y);
+    const std::int64_t m = d < 0 ? -d : d;
+    if (m > worst) worst = m;
+    if (m > detail::CORDIC_ESTIMATE_BOUND_Q30 / 2) {
+      CAPTURE(x, y, d);
+      REQUIRE(m <= detail::CORDIC_ESTIMATE_BOUND_Q30 / 2);  // half the bound used: a margin of 2
+    }
+  };
+  const std::int64_t edges[] = {INT32_MIN, INT32_MIN + 1, -(std::int64_t{1} << 30), -1, 0, 1, std::int64_t{1} << 30,
+                                INT32_MAX - 1, INT32_MAX};
+  for (std::int64_t y : edges)
+    for (std::int64_t x : edges) check(x, y);
+  for (std::int32_t y = -300; y <= 300; ++y)
+    for (std::int32_t x = -300; x <= 300; ++x) check(x, y);
+  chatrl::Pcg32 rng(13, 9);
+  for (int i = 0; i < 2000000; ++i)
+    check(static_cast<std::int32_t>(rng.next_u32()) >> rng.below(32), static_cast<std::int32_t>(rng.next_u32()) >> rng.below(32));
+  CAPTURE(worst);
+  CHECK(worst <= 24);  // measured 15-16: the CORDIC's own error and the estimate's
+  long double worst_ratio = 0;
+  for (int i = 0; i < 1000000; ++i) {
+    const std::uint64_t d = 1 + (std::uint64_t{rng.next_u32()} >> (1 + rng.below(31)));  // every octant up to 2^31
+    const std::uint64_t n = (std::uint64_t{rng.next_u32()} * (d + 1)) >> 32;             // in [0, d]
+    const long double exact = std::atan(static_cast<long double>(n) / static_cast<long double>(d)) * 1073741824.0L;
+    const long double err = std::fabs(static_cast<long double>(detail::atan_ratio_q30(n, d)) - exact);
+    if (err > worst_ratio) worst_ratio = err;
+  }
+  for (std::uint64_t d : {std::uint64_t{1}, std::uint64_t{3}, std::uint64_t{1} << 30, std::uint64_t{1} << 31})
+    for (std::uint64_t n : {std::uint64_t{0}, d / 3, d / 2, d - 1, d}) {
+      const long double exact = std::atan(static_cast<long double>(n) / static_cast<long double>(d)) * 1073741824.0L;
+      const long double err = std::fabs(static_cast<long double>(detail::atan_ratio_q30(n, d)) - exact);
+      if (err > worst_ratio) worst_ratio = err;
+    }
+  CAPTURE(worst_ratio);
+  CHECK(worst_ratio <= 8.7L);  // the bound the estimate's error budget uses
+}
+
 TEST_CASE("fixed_math: the branch-free rounding shift equals the sign-branching one", "[fixed_math]") {
   auto check = [](std::int64_t v) {
     for (int shift = 0; shift <= 62; ++shift) {

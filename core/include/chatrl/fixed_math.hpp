@@ -11,7 +11,8 @@
 // Domain edges are total: results saturate under either overflow policy, log(x <= 0) = min(),
 // sqrt(x < 0) = 0, atan2(0, 0) = 0.
 // Cost (Q16.16): exp ~ 10 multiplies; log one 64-bit divide + 7 multiplies; sin/cos ~ 16 multiplies;
-// atan2 ~ 21 shift-add steps of CORDIC's 30 (stopped once the rounded answer is known).
+// atan2 one 64-bit divide + 4 multiplies (an estimate with a proven bound on its distance to CORDIC's sum, which
+// decides the rounded answer for about 98 % of inputs), else ~ 21 shift-add steps of CORDIC's 30.
 #pragma once
 
 #include "chatrl/fixed.hpp"
@@ -305,13 +306,78 @@ inline constexpr auto ATAN_REST_Q30 = [] {
   return r;
 }();
 
+/// atan(k / 32) * 2^30, rounded, k = 0 .. 32: atan_ratio_q30's interval starts.
+inline constexpr std::int32_t ATAN_K32_Q30[33] = {
+    0,         33543516,  67021687,  100369930, 133525159, 166426484, 199015846, 231238569, 263043837,
+    294385059, 325220151, 355511705, 385227074, 414338361, 442822340, 470660297, 497837829, 524344587,
+    550173994, 575322936, 599791448, 623582386, 646701114, 669155185, 690954054, 712108791, 732631822,
+    752536690, 771837835, 790550395, 808690030, 826272767, 843314857};
+
+/// atan's Taylor coefficients at c = k / 32, Q30, rounded: 1 / (1 + c^2), -c / (1 + c^2)^2,
+/// (3 c^2 - 1) / (3 (1 + c^2)^3), c (1 - c^2) / (1 + c^2)^4. Computed by the compiler (no floating point at run time).
+inline constexpr auto ATAN_TAYLOR_Q30 = [] {
+  std::array<std::array<std::int32_t, 4>, 32> t{};
+  constexpr double ONE = 1073741824.0;  // 2^30
+  auto rounded = [](double v) { return static_cast<std::int32_t>(v >= 0 ? v + 0.5 : v - 0.5); };
+  for (std::size_t k = 0; k < 32; ++k) {
+    const double c = static_cast<double>(k) / 32.0, q = 1.0 + c * c;
+    t[k] = {rounded(ONE / q), rounded(-c / (q * q) * ONE), rounded((3.0 * c * c - 1.0) / (3.0 * q * q * q) * ONE),
+            rounded(c * (1.0 - c * c) / (q * q * q * q) * ONE)};
+  }
+  return t;
+}();
+
+/// atan(n / d) * 2^30 for 0 <= n <= d, 0 < d <= 2^31, within 8.7 Q30 LSB (2^-26.9 rad): t = n / d in Q32 by one
+/// division, then the degree-4 Taylor polynomial of atan at the start k / 32 of t's interval (remainder at most
+/// 24 / 5! (1/32)^5 rad = 6.4 LSB, the floors and the rounded coefficients 1.6 LSB more; measured 7.5 LSB).
+constexpr std::int64_t atan_ratio_q30(std::uint64_t n, std::uint64_t d) noexcept {
+  const std::uint64_t t = (n << 32) / d;  // n <= 2^31: the shift fits
+  const std::size_t k = static_cast<std::size_t>(t >> 27);
+  if (k >= 32) return ATAN_K32_Q30[32];  // t = 1 (n = d)
+  const auto u = static_cast<std::int32_t>(t & ((std::uint64_t{1} << 27) - 1));  // t - k / 32, Q32, below 2^27
+  const std::array<std::int32_t, 4>& a = ATAN_TAYLOR_Q30[k];
+  // Every p stays below 2^30.1 in magnitude: 32 x 32 -> 64 products (one instruction on a 32-bit core).
+  const auto step = [u](std::int32_t c, std::int32_t p) {
+    return static_cast<std::int32_t>(c + ((std::int64_t{p} * u) >> 32));
+  };
+  return step(ATAN_K32_Q30[k], step(a[0], step(a[1], step(a[2], a[3]))));
+}
+
+/// An estimate of CORDIC's final angle sum for (x, y) (raw values of at most 32 bits, not both 0), on the same
+/// branch: for x < 0 CORDIC starts from +-pi and turns the reflected vector, so the estimate is that +-pi plus the
+/// reflected vector's angle from atan_ratio_q30. |estimate - CORDIC's z| <= CORDIC_ESTIMATE_BOUND_Q30.
+constexpr std::int64_t cordic_estimate_q30(std::int64_t x, std::int64_t y) noexcept {
+  std::int64_t base = 0;
+  if (x < 0) {
+    base = y >= 0 ? PI_Q30 : -PI_Q30;
+    x = -x;
+    y = -y;
+  }
+  const auto ax = static_cast<std::uint64_t>(x), ay = static_cast<std::uint64_t>(y < 0 ? -y : y);
+  const std::int64_t a = ay <= ax ? atan_ratio_q30(ay, ax) : HALF_PI_Q30 - atan_ratio_q30(ax, ay);
+  return base + (y < 0 ? -a : a);
+}
+/// How far CORDIC's z can be from the true angle (Q30 LSB; measured at most 7.9 over 2 x 10^5 random inputs):
+/// ATAN_POW2_Q30's rounding 3.5, each step's two floors at most sqrt(2) LSB of direction at a length of at least
+/// 2^30 (42.4 over 30 steps), the last step's residual 2 and the start's one-bit shift 1: 49 LSB; with the estimate's
+/// 8.7 (and HALF_PI_Q30's 0.5) 58.2 in all. The bound used is more than twice that.
+inline constexpr std::int64_t CORDIC_ESTIMATE_BOUND_Q30 = 128;
+
 /// rounded(angle_in_pi(z)) of the full CORDIC of (x, y), for a `rounded` monotone in z, with the steps stopped
-/// once the answer is known. Before step n (n = First, First + Stride, ... up to Last, below CORDIC_STEPS) the
+/// once the answer is known. First the estimate: when every z within CORDIC_ESTIMATE_BOUND_Q30 of it rounds to one
+/// value (all but about 2 % of Q16.16 atan2 calls), that is CORDIC's answer, without a step. Before step n (n = First, First + Stride, ... up to Last, below CORDIC_STEPS) the
 /// steps left move z by at most ATAN_REST_Q30[n], and above -pi the clamp angle_in_pi is monotone too: when
 /// z - rest and z + rest give one value, the full CORDIC gives it. The one early stop of atan2 and atan2_round.
-template <int First, int Last, int Stride, class Rounded>
+template <int First, int Last, int Stride, bool UseEstimate, class Rounded>
 [[gnu::always_inline]] constexpr auto cordic_rounded(std::int64_t x, std::int64_t y, Rounded rounded) noexcept {
   static_assert(First >= 0 && Stride > 0, "checks from step First on, every Stride steps");
+  if constexpr (UseEstimate) {
+    const std::int64_t e = cordic_estimate_q30(x, y);
+    if (e - CORDIC_ESTIMATE_BOUND_Q30 > -PI_Q30) {
+      const auto lo = rounded(angle_in_pi(e - CORDIC_ESTIMATE_BOUND_Q30));
+      if (lo == rounded(angle_in_pi(e + CORDIC_ESTIMATE_BOUND_Q30))) return lo;
+    }
+  }
   Cordic c(x, y);
   constexpr int UNCHECKED = First < CORDIC_STEPS ? First : CORDIC_STEPS;
   int i = 0;
@@ -335,13 +401,14 @@ template <int First, int Last, int Stride, class Rounded>
 /// Angle of (x, y) in radians, in (-pi, pi]; atan2(0, 0) = 0.
 /// The 30 CORDIC steps, stopped once the answer is known (detail::cordic_rounded; the same value as all 30 for
 /// every input and format: tests/core/test_fixed_math.cpp): from_q30 (a rounding shift, then saturation) is
-/// monotone. Q16.16 checks after 20, 22, 24 and 26 steps, where the rest is under 1/8, 1/32, 1/128 and 1/512 LSB:
-/// about 21 steps on average instead of 30.
+/// monotone. Formats up to Q20 first try cordic_estimate_q30 (no steps at all for about 98 % of Q16.16 inputs);
+/// then Q16.16 checks after 20, 22, 24 and 26 steps, where the rest is under 1/8, 1/32, 1/128 and 1/512 LSB.
 template <class R, int F, class O, class Rd>
 constexpr Fixed<R, F, O, Rd> atan2(Fixed<R, F, O, Rd> y, Fixed<R, F, O, Rd> x) noexcept {
   using Fx = Fixed<R, F, O, Rd>;
   if (x.raw() == 0 && y.raw() == 0) return Fx{};
-  return detail::cordic_rounded<F + 4, F + 10, 2>(x.raw(), y.raw(),
+  // The estimate decides when its 2 x 128 Q30 LSB span are a small part of an output LSB (formats up to Q20).
+  return detail::cordic_rounded<F + 4, F + 10, 2, (F <= 20)>(x.raw(), y.raw(),
                                                  [](std::int64_t z) { return detail::from_q30<Fx>(z); });
 }
 
@@ -357,7 +424,7 @@ constexpr std::int32_t atan2_round(Fixed<R, F, O, Rd> y, Fixed<R, F, O, Rd> x, F
     return (atan2(y, x) * scale).round_to_int();
   } else {
     if ((x.raw() == 0 && y.raw() == 0) || scale.raw() < 0) return (atan2(y, x) * scale).round_to_int();
-    return detail::cordic_rounded<11, 19, 4>(x.raw(), y.raw(), [scale](std::int64_t z) {
+    return detail::cordic_rounded<11, 19, 4, true>(x.raw(), y.raw(), [scale](std::int64_t z) {
       return (detail::from_q30<Fx>(z) * scale).round_to_int();
     });
   }
