@@ -22,7 +22,8 @@ long double lsb_error(F got, long double exact) {
   return std::fabs(static_cast<long double>(got.raw()) - exact * static_cast<long double>(F::ONE_RAW));
 }
 
-// The implementations the speed-ups replaced, verbatim but for their names.
+// The implementations the speed-ups replaced, verbatim but for their names (atan2's CORDIC split into its start
+// and its steps, which the bound tests read).
 namespace before {
 constexpr int msb_index(std::uint64_t v) noexcept {
   int n = -1;
@@ -55,15 +56,12 @@ constexpr std::uint64_t isqrt_round(std::uint64_t v) noexcept {
   return r;
 }
 
-template <class R, int F, class O, class Rd>
-constexpr Fixed<R, F, O, Rd> atan2(Fixed<R, F, O, Rd> y, Fixed<R, F, O, Rd> x) noexcept {
-  namespace detail = chatrl::detail;
-  using Fx = Fixed<R, F, O, Rd>;
-  std::int64_t X = x.raw(), Y = y.raw();
-  if (X == 0 && Y == 0) return Fx{};
-  std::int64_t z = 0;
+/// atan2's CORDIC start in int64: (X, Y) reflected into the right half plane (z from +-pi there) and scaled so the
+/// larger magnitude has its top bit at 30.
+constexpr void cordic_start(std::int64_t& X, std::int64_t& Y, std::int64_t& z) noexcept {
+  z = 0;
   if (X < 0) {
-    z = Y >= 0 ? detail::PI_Q30 : -detail::PI_Q30;
+    z = Y >= 0 ? chatrl::detail::PI_Q30 : -chatrl::detail::PI_Q30;
     X = -X;
     Y = -Y;
   }
@@ -76,6 +74,12 @@ constexpr Fixed<R, F, O, Rd> atan2(Fixed<R, F, O, Rd> y, Fixed<R, F, O, Rd> x) n
     X >>= (top - 30);
     Y >>= (top - 30);
   }
+}
+/// The 30 branching steps in int64 from the start; z before the clamp.
+constexpr std::int64_t cordic_z(std::int64_t X, std::int64_t Y) noexcept {
+  namespace detail = chatrl::detail;
+  std::int64_t z = 0;
+  cordic_start(X, Y, z);
   for (int i = 0; i < detail::CORDIC_STEPS; ++i) {
     const std::int64_t dx = Y >> i, dy = X >> i;
     if (Y > 0) {
@@ -88,6 +92,14 @@ constexpr Fixed<R, F, O, Rd> atan2(Fixed<R, F, O, Rd> y, Fixed<R, F, O, Rd> x) n
       z -= detail::ATAN_POW2_Q30[i];
     }
   }
+  return z;
+}
+template <class R, int F, class O, class Rd>
+constexpr Fixed<R, F, O, Rd> atan2(Fixed<R, F, O, Rd> y, Fixed<R, F, O, Rd> x) noexcept {
+  namespace detail = chatrl::detail;
+  using Fx = Fixed<R, F, O, Rd>;
+  if (x.raw() == 0 && y.raw() == 0) return Fx{};
+  std::int64_t z = cordic_z(x.raw(), y.raw());
   if (z > detail::PI_Q30) z = detail::PI_Q30;
   if (z <= -detail::PI_Q30) z = detail::PI_Q30;
   return detail::from_q30<Fx>(z);
@@ -162,11 +174,11 @@ void check_atan2_equals_before(std::int32_t range, int random_pairs, std::uint64
   }
 }
 /// The bounds detail::Cordic's 32-bit y and angle sum rest on, checked on the 64-bit iteration (before::atan2's)
-/// from raw x, y (from detail::Cordic's start): X >= 0 and X < 2^33, X >> i < 2^31 and |Y| < 2^31 at every step, and |sum of the angles| < 2^31.
+/// from raw x, y (from before::cordic_start, in int64): X >= 0 and X < 2^33, X >> i < 2^31 and |Y| < 2^31 at every step, and |sum of the angles| < 2^31.
 bool cordic_fits_32(std::int64_t x, std::int64_t y) {
   namespace detail = chatrl::detail;
-  const detail::Cordic start(x, y);  // the reflected, scaled start
-  std::int64_t X = start.x, Y = start.y;
+  std::int64_t X = x, Y = y, z0 = 0;
+  before::cordic_start(X, Y, z0);  // the reflected, scaled start, in int64
   constexpr std::int64_t LIM = std::int64_t{1} << 31;
   std::int64_t acc = 0;
   for (int i = 0; i < detail::CORDIC_STEPS; ++i) {
@@ -406,12 +418,8 @@ TEST_CASE("fixed_math: sin_cos_q30's 32-bit polynomial equals the 64-bit one", "
 
 TEST_CASE("fixed_math: atan2's estimate is within its bound of CORDIC's sum, and atan_ratio_q30 of atan", "[fixed_math]") {
   namespace detail = chatrl::detail;
-  // The CORDIC sum of before::atan2's 30 steps, before its clamp, on the estimate's branch.
-  const auto cordic_z = [](std::int64_t x, std::int64_t y) {
-    detail::Cordic c(x, y);
-    for (int i = 0; i < detail::CORDIC_STEPS; ++i) c.step(i);
-    return c.z();
-  };
+  // CORDIC's sum, before its clamp, on the estimate's branch: the int64 reference (before::cordic_z).
+  const auto cordic_z = [](std::int64_t x, std::int64_t y) { return before::cordic_z(x, y); };
   std::int64_t worst = 0;
   const auto check = [&](std::int64_t x, std::int64_t y) {
     if (x == 0 && y == 0) return;

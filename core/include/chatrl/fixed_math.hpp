@@ -414,8 +414,9 @@ constexpr Fixed<R, F, O, Rd> atan2(Fixed<R, F, O, Rd> y, Fixed<R, F, O, Rd> x) n
 
 /// (atan2(y, x) * scale).round_to_int() for scale >= 0 (a heading in whole degrees, say), by atan2's own CORDIC
 /// stopped as soon as the answer is known (detail::cordic_rounded): the conversion to Fixed, the saturating
-/// product by scale >= 0 and the rounding are all monotone in z. Checked after 11, 15 and 19 steps: about 13
-/// steps on average instead of 30. The same value as the expression for every input (tests/core/test_fixed_math.cpp);
+/// product by scale >= 0 and the rounding are all monotone in z. The estimate (cordic_estimate_q30) decides almost
+/// every input, whole degrees being about 2 x 10^7 Q30 LSB apart; else CORDIC, checked after 11, 15 and 19 steps.
+/// The same value as the expression for every input (tests/core/test_fixed_math.cpp);
 /// for wrapping Fixed, which is not monotone, the expression itself.
 template <class R, int F, class O, class Rd>
 constexpr std::int32_t atan2_round(Fixed<R, F, O, Rd> y, Fixed<R, F, O, Rd> x, Fixed<R, F, O, Rd> scale) noexcept {
