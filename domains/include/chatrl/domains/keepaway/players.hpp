@@ -907,13 +907,13 @@ class Players {
         if (i != skip) target[i] = least_congested(g, i);
     } else {
       constexpr std::size_t N = OpenGrid::POINTS;
-      // lo, hi and their sums over all players are read only at open points: left unzeroed (inv is zeroed by
-      // its type's initialiser anyway). A keeper's bound sums leave its own term out of the all-player sums
+      // lo, hi and their sums over all players are read only at open points, and inv (raw terms) only at points
+      // summed exactly: all left unzeroed. A keeper's bound sums leave its own term out of the all-player sums
       // (exact integer sums).
       std::array<bool, N> open{}, exact{};
       std::array<std::array<std::int32_t, NUM_PLAYERS>, N> lo, hi;
       std::array<std::int64_t, N> lo_all, hi_all;
-      std::array<std::array<S, NUM_PLAYERS>, N> inv;
+      std::array<std::array<typename S::rep, NUM_PLAYERS>, N> inv;
       const bool fits = open_fits_from(w, from);  // the grid points always fit (GRID_FITS)
       const Cone cone = cone_of(w, from);
       // Every player's squared raw offsets from the grid's 5 columns and 5 rows: the offset to GRID[k] squared
@@ -926,6 +926,11 @@ class Players {
           dx2[j][g] = static_cast<std::uint64_t>(x * x);
           dy2[j][g] = static_cast<std::uint64_t>(y * y);
         }
+      // Each keeper's open point of least upper bound (the first in grid order on ties), found as the bounds are.
+      std::array<std::size_t, NUM_KEEPERS> first;
+      std::array<std::int64_t, NUM_KEEPERS> least_hi;
+      first.fill(N);
+      least_hi.fill(std::numeric_limits<std::int64_t>::max());
       for (std::size_t k = 0; k < N; ++k) {
         open[k] = fits ? cone_open(cone, GRID[k]) : point_open_fixed(w, from, GRID[k]);
         if (!open[k]) continue;
@@ -935,34 +940,32 @@ class Players {
           lo_all[k] += lo[k][j];
           hi_all[k] += hi[k][j];
         }
+        for (std::size_t i = 0; i < NUM_KEEPERS; ++i)
+          if (i != skip && hi_all[k] - hi[k][i] < least_hi[i]) {
+            least_hi[i] = hi_all[k] - hi[k][i];
+            first[i] = k;
+          }
       }
       for (std::size_t i = 0; i < NUM_KEEPERS; ++i) {
         if (i == skip) continue;
-        std::size_t first = N;  // the open point of least upper bound
-        std::int64_t least_hi = std::numeric_limits<std::int64_t>::max();
-        for (std::size_t k = 0; k < N; ++k)
-          if (open[k] && hi_all[k] - hi[k][i] < least_hi) {
-            least_hi = hi_all[k] - hi[k][i];
-            first = k;
-          }
         std::size_t best = N;
         S best_c = S::max();
         const auto consider = [&](std::size_t k) {
           if (!exact[k]) {
             exact[k] = true;
-            for (std::size_t j = 0; j < NUM_PLAYERS; ++j) inv[k][j] = inv_dist_of(w.players[j].pos - GRID[k]);
+            for (std::size_t j = 0; j < NUM_PLAYERS; ++j) inv[k][j] = inv_dist_of(w.players[j].pos - GRID[k]).raw();
           }
           S cong{};
           for (std::size_t j = 0; j < NUM_PLAYERS; ++j)
-            if (j != i) cong += inv[k][j];
+            if (j != i) cong += S::from_raw(inv[k][j]);
           if (cong < best_c || (best < N && cong == best_c && k < best)) {
             best_c = cong;
             best = k;
           }
         };
-        if (first < N) consider(first);
+        if (first[i] < N) consider(first[i]);
         for (std::size_t k = 0; k < N; ++k) {
-          if (!open[k] || k == first) continue;
+          if (!open[k] || k == first[i]) continue;
           if (best < N && lo_all[k] - lo[k][i] > std::int64_t{best_c.raw()}) continue;
           consider(k);
         }
