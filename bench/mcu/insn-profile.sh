@@ -61,8 +61,9 @@ if [ -n "$cycles" ] && [ "$cycles" -gt 0 ]; then
   per="$cycles"
   unit="per simulated cycle ($cycles cycles)"
 fi
-# Function symbols with a size, by address (Thumb addresses have bit 0 set: cleared), then each counted address.
-"$nm_tool" -S -C --defined-only "$elf" | awk '$3 ~ /^[TtWw]$/ && NF >= 4 {
+# Function symbols with a size, in address order (nm -n; Thumb addresses have bit 0 set: cleared), then each
+# counted address.
+"$nm_tool" -S -C -n --defined-only "$elf" | awk '$3 ~ /^[TtWw]$/ && NF >= 4 {
   name = $4; for (i = 5; i <= NF; ++i) name = name " " $i
   print "sym", $1, $2, name }' >"$work/syms"
 grep '^chatrl-insncount insn ' "$work/log" | awk '{ print "pc", $3, $4 }' >"$work/pcs"
@@ -75,10 +76,6 @@ awk '
   $1 == "sym" { a = hex($2); n++; start[n] = a - a % 2; size[n] = hex($3)
     name[n] = $4; for (i = 5; i <= NF; ++i) name[n] = name[n] " " $i; next }
   $1 == "pc" {
-    if (!sorted) { sorted = 1  # insertion sort by address (a few hundred symbols)
-      for (i = 2; i <= n; ++i) { s = start[i]; z = size[i]; m = name[i]
-        for (j = i - 1; j >= 1 && start[j] > s; --j) { start[j + 1] = start[j]; size[j + 1] = size[j]; name[j + 1] = name[j] }
-        start[j + 1] = s; size[j + 1] = z; name[j + 1] = m } }
     pc = hex($2); lo = 1; hi = n; k = 0
     while (lo <= hi) { mid = int((lo + hi) / 2); if (start[mid] <= pc) { k = mid; lo = mid + 1 } else hi = mid - 1 }
     f = (k > 0 && pc < start[k] + (size[k] > 2 ? size[k] : 2)) ? name[k] : "(no symbol)"
