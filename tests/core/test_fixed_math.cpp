@@ -8,8 +8,10 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 
 #include "chatrl/rng.hpp"
 
@@ -388,6 +390,37 @@ TEST_CASE("fixed_math: CORDIC's 64-bit iteration fits the 32-bit y and angle sum
   }
 }
 
+namespace {
+/// same(angle) for every Q16.16 angle within 8 rad, then 10^6 random raws (every octave) in seven formats: Q16.16,
+/// Q8.24, Q20 (the finest that estimates sin and cos), Q30, Q4 (reduced by a division first), Q16.16 truncating
+/// and an int16 Q8.8; and the edges.
+template <class Same>
+void every_angle(Same same, std::uint64_t seed) {
+  for (std::int32_t raw = -(1 << 19); raw <= (1 << 19); ++raw)
+    if (!same(Q16_16::from_raw(raw))) {
+      CAPTURE(raw);
+      REQUIRE(same(Q16_16::from_raw(raw)));
+    }
+  chatrl::Pcg32 rng(seed, 5);
+  for (int i = 0; i < 1000000; ++i) {
+    const auto raw = static_cast<std::int32_t>(rng.next_u32()) >> rng.below(32);
+    CAPTURE(raw);
+    REQUIRE(same(Q16_16::from_raw(raw)));
+    REQUIRE(same(chatrl::Q8_24::from_raw(raw)));
+    REQUIRE(same(Fixed<std::int32_t, 20>::from_raw(raw)));
+    REQUIRE(same(Fixed<std::int32_t, 30>::from_raw(raw)));
+    REQUIRE(same(Fixed<std::int32_t, 4>::from_raw(raw)));
+    REQUIRE(same(Fixed<std::int32_t, 16, chatrl::saturate, chatrl::truncate>::from_raw(raw)));
+    REQUIRE(same(Fixed<std::int16_t, 8>::from_raw(static_cast<std::int16_t>(raw))));
+  }
+  for (std::int32_t raw : {INT32_MIN, INT32_MIN + 1, -1, 0, 1, INT32_MAX}) {
+    CAPTURE(raw);
+    REQUIRE(same(Q16_16::from_raw(raw)));
+    REQUIRE(same(Fixed<std::int32_t, 4>::from_raw(raw)));
+  }
+}
+}  // namespace
+
 TEST_CASE("fixed_math: sin_cos_q30's 32-bit polynomial equals the 64-bit one", "[fixed_math]") {
   const auto same = [](auto angle) {
     std::int64_t s = 0, c = 0, s0 = 0, c0 = 0;
@@ -395,25 +428,45 @@ TEST_CASE("fixed_math: sin_cos_q30's 32-bit polynomial equals the 64-bit one", "
     before::sin_cos_q30(angle, s0, c0);
     return s == s0 && c == c0;
   };
-  for (std::int32_t raw = -(1 << 19); raw <= (1 << 19); ++raw)  // every Q16.16 angle within 8 rad
-    if (!same(Q16_16::from_raw(raw))) {
-      CAPTURE(raw);
-      REQUIRE(same(Q16_16::from_raw(raw)));
-    }
-  chatrl::Pcg32 rng(17, 5);
-  for (int i = 0; i < 1000000; ++i) {
-    const auto raw = static_cast<std::int32_t>(rng.next_u32()) >> rng.below(32);
-    CAPTURE(raw);
-    REQUIRE(same(Q16_16::from_raw(raw)));
-    REQUIRE(same(chatrl::Q8_24::from_raw(raw)));
-    REQUIRE(same(Fixed<std::int32_t, 30>::from_raw(raw)));
-    REQUIRE(same(Fixed<std::int32_t, 4>::from_raw(raw)));  // reduced by the division first
+  every_angle(same, 17);
+}
+
+TEST_CASE("fixed_math: sin and cos by the anchored estimate equal from_q30 of the polynomials", "[fixed_math]") {
+  namespace detail = chatrl::detail;
+  // The anchors: within 0.5 LSB (plus double's rounding) of the true values.
+  for (std::size_t i = 0; i < detail::SIN_COS_ANCHOR_Q30.size(); ++i) {
+    const long double x = static_cast<long double>(i) / 256.0L, one = 1073741824.0L;
+    CAPTURE(i);
+    REQUIRE(std::fabs(detail::SIN_COS_ANCHOR_Q30[i][0] - std::sin(x) * one) <= 0.5001L);
+    REQUIRE(std::fabs(detail::SIN_COS_ANCHOR_Q30[i][1] - std::cos(x) * one) <= 0.5001L);
   }
-  for (std::int32_t raw : {INT32_MIN, INT32_MIN + 1, -1, 0, 1, INT32_MAX}) {
-    CAPTURE(raw);
-    REQUIRE(same(Q16_16::from_raw(raw)));
-    REQUIRE(same(Fixed<std::int32_t, 4>::from_raw(raw)));
-  }
+  // The estimate against sin_cos_q30's polynomials over r: every 61st Q30 value of [-pi/4 - 2^-25, pi/4 + 2^-25]
+  // (27.6 million) and the ends. The bound in the code is 6.3 LSB; the window it is used with is 16.
+  constexpr std::int32_t R_MAX = 843314857 + 32;
+  std::int64_t worst = 0;
+  const auto check = [&worst](std::int32_t r) {
+    std::int32_t s = 0, c = 0;
+    detail::sin_cos_poly_q30(r, s, c);
+    std::int32_t se = 0, ce = 0;
+    detail::sin_cos_estimate_q30(r, se, ce);
+    const std::int64_t e = std::max(std::llabs(std::int64_t{se} - s), std::llabs(std::int64_t{ce} - c));
+    if (e > worst) worst = e;
+  };
+  for (std::int32_t r = -R_MAX; r <= R_MAX - 61; r += 61) check(r);
+  for (std::int32_t r : {-R_MAX, -1, 0, 1, R_MAX}) check(r);
+  CAPTURE(worst);
+  REQUIRE(worst <= 8);  // half the window: measured 3 (every 7th r)
+  // Whole results: sin, cos and polar's pair equal from_q30 of sin_cos_q30 (the code before the estimate).
+  const auto same = [](auto angle) {
+    using Fx = decltype(angle);
+    std::int64_t s30 = 0, c30 = 0;
+    detail::sin_cos_q30(angle, s30, c30);
+    Fx s{}, c{};
+    detail::sin_cos_rounded(angle, s, c);
+    return s == detail::from_q30<Fx>(s30) && c == detail::from_q30<Fx>(c30) && chatrl::sin(angle) == s &&
+           chatrl::cos(angle) == c;
+  };
+  every_angle(same, 23);
 }
 
 TEST_CASE("fixed_math: atan2's estimate is within its bound of CORDIC's sum, and atan_ratio_q30 of atan", "[fixed_math]") {

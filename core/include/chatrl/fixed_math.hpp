@@ -10,7 +10,8 @@
 // atan2 within 2 LSB; sqrt correctly rounded.
 // Domain edges are total: results saturate under either overflow policy, log(x <= 0) = min(),
 // sqrt(x < 0) = 0, atan2(0, 0) = 0.
-// Cost (Q16.16): exp ~ 10 multiplies; log one 64-bit divide + 7 multiplies; sin/cos ~ 16 multiplies;
+// Cost (Q16.16): exp ~ 10 multiplies; log one 64-bit divide + 7 multiplies; sin and cos together 5 multiplies
+// (an estimate from a table of anchors, proven close enough to the polynomials to decide 99.6 % of angles), else 16;
 // atan2 one 64-bit divide + 4 multiplies (an estimate with a proven bound on its distance to CORDIC's sum, which
 // decides the rounded answer for about 98 % of inputs), else ~ 21 shift-add steps of CORDIC's 30.
 #pragma once
@@ -134,15 +135,14 @@ constexpr F from_q30(std::int64_t v) noexcept {
   }
 }
 
-/// sin and cos of a Fixed angle in radians, Q30. Reduction x = q pi/2 + r with |r| <= pi/4 by one multiply
-/// with 2/pi (no division while |x| < 32768 rad), r in Q40 against a Q40 pi/2 so the reduction error stays
-/// below 2^-25 rad at the top of the range; then Taylor polynomials of degree 11 (sin) and 12 (cos) in r^2,
-/// whose truncation error at pi/4 is below 2^-29.
+/// sin_cos_q30's reduction of a Fixed angle x = q pi/2 + r with |r| <= pi/4 (+ 2^-25): one multiply with 2/pi (no
+/// division while |x| < 32768 rad), r in Q40 against a Q40 pi/2 so the reduction error stays below 2^-25 rad at
+/// the top of the range, then r rounded to Q30.
 template <class R, int Fr, class O, class Rd>
-constexpr void sin_cos_q30(Fixed<R, Fr, O, Rd> angle, std::int64_t& s, std::int64_t& c) noexcept {
+constexpr void sin_cos_reduce(Fixed<R, Fr, O, Rd> angle, std::int64_t& q, std::int32_t& r) noexcept {
   static_assert(Fr <= 30, "sin/cos reduce the angle in Q30");
   const std::int64_t raw = angle.raw();
-  std::int64_t q = 0, r40 = 0;
+  std::int64_t r40 = 0;
   if (Fr + 15 >= 31 || (raw < (std::int64_t{1} << (Fr + 15)) && raw > -(std::int64_t{1} << (Fr + 15)))) {
     q = shift_round<round_nearest>(raw * TWO_OVER_PI_Q32, Fr + 32);
     r40 = raw * (std::int64_t{1} << (40 - Fr)) - q * HALF_PI_Q40;
@@ -156,21 +156,111 @@ constexpr void sin_cos_q30(Fixed<R, Fr, O, Rd> angle, std::int64_t& s, std::int6
     q = div_round<round_nearest>(a, HALF_PI_Q30);
     r40 = a * (std::int64_t{1} << 10) - q * HALF_PI_Q40;
   }
-  // From here every value is below 2^30 in magnitude (|r| <= pi/4 + 2^-25, the polynomials at most 1), so the
-  // products are 32 x 32 -> 64 (one instruction on a 32-bit core) and the sums 32-bit: the same integers as int64.
-  const auto r = static_cast<std::int32_t>(shift_round<round_nearest>(r40, 10));
-  const std::int32_t z = mul_q30_32(r, r);
-  std::int32_t ps = SIN_TAYLOR_Q30[6];
-  for (int k = 5; k >= 0; --k) ps = static_cast<std::int32_t>(SIN_TAYLOR_Q30[k]) + mul_q30_32(ps, z);
-  std::int32_t pc = COS_TAYLOR_Q30[7];
-  for (int k = 6; k >= 0; --k) pc = static_cast<std::int32_t>(COS_TAYLOR_Q30[k]) + mul_q30_32(pc, z);
-  const std::int64_t sr = mul_q30_32(ps, r), cr = pc;
+  r = static_cast<std::int32_t>(shift_round<round_nearest>(r40, 10));
+}
+
+/// sin and cos at x + q pi/2 from sr = sin(x) and cr = cos(x).
+constexpr void sin_cos_quadrant(std::int64_t q, std::int64_t sr, std::int64_t cr, std::int64_t& s,
+                                std::int64_t& c) noexcept {
   switch (q & 3) {
     case 0: s = sr; c = cr; break;
     case 1: s = cr; c = -sr; break;
     case 2: s = -sr; c = -cr; break;
     default: s = -cr; c = sr; break;
   }
+}
+
+/// sin and cos of r (Q30, |r| <= pi/4 + 2^-25) by Taylor polynomials of degree 11 (sin) and 12 (cos) in r^2, whose
+/// truncation error at pi/4 is below 2^-29. Every value is below 2^30 in magnitude (the polynomials at most 1), so
+/// the products are 32 x 32 -> 64 (one instruction on a 32-bit core) and the sums 32-bit: the same integers as int64.
+constexpr void sin_cos_poly_q30(std::int32_t r, std::int32_t& s, std::int32_t& c) noexcept {
+  const std::int32_t z = mul_q30_32(r, r);
+  std::int32_t ps = SIN_TAYLOR_Q30[6];
+  for (int k = 5; k >= 0; --k) ps = static_cast<std::int32_t>(SIN_TAYLOR_Q30[k]) + mul_q30_32(ps, z);
+  std::int32_t pc = COS_TAYLOR_Q30[7];
+  for (int k = 6; k >= 0; --k) pc = static_cast<std::int32_t>(COS_TAYLOR_Q30[k]) + mul_q30_32(pc, z);
+  s = mul_q30_32(ps, r);
+  c = pc;
+}
+
+/// sin and cos of a Fixed angle in radians, Q30: sin_cos_reduce, then sin_cos_poly_q30 and the quadrant.
+template <class R, int Fr, class O, class Rd>
+constexpr void sin_cos_q30(Fixed<R, Fr, O, Rd> angle, std::int64_t& s, std::int64_t& c) noexcept {
+  std::int64_t q = 0;
+  std::int32_t r = 0;
+  sin_cos_reduce(angle, q, r);
+  std::int32_t sr = 0, cr = 0;
+  sin_cos_poly_q30(r, sr, cr);
+  sin_cos_quadrant(q, sr, cr, s, c);
+}
+
+/// sin and cos of i / 256 rad, i = 0 .. 201 (201 / 256 >= pi/4 + 2^-25 - 2^-9), Q30, rounded: the anchors of
+/// sin_cos_estimate_q30. Computed by the compiler (no floating point at run time; 1,616 B).
+inline constexpr auto SIN_COS_ANCHOR_Q30 = [] {
+  std::array<std::array<std::int32_t, 2>, 202> t{};
+  constexpr double ONE = 1073741824.0;  // 2^30
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    const double x = static_cast<double>(i) / 256.0, x2 = x * x;
+    double sn = 0.0, cs = 0.0, ts = x, tc = 1.0;  // the Taylor series, converged far below 2^-30 by n = 30
+    for (int n = 1; n < 30; n += 2) {
+      sn += ts;
+      cs += tc;
+      ts *= -x2 / ((n + 1.0) * (n + 2.0));
+      tc *= -x2 / (n * (n + 1.0));
+    }
+    t[i] = {static_cast<std::int32_t>(sn * ONE + 0.5), static_cast<std::int32_t>(cs * ONE + 0.5)};
+  }
+  return t;
+}();
+
+/// sin and cos of r (Q30, |r| <= pi/4 + 2^-25), estimated from the anchor a = i / 256 nearest |r| and h = |r| - a
+/// (|h| <= 2^-9): sin = S (1 - h^2/2) + C h, cos = C (1 - h^2/2) - S h, for S, C = sin a, cos a. Within 3.4 Q30 LSB
+/// of the true values: the anchors' rounding 0.51 (times cos h + sin h), the dropped C h^3/6 1.33, the rounded
+/// h^2/2 0.5 and two rounded products 1.0; sin_cos_q30's polynomials are within 2.9 of them (the rounded
+/// coefficients and Horner steps 2.6 summed as a geometric series in r^2 <= 0.62, r^2's own rounding 0.25), so the
+/// estimate is within 6.3 of sin_cos_q30's values (tests/core/test_fixed_math.cpp measures it). Five 32 x 32
+/// products instead of the polynomials' fifteen.
+constexpr void sin_cos_estimate_q30(std::int32_t r, std::int32_t& s, std::int32_t& c) noexcept {
+  const std::int32_t a = r < 0 ? -r : r;
+  const auto i = static_cast<std::size_t>((a + (std::int32_t{1} << 21)) >> 22);
+  const std::int32_t h = a - (static_cast<std::int32_t>(i) << 22);
+  const auto hh = static_cast<std::int32_t>(shift_round<round_nearest>(std::int64_t{h} * h, 31));  // h^2 / 2
+  const std::int32_t sa = SIN_COS_ANCHOR_Q30[i][0], ca = SIN_COS_ANCHOR_Q30[i][1];
+  const std::int32_t sn = sa + mul_q30_32(ca, h) - mul_q30_32(sa, hh);
+  c = ca - mul_q30_32(sa, h) - mul_q30_32(ca, hh);
+  s = r < 0 ? -sn : sn;
+}
+
+/// The distance in Q30 LSB within which sin_cos_estimate_q30 holds sin_cos_q30's values: 16, above twice the 6.3
+/// of the bound.
+inline constexpr std::int64_t SIN_COS_ESTIMATE_BOUND_Q30 = 16;
+
+/// sin and cos of a Fixed angle: from_q30 of sin_cos_q30's two values, the same results. Formats up to Q20 first
+/// estimate them (sin_cos_estimate_q30): from_q30 is monotone, so when both ends of [e - 16, e + 16] give the same
+/// value, so does sin_cos_q30's value inside; for Q16.16, whose outputs are 16,384 Q30 LSB apart, the polynomials
+/// run for about 0.4 % of angles.
+template <class Fx>
+constexpr void sin_cos_rounded(Fx angle, Fx& s, Fx& c) noexcept {
+  std::int64_t q = 0;
+  std::int32_t r = 0;
+  sin_cos_reduce(angle, q, r);
+  if constexpr (Fx::FRAC_BITS <= 20) {
+    std::int32_t se = 0, ce = 0;
+    sin_cos_estimate_q30(r, se, ce);
+    std::int64_t es = 0, ec = 0;
+    sin_cos_quadrant(q, se, ce, es, ec);
+    constexpr std::int64_t B = SIN_COS_ESTIMATE_BOUND_Q30;
+    const Fx s_lo = from_q30<Fx>(es - B), c_lo = from_q30<Fx>(ec - B);
+    if (s_lo.raw() == from_q30<Fx>(es + B).raw() && c_lo.raw() == from_q30<Fx>(ec + B).raw()) {
+      s = s_lo;
+      c = c_lo;
+      return;
+    }
+  }
+  std::int64_t s30 = 0, c30 = 0;
+  sin_cos_q30(angle, s30, c30);
+  s = from_q30<Fx>(s30);
+  c = from_q30<Fx>(c30);
 }
 
 }  // namespace detail
@@ -230,17 +320,17 @@ constexpr Fixed<R, F, O, Rd> sqrt(Fixed<R, F, O, Rd> x) noexcept {
 /// Sine of an angle in radians.
 template <class R, int F, class O, class Rd>
 constexpr Fixed<R, F, O, Rd> sin(Fixed<R, F, O, Rd> angle) noexcept {
-  std::int64_t s = 0, c = 0;
-  detail::sin_cos_q30(angle, s, c);
-  return detail::from_q30<Fixed<R, F, O, Rd>>(s);
+  Fixed<R, F, O, Rd> s{}, c{};
+  detail::sin_cos_rounded(angle, s, c);
+  return s;
 }
 
 /// Cosine of an angle in radians.
 template <class R, int F, class O, class Rd>
 constexpr Fixed<R, F, O, Rd> cos(Fixed<R, F, O, Rd> angle) noexcept {
-  std::int64_t s = 0, c = 0;
-  detail::sin_cos_q30(angle, s, c);
-  return detail::from_q30<Fixed<R, F, O, Rd>>(c);
+  Fixed<R, F, O, Rd> s{}, c{};
+  detail::sin_cos_rounded(angle, s, c);
+  return c;
 }
 
 namespace detail {

@@ -116,6 +116,22 @@ TEST_CASE("state: isqrt_round equals the bitwise square root", "[keepaway][state
   CHECK(keepaway::detail::isqrt_round(~std::uint64_t{0}) == keepaway::detail::isqrt_round_bitwise(~std::uint64_t{0}));
 }
 
+TEST_CASE("state: unit(a) equals polar(1, a)", "[keepaway][state]") {
+  for (std::int32_t raw = -(1 << 19); raw <= (1 << 19); ++raw) {  // every Q16.16 angle within 8 rad
+    const Q16_16 a = Q16_16::from_raw(raw);
+    if (!(unit(a) == polar(Q16_16::one(), a))) {
+      CAPTURE(raw);
+      REQUIRE(unit(a) == polar(Q16_16::one(), a));
+    }
+  }
+  using R = Real<double>;
+  for (int k = -4000; k <= 4000; ++k) {
+    const R a = R::from_double(k * 0.00157);
+    CAPTURE(k);
+    REQUIRE(unit(a) == polar(R::one(), a));
+  }
+}
+
 TEST_CASE("state: norm_within decides as norm() <= r", "[keepaway][state]") {
   std::uint64_t s = 12345;
   for (int i = 0; i < 200000; ++i) {

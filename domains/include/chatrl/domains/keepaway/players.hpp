@@ -204,7 +204,7 @@ class Players {
     return unit_at_degree_of(deg);
   }
   static constexpr Vec2<S> unit_at_degree_of(int deg) noexcept {
-    return polar(S::one(), S::from_int(deg) * P::RAD_PER_DEG);
+    return unit(S::from_int(deg) * P::RAD_PER_DEG);
   }
 
   /// The distance seen at log step k: exp(k x 0.1) rounded to 0.1 m. For Fixed, k in [-64, 63] (0.0017 m to
@@ -249,14 +249,13 @@ class Players {
     Vec2<S> dir{};
     S speed{}, cap1{}, c1{}, c2{};
     int formed = 0;  // 1: dir; 2: and c1; 3: and c2
-    auto turn_then_dash = [&](int t, Vec2<S> d, S dd) noexcept {
-      int most = -1;  // the most turns after which t - turns >= 1 dashes still cover dd - reach
-      for (int k = 0; k <= 3 && t - k >= 1 && Kin::DASH_DIST[static_cast<std::size_t>(t - k)] >= dd - reach; ++k) most = k;
+    // `most`: the most turns (-1 to 3) after which t - turns >= 1 dashes still cover dd - reach.
+    auto turns_afford = [&](int most, Vec2<S> d, S dd) noexcept {
       if (most < 0) return false;
       if (most == 3) return true;
       if (formed < 1) {
         formed = 1;
-        dir = polar(S::one(), p.angle);
+        dir = unit(p.angle);
       }
       const S cb = dot(dir, d) / dd;
       if (cb >= when_to_turn_cos()) return true;
@@ -278,11 +277,17 @@ class Players {
       }
       return cb >= c2;
     };
+    auto turn_then_dash = [&](int t, Vec2<S> d, S dd) noexcept {
+      int most = -1;
+      for (int k = 0; k <= 3 && t - k >= 1 && Kin::DASH_DIST[static_cast<std::size_t>(t - k)] >= dd - reach; ++k) most = k;
+      return turns_afford(most, d, dd);
+    };
     if constexpr (is_fixed_v<S>) {
       if (rollout_fits(w.ball.pos, ball_vel, p.pos, p.vel)) {
         // The loop below in raw integers: the same products, shift_round and sums as the Fixed operators,
         // whose narrowing rollout_fits() proves to be the identity; DASH_REACH2 holds norm_within's bound.
         static_assert(dash_reach_fits(), "DASH_REACH2 needs reach + DASH_DIST[t] in [0, max]: norm_within(d, r < 0) is false");
+        static_assert(Kin::DASH_DIST[0].raw() == 0, "DASH_REACH2[0] is norm_within's bound for the reach alone");
         static constexpr std::array<std::uint64_t, K::INTERCEPT_HORIZON + 1> DASH_REACH2 = dash_reach2();
         using Rd = typename S::rounding;
         constexpr int F = S::FRAC_BITS;
@@ -295,11 +300,18 @@ class Players {
           const std::int64_t by = bpy + chatrl::detail::shift_round<Rd>(bvy * br, F);
           const std::int64_t dx = bx - (ppx + chatrl::detail::shift_round<Rd>(pvx * pr, F));
           const std::int64_t dy = by - (ppy + chatrl::detail::shift_round<Rd>(pvy * pr, F));
-          if (static_cast<std::uint64_t>(dx * dx) + static_cast<std::uint64_t>(dy * dy) > DASH_REACH2[ti]) continue;
+          const std::uint64_t d2 = static_cast<std::uint64_t>(dx * dx) + static_cast<std::uint64_t>(dy * dy);
+          if (d2 > DASH_REACH2[ti]) continue;
           using Rep = typename S::rep;
           const Vec2<S> b{S::from_raw(static_cast<Rep>(bx)), S::from_raw(static_cast<Rep>(by))};
+          if (d2 <= DASH_REACH2[0]) return {t, b};  // norm_within(d, reach): DASH_DIST[0] is 0
+          // turn_then_dash's test DASH_DIST[t - k] >= dd - reach is dd <= reach + DASH_DIST[t - k] (no sum
+          // saturates: dash_reach_fits), i.e. norm_within's d2 <= DASH_REACH2[t - k]; dd only when the turns matter.
+          int most = -1;
+          for (int k = 0; k <= 3 && t - k >= 1 && d2 <= DASH_REACH2[static_cast<std::size_t>(t - k)]; ++k) most = k;
+          if (most == 3) return {t, b};
           const Vec2<S> d{S::from_raw(static_cast<Rep>(dx)), S::from_raw(static_cast<Rep>(dy))};
-          if (norm_within(d, reach) || turn_then_dash(t, d, norm(d))) return {t, b};
+          if (turns_afford(most, d, S::from_wide_raw(static_cast<std::int64_t>(chatrl::detail::isqrt_round(d2))))) return {t, b};
         }
         return no_arrival(w, p, ball_vel, last_t);
       }
@@ -476,7 +488,7 @@ class Players {
   static Command<S> move_to(const Body<S>& p, Vec2<S> target, S when_to_turn, S dist_back) noexcept {
     const Vec2<S> rolled = p.pos + p.vel * Kin::PLAYER_ROLL[Kin::N - 1] * P::PLAYER_DECAY;
     const S bearing = wrap_angle(heading(target - rolled) - p.angle);
-    const Vec2<S> dir = polar(S::one(), p.angle);
+    const Vec2<S> dir = unit(p.angle);
     const S fwd = dot(dir, p.vel);
     if (abs(bearing) <= when_to_turn ||
         (dist_back > S{} && abs(wrap_angle(bearing + P::PI)) <= when_to_turn && norm_below(target - p.pos, dist_back))) {
@@ -497,7 +509,7 @@ class Players {
   static Command<S> intercept(const Body<S>& p, const Intercept<S>& ic) noexcept {
     const int roll = ic.cycles < 4 ? ic.cycles : 4;
     const Vec2<S> rolled = p.pos + p.vel * Kin::PLAYER_ROLL[static_cast<std::size_t>(roll)];
-    const Vec2<S> dir = polar(S::one(), p.angle);
+    const Vec2<S> dir = unit(p.angle);
     const Vec2<S> d = ic.point - rolled;
     const S dd = norm(d);
     const S perp = abs(cross(dir, d));
@@ -532,7 +544,7 @@ class Players {
     const int roll = ic.cycles < 4 ? ic.cycles : 4;
     const Vec2<S> rolled = p.pos + p.vel * Kin::PLAYER_ROLL[static_cast<std::size_t>(roll)];
     if (norm_below(rolled - ic.point, K::INTERCEPT_STAND_M))
-      return turn_to(Body<S>{p.pos + p.vel, p.vel, p.acc, p.angle}, p.pos + polar(S::one(), own0));  // turnBodyToPoint
+      return turn_to(Body<S>{p.pos + p.vel, p.vel, p.acc, p.angle}, p.pos + unit(own0));  // turnBodyToPoint
     return intercept(p, ic);
   }
 
@@ -542,7 +554,7 @@ class Players {
   }
   /// getPowerForDash(rel, 1 cycle): the along-body distance (capped at player_speed_max) less the forward speed.
   static S power_for_dash1(const Body<S>& p, Vec2<S> rel, const Rules<S>& rules) noexcept {
-    const Vec2<S> dir = polar(S::one(), p.angle);
+    const Vec2<S> dir = unit(p.angle);
     S acc = dot(dir, rel);
     if (acc > rules.player_speed_max) acc = rules.player_speed_max;
     acc -= dot(dir, p.vel);
@@ -575,7 +587,7 @@ class Players {
     const S keep = kick_d * K::CLOSE_KEEP_FRACTION;
     Command<S> dash1{};
     {
-      const Vec2<S> dir = polar(S::one(), p.angle);
+      const Vec2<S> dir = unit(p.angle);
       const Vec2<S> rel = b1 - pred1;
       const S t0 = dot(rel, dir);
       const S perp = cross(dir, rel);
@@ -603,7 +615,7 @@ class Players {
       }
     }
     if (opp_close && dash1.type != CommandType::none) return dash1;
-    const Command<S> turn1 = turn_to(Body<S>{pred1, p.vel, p.acc, p.angle}, pred1 + polar(S::one(), own0));
+    const Command<S> turn1 = turn_to(Body<S>{pred1, p.vel, p.acc, p.angle}, pred1 + unit(own0));
     const S body1 = turned_angle(p.angle, turn1.power, norm(p.vel));
     Command<S> can_turn{};
     if (norm_below(pred1 - b1, keep)) {
@@ -622,7 +634,7 @@ class Players {
     if (abs(ang_turn) > thr25) {
       if (norm_within(w.ball.pos - p.pos, ball_speed + rules.player_speed_max)) {  // collideWithBall
         if (norm_below(pred1 - b1, P::BALL_PLAYER_MIN_M))
-          return turn_to(Body<S>{pred1, p.vel, p.acc, p.angle}, p.pos + polar(S::one(), own0));
+          return turn_to(Body<S>{pred1, p.vel, p.acc, p.angle}, p.pos + unit(own0));
         const S pw = power_for_dash1(p, b1 - p.pos, rules);
         if (norm_below(after_dash(p, pw, rules) - b1, P::BALL_PLAYER_MIN_M)) return Command<S>::dash(pw);
       }
@@ -1137,7 +1149,7 @@ class Players {
     if (norm_below(point - p.pos, K::MARK_TURN_M)) {
       const Vec2<S> to_opp = w.players[o].pos - p.pos, to_ball = view.ball.pos - p.pos;
       const S side = cross(to_opp, to_ball) < S{} ? -K::MARK_FACE_RAD : K::MARK_FACE_RAD;
-      return turn_to(p, p.pos + polar(S::one(), wrap_angle(heading(to_opp) + side)));
+      return turn_to(p, p.pos + unit(wrap_angle(heading(to_opp) + side)));
     }
     return move_to(p, point, K::MARK_WHEN_TO_TURN_RAD, K::MARK_DIST_BACK_M);
   }

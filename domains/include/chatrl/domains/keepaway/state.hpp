@@ -102,13 +102,27 @@ constexpr std::int32_t heading_round(Vec2<S> v, S scale) noexcept {
 template <class S>
 constexpr Vec2<S> polar(S r, S a) noexcept {
   if constexpr (is_fixed_v<S>) {
-    std::int64_t s = 0, c = 0;  // one reduction and both polynomials: the values of cos(a) and sin(a)
-    chatrl::detail::sin_cos_q30(a, s, c);
-    return {r * chatrl::detail::from_q30<S>(c), r * chatrl::detail::from_q30<S>(s)};
+    S s{}, c{};  // one reduction for both: the values of cos(a) and sin(a)
+    chatrl::detail::sin_cos_rounded(a, s, c);
+    return {r * c, r * s};
   } else {
     using chatrl::cos;
     using chatrl::sin;
     return {r * cos(a), r * sin(a)};
+  }
+}
+/// The unit vector at angle a (radians): polar(1, a) without its products by one (1 x v is v, for Fixed as for
+/// double).
+template <class S>
+constexpr Vec2<S> unit(S a) noexcept {
+  if constexpr (is_fixed_v<S>) {
+    S s{}, c{};
+    chatrl::detail::sin_cos_rounded(a, s, c);
+    return {c, s};
+  } else {
+    using chatrl::cos;
+    using chatrl::sin;
+    return {cos(a), sin(a)};
   }
 }
 /// a wrapped into (-pi, pi].
