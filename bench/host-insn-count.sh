@@ -71,7 +71,9 @@ if [ "$top" -gt 0 ]; then
   callgrind_annotate --inclusive=yes "$work/cg.$hours_b" 2>/dev/null | python3 -c '
 import re, sys
 cycles, n, k = int(sys.argv[1]), int(sys.argv[2]), 0
-for line in sys.stdin:
+for line in sys.stdin:  # read to the end: stopping early would kill callgrind_annotate (SIGPIPE) and the script
+    if k >= n:
+        continue
     m = re.match(r"\s*([0-9,]+) \(\s*([0-9.]+)%\)\s+(\S.*)$", line)
     if not m or re.search(r"start_thread|_Invoker|\?\?\?:0x|PROGRAM TOTALS", m.group(3)):
         continue
@@ -81,8 +83,6 @@ for line in sys.stdin:
     name = re.sub(r"\(.*", "", name)
     print("  %9d  %5s %%  %s" % (int(m.group(1).replace(",", "")) // cycles, m.group(2), name))
     k += 1
-    if k >= n:
-        break
 ' "$cb" "$top"
 fi
 if [ -n "$json" ]; then

@@ -159,15 +159,14 @@ constexpr void sin_cos_reduce(Fixed<R, Fr, O, Rd> angle, std::int64_t& q, std::i
   r = static_cast<std::int32_t>(shift_round<round_nearest>(r40, 10));
 }
 
-/// sin and cos at x + q pi/2 from sr = sin(x) and cr = cos(x).
+/// sin and cos at x + q pi/2 from sr = sin(x) and cr = cos(x): (sr, cr), (cr, -sr), (-sr, -cr), (-cr, sr) for q mod 4
+/// = 0 .. 3, as a swap (odd q) and a negation (bit 1 of q).
 constexpr void sin_cos_quadrant(std::int64_t q, std::int64_t sr, std::int64_t cr, std::int64_t& s,
                                 std::int64_t& c) noexcept {
-  switch (q & 3) {
-    case 0: s = sr; c = cr; break;
-    case 1: s = cr; c = -sr; break;
-    case 2: s = -sr; c = -cr; break;
-    default: s = -cr; c = sr; break;
-  }
+  const bool odd = (q & 1) != 0, neg = (q & 2) != 0;
+  const std::int64_t a = odd ? cr : sr, b = odd ? -sr : cr;
+  s = neg ? -a : a;
+  c = neg ? -b : b;
 }
 
 /// sin and cos of r (Q30, |r| <= pi/4 + 2^-25) by Taylor polynomials of degree 11 (sin) and 12 (cos) in r^2, whose

@@ -239,9 +239,10 @@ class Players {
     const S reach = reach_m();
     // A ball another player can kick is a controlled ball: it will be kicked again before it rolls, so it is
     // predicted to stay where it is rather than rolled out (see README: deviations).
-    Vec2<S> ball_vel = w.ball.vel;
+    bool controlled = false;  // accumulated without a branch per player (& and |, not && and ||)
     for (std::size_t j = 0; j < NUM_PLAYERS; ++j)
-      if (j != i && norm2(w.players[j].pos - w.ball.pos) <= P::KICKABLE_AREA_M * P::KICKABLE_AREA_M) ball_vel = {};
+      controlled |= (j != i) & (norm2(w.players[j].pos - w.ball.pos) <= P::KICKABLE_AREA_M * P::KICKABLE_AREA_M);
+    const Vec2<S> ball_vel = controlled ? Vec2<S>{} : w.ball.vel;
     // Turning, then dashing t - turns cycles, covers |d| = dd less the reach, where turns is 0 if cb = cos(bearing)
     // >= c0, else 1 if cb >= c1, else 2 if cb >= c2, else 3. Decided as "turns <= most", for the most turns the
     // dashes left can afford: each threshold (and the body direction behind cb) is formed only when that test
@@ -358,18 +359,18 @@ class Players {
     const auto cannot = [&](int t) {
       const auto ti = static_cast<std::size_t>(t);
       const std::int64_t br = Kin::BALL_ROLL[ti].raw(), pr = Kin::PLAYER_ROLL[ti].raw();
-      return ax - bx * br - qx * pr > LIMIT[ti] || ay - by * br - qy * pr > LIMIT[ti];
+      return (ax - bx * br - qx * pr > LIMIT[ti]) | (ay - by * br - qy * pr > LIMIT[ti]);
     };
-    int lo = 0, hi = last_t + 1;  // cannot(t) for every t < lo; hi: last_t + 1 or a t that can
-    while (lo < hi) {
-      const int mid = (lo + hi) / 2;
-      if (cannot(mid)) {
-        lo = mid + 1;
-      } else {
-        hi = mid;
-      }
+    // The first t in [0, last_t] that can pass (last_t + 1 if none): a binary search whose number of steps depends
+    // only on last_t, each probe's outcome (as good as random) choosing base and n rather than ending the loop.
+    int base = 0, n = last_t + 1;  // the answer lies in [base, base + n]
+    while (n > 0) {
+      const int half = n / 2;
+      const bool right = cannot(base + half);  // every t <= base + half cannot (cannot is monotone)
+      base = right ? base + half + 1 : base;
+      n = right ? n - half - 1 : half;
     }
-    return lo;
+    return base;
   }
 
   /// intercept_of's answer when no t <= last_t arrives: NOT_FASTEST for a search stopped before the horizon, else
@@ -919,12 +920,13 @@ class Players {
         if (i != skip) target[i] = least_congested(g, i);
     } else {
       constexpr std::size_t N = OpenGrid::POINTS;
-      // lo, hi and their sums over all players are read only at open points, and inv (raw terms) only at points
-      // summed exactly: all left unzeroed. A keeper's bound sums leave its own term out of the all-player sums
-      // (exact integer sums).
-      std::array<bool, N> open{}, exact{};
-      std::array<std::array<std::int32_t, NUM_PLAYERS>, N> lo, hi;
-      std::array<std::int64_t, N> lo_all, hi_all;
+      // A keeper's bounds leave its own term out of the all-player sums (exact integer sums). The lower bound
+      // lb[i][k] is set at every point: the most an int64 holds where k is not open, below 2^31 where it is (the
+      // assertion); inv (raw terms) is read only at points summed exactly, and left unzeroed.
+      static_assert(INV_BOUND[0] <= std::numeric_limits<std::int32_t>::max() / static_cast<std::int64_t>(NUM_PLAYERS),
+                    "a keeper's lower bound sum at an open point stays below best_c's S::max()");
+      std::array<bool, N> exact{};
+      std::array<std::array<std::int64_t, N>, NUM_KEEPERS> lb;
       std::array<std::array<typename S::rep, NUM_PLAYERS>, N> inv;
       const bool fits = open_fits_from(w, from);  // the grid points always fit (GRID_FITS)
       const Cone cone = cone_of(w, from);
@@ -944,19 +946,25 @@ class Players {
       first.fill(N);
       least_hi.fill(std::numeric_limits<std::int64_t>::max());
       for (std::size_t k = 0; k < N; ++k) {
-        open[k] = fits ? cone_open(cone, GRID[k]) : point_open_fixed(w, from, GRID[k]);
-        if (!open[k]) continue;
-        lo_all[k] = hi_all[k] = 0;
-        for (std::size_t j = 0; j < NUM_PLAYERS; ++j) {
-          inv_bounds_of(dx2[j][k / 5] + dy2[j][k % 5], lo[k][j], hi[k][j]);
-          lo_all[k] += lo[k][j];
-          hi_all[k] += hi[k][j];
+        const bool open = fits ? cone_open(cone, GRID[k]) : point_open_fixed(w, from, GRID[k]);
+        if (!open) {
+          for (std::size_t i = 0; i < NUM_KEEPERS; ++i) lb[i][k] = std::numeric_limits<std::int64_t>::max();
+          continue;
         }
-        for (std::size_t i = 0; i < NUM_KEEPERS; ++i)
-          if (i != skip && hi_all[k] - hi[k][i] < least_hi[i]) {
-            least_hi[i] = hi_all[k] - hi[k][i];
-            first[i] = k;
-          }
+        std::array<std::int32_t, NUM_PLAYERS> lo, hi;
+        std::int64_t lo_all = 0, hi_all = 0;
+        for (std::size_t j = 0; j < NUM_PLAYERS; ++j) {
+          inv_bounds_of(dx2[j][k / 5] + dy2[j][k % 5], lo[j], hi[j]);
+          lo_all += lo[j];
+          hi_all += hi[j];
+        }
+        for (std::size_t i = 0; i < NUM_KEEPERS; ++i) {  // no branch on the test: which point lowers it is data
+          lb[i][k] = lo_all - lo[i];
+          const std::int64_t h = hi_all - hi[i];
+          const bool lower = (i != skip) & (h < least_hi[i]);
+          least_hi[i] = lower ? h : least_hi[i];
+          first[i] = lower ? k : first[i];
+        }
       }
       for (std::size_t i = 0; i < NUM_KEEPERS; ++i) {
         if (i == skip) continue;
@@ -976,11 +984,10 @@ class Players {
           }
         };
         if (first[i] < N) consider(first[i]);
-        for (std::size_t k = 0; k < N; ++k) {
-          if (!open[k] || k == first[i]) continue;
-          if (best < N && lo_all[k] - lo[k][i] > std::int64_t{best_c.raw()}) continue;
-          consider(k);
-        }
+        // One branch a point, almost never taken: a point that is not open has the largest lower bound, and while
+        // no point is the best (best_c = S::max()) every open one is considered, as every bound is below it.
+        for (std::size_t k = 0; k < N; ++k)
+          if ((k != first[i]) & (lb[i][k] <= std::int64_t{best_c.raw()})) consider(k);
         target[i] = best < N ? GRID[best] : Vec2<S>{};
       }
     }

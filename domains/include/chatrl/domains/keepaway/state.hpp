@@ -76,9 +76,10 @@ constexpr bool norm_below(Vec2<S> v, S r) noexcept {
     return norm(v) < r;
   }
 }
-/// |v|^2 (Fixed: rounded once; distances here stay below 181 m, so it never saturates).
+/// |v|^2 = dot(v, v) (Fixed: rounded once; distances here stay below 181 m, so it never saturates). Always inlined:
+/// its callers compare it with a constant in their loops (GCC otherwise calls dot from the larger ones).
 template <class S>
-constexpr S norm2(Vec2<S> v) noexcept { return dot(v, v); }
+[[gnu::always_inline]] constexpr S norm2(Vec2<S> v) noexcept { return v.x * v.x + v.y * v.y; }
 template <class S>
 constexpr S dist(Vec2<S> a, Vec2<S> b) noexcept { return norm(a - b); }
 
