@@ -159,14 +159,15 @@ constexpr void sin_cos_reduce(Fixed<R, Fr, O, Rd> angle, std::int64_t& q, std::i
   r = static_cast<std::int32_t>(shift_round<round_nearest>(r40, 10));
 }
 
-/// sin and cos at x + q pi/2 from sr = sin(x) and cr = cos(x): (sr, cr), (cr, -sr), (-sr, -cr), (-cr, sr) for q mod 4
-/// = 0 .. 3, as a swap (odd q) and a negation (bit 1 of q).
+/// sin and cos at x + q pi/2 from sr = sin(x) and cr = cos(x).
 constexpr void sin_cos_quadrant(std::int64_t q, std::int64_t sr, std::int64_t cr, std::int64_t& s,
                                 std::int64_t& c) noexcept {
-  const bool odd = (q & 1) != 0, neg = (q & 2) != 0;
-  const std::int64_t a = odd ? cr : sr, b = odd ? -sr : cr;
-  s = neg ? -a : a;
-  c = neg ? -b : b;
+  switch (q & 3) {
+    case 0: s = sr; c = cr; break;
+    case 1: s = cr; c = -sr; break;
+    case 2: s = -sr; c = -cr; break;
+    default: s = -cr; c = sr; break;
+  }
 }
 
 /// sin and cos of r (Q30, |r| <= pi/4 + 2^-25) by Taylor polynomials of degree 11 (sin) and 12 (cos) in r^2, whose
@@ -256,8 +257,10 @@ constexpr void sin_cos_rounded(Fx angle, Fx& s, Fx& c) noexcept {
       return;
     }
   }
+  std::int32_t sr = 0, cr = 0;  // sin_cos_q30 on the reduction above
+  sin_cos_poly_q30(r, sr, cr);
   std::int64_t s30 = 0, c30 = 0;
-  sin_cos_q30(angle, s30, c30);
+  sin_cos_quadrant(q, sr, cr, s30, c30);
   s = from_q30<Fx>(s30);
   c = from_q30<Fx>(c30);
 }
