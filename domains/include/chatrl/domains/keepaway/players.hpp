@@ -240,8 +240,10 @@ class Players {
     // A ball another player can kick is a controlled ball: it will be kicked again before it rolls, so it is
     // predicted to stay where it is rather than rolled out (see README: deviations).
     bool controlled = false;  // accumulated without a branch per player (& and |, not && and ||)
-    for (std::size_t j = 0; j < NUM_PLAYERS; ++j)
-      controlled |= (j != i) & (norm2(w.players[j].pos - w.ball.pos) <= P::KICKABLE_AREA_M * P::KICKABLE_AREA_M);
+    for (std::size_t j = 0; j < NUM_PLAYERS; ++j) {
+      const bool kicks = norm2(w.players[j].pos - w.ball.pos) <= P::KICKABLE_AREA_M * P::KICKABLE_AREA_M;
+      controlled |= (j != i) & kicks;
+    }
     const Vec2<S> ball_vel = controlled ? Vec2<S>{} : w.ball.vel;
     // Turning, then dashing t - turns cycles, covers |d| = dd less the reach, where turns is 0 if cb = cos(bearing)
     // >= c0, else 1 if cb >= c1, else 2 if cb >= c2, else 3. Decided as "turns <= most", for the most turns the
@@ -359,7 +361,8 @@ class Players {
     const auto cannot = [&](int t) {
       const auto ti = static_cast<std::size_t>(t);
       const std::int64_t br = Kin::BALL_ROLL[ti].raw(), pr = Kin::PLAYER_ROLL[ti].raw();
-      return (ax - bx * br - qx * pr > LIMIT[ti]) | (ay - by * br - qy * pr > LIMIT[ti]);
+      const bool far_x = ax - bx * br - qx * pr > LIMIT[ti], far_y = ay - by * br - qy * pr > LIMIT[ti];
+      return far_x | far_y;  // both tested: no branch on the first
     };
     // The first t in [0, last_t] that can pass (last_t + 1 if none): a binary search whose number of steps depends
     // only on last_t, each probe's outcome (as good as random) choosing base and n rather than ending the loop.
@@ -986,8 +989,10 @@ class Players {
         if (first[i] < N) consider(first[i]);
         // One branch a point, almost never taken: a point that is not open has the largest lower bound, and while
         // no point is the best (best_c = S::max()) every open one is considered, as every bound is below it.
-        for (std::size_t k = 0; k < N; ++k)
-          if ((k != first[i]) & (lb[i][k] <= std::int64_t{best_c.raw()})) consider(k);
+        for (std::size_t k = 0; k < N; ++k) {
+          const bool other = k != first[i], within = lb[i][k] <= std::int64_t{best_c.raw()};
+          if (other & within) consider(k);
+        }
         target[i] = best < N ? GRID[best] : Vec2<S>{};
       }
     }
