@@ -88,20 +88,44 @@ struct KMeansResult {
   double squared_error = 0;
 };
 
-/// SimpleKMeans.buildClusterer with Euclidean distance on attributes normalised to [0, 1] over `rows`.
-inline KMeansResult kmeans(const Matrix& m, const std::vector<std::size_t>& rows, std::size_t k, std::int32_t seed) {
-  const std::size_t d = m.cols, n = rows.size();
-  std::vector<double> lo(d, std::numeric_limits<double>::infinity()), hi(d, -std::numeric_limits<double>::infinity());
+/// SimpleKMeans' attributes normalised to [0, 1] over `rows`: (x - lo) / (hi - lo), 0 for a constant attribute.
+/// Row i of `rows` normalised is x[i d .. i d + d); kmeans reads these instead of normalising every distance's
+/// terms again (the same doubles: the same expression on the same values).
+struct Normalised {
+  std::size_t d = 0;
+  std::vector<double> lo, hi, x;
+  double of(double v, std::size_t c) const { return hi[c] == lo[c] ? 0.0 : (v - lo[c]) / (hi[c] - lo[c]); }
+  const double* row(std::size_t i) const { return x.data() + i * d; }
+};
+
+inline Normalised normalise(const Matrix& m, const std::vector<std::size_t>& rows) {
+  Normalised z;
+  z.d = m.cols;
+  z.lo.assign(z.d, std::numeric_limits<double>::infinity());
+  z.hi.assign(z.d, -std::numeric_limits<double>::infinity());
   for (auto r : rows)
-    for (std::size_t c = 0; c < d; ++c) {
-      lo[c] = std::min(lo[c], m.at(r, c));
-      hi[c] = std::max(hi[c], m.at(r, c));
+    for (std::size_t c = 0; c < z.d; ++c) {
+      z.lo[c] = std::min(z.lo[c], m.at(r, c));
+      z.hi[c] = std::max(z.hi[c], m.at(r, c));
     }
-  auto norm = [&](double x, std::size_t c) { return hi[c] == lo[c] ? 0.0 : (x - lo[c]) / (hi[c] - lo[c]); };
-  auto dist = [&](const double* a, const std::vector<double>& b) {
+  z.x.resize(rows.size() * z.d);
+  for (std::size_t i = 0; i < rows.size(); ++i)
+    for (std::size_t c = 0; c < z.d; ++c) z.x[i * z.d + c] = z.of(m.at(rows[i], c), c);
+  return z;
+}
+
+/// SimpleKMeans.buildClusterer with Euclidean distance on attributes normalised to [0, 1] over `rows` (z:
+/// normalise(m, rows), shared by EM's 10 runs on the same rows).
+inline KMeansResult kmeans(const Matrix& m, const std::vector<std::size_t>& rows, const Normalised& z, std::size_t k,
+                           std::int32_t seed) {
+  const std::size_t d = m.cols, n = rows.size();
+  std::vector<double> cz;  // the centroids normalised, kk x d, formed once an iteration
+  auto dist = [&](std::size_t i, std::size_t c) {
+    const double* a = z.row(i);
+    const double* b = cz.data() + c * d;
     double s = 0;
-    for (std::size_t c = 0; c < d; ++c) {
-      const double t = norm(a[c], c) - norm(b[c], c);
+    for (std::size_t j = 0; j < d; ++j) {
+      const double t = a[j] - b[j];
       s += t * t;
     }
     return std::sqrt(s);
@@ -127,11 +151,14 @@ inline KMeansResult kmeans(const Matrix& m, const std::vector<std::size_t>& rows
     ++iterations;
     converged = true;
     sq_err.assign(kk, 0.0);
+    cz.resize(kk * d);
+    for (std::size_t c = 0; c < kk; ++c)
+      for (std::size_t j = 0; j < d; ++j) cz[c * d + j] = z.of(res.centroids[c][j], j);
     for (std::size_t i = 0; i < n; ++i) {
       double best = static_cast<double>(std::numeric_limits<std::int32_t>::max());
       std::size_t bc = 0;
       for (std::size_t c = 0; c < kk; ++c) {
-        const double dd = dist(m.row(rows[i]), res.centroids[c]);
+        const double dd = dist(i, c);
         if (dd < best) {
           best = dd;
           bc = c;
@@ -176,6 +203,10 @@ inline KMeansResult kmeans(const Matrix& m, const std::vector<std::size_t>& rows
     res.std_devs.push_back(sd);
   }
   return res;
+}
+
+inline KMeansResult kmeans(const Matrix& m, const std::vector<std::size_t>& rows, std::size_t k, std::int32_t seed) {
+  return kmeans(m, rows, normalise(m, rows), k, seed);
 }
 
 struct Options {
@@ -236,8 +267,9 @@ class Em {
   void init(const std::vector<std::size_t>& rows) {
     KMeansResult best;
     double best_err = std::numeric_limits<double>::max();
+    const Normalised z = normalise(m_, rows);
     for (int i = 0; i < 10; ++i) {
-      KMeansResult r = kmeans(m_, rows, k_, rr_.next_int());
+      KMeansResult r = kmeans(m_, rows, z, k_, rr_.next_int());
       if (r.squared_error < best_err) {
         best_err = r.squared_error;
         best = std::move(r);
@@ -264,34 +296,56 @@ class Em {
     for (auto& p : model_.prior) p /= total;
   }
 
-  std::vector<double> log_joint(const double* x) const {
+  /// Per-cluster terms of log_joint that do not depend on the instance, formed once an E-step: 2 s^2 and log s per
+  /// attribute, log prior per cluster (the same doubles as forming them for every instance).
+  void cluster_terms() {
+    const std::size_t d = m_.cols;
+    two_ss_.resize(k_ * d);
+    log_sd_.resize(k_ * d);
+    log_prior_.resize(k_);
+    for (std::size_t c = 0; c < k_; ++c) {
+      if (!(model_.prior[c] > 0)) throw EmptyCluster();
+      for (std::size_t a = 0; a < d; ++a) {
+        const double s = model_.sd[c][a];
+        two_ss_[c * d + a] = 2 * s * s;
+        log_sd_[c * d + a] = std::log(s);
+      }
+      log_prior_[c] = std::log(model_.prior[c]);
+    }
+  }
+
+  /// The log of prior x density of instance x under each cluster, into w (k_ values); cluster_terms() first.
+  void log_joint(const double* x, std::vector<double>& w) const {
     static const double norm_const = std::log(std::sqrt(2 * M_PI));
-    std::vector<double> w(k_);
+    const std::size_t d = m_.cols;
+    w.resize(k_);
     for (std::size_t c = 0; c < k_; ++c) {
       double lp = 0;
-      for (std::size_t a = 0; a < m_.cols; ++a) {
+      for (std::size_t a = 0; a < d; ++a) {
         const double diff = x[a] - model_.mean[c][a];
-        const double s = model_.sd[c][a];
-        lp += -(diff * diff / (2 * s * s)) - norm_const - std::log(s);
+        lp += -(diff * diff / two_ss_[c * d + a]) - norm_const - log_sd_[c * d + a];
       }
-      if (!(model_.prior[c] > 0)) throw EmptyCluster();
-      w[c] = lp + std::log(model_.prior[c]);
+      w[c] = lp + log_prior_[c];
     }
-    return w;
   }
 
   /// E-step: mean log-likelihood; with change_weights, responsibilities and priors are re-estimated.
   double e_step(const std::vector<std::size_t>& rows, bool change_weights) {
     double llk = 0;
     if (change_weights) model_.weights.assign(rows.size(), std::vector<double>(k_, 0.0));
+    if (!rows.empty()) cluster_terms();  // an empty cluster throws at the first instance, as Weka's does
+    std::vector<double> a, e(k_);
     for (std::size_t l = 0; l < rows.size(); ++l) {
-      const auto a = log_joint(m_.row(rows[l]));
+      log_joint(m_.row(rows[l]), a);
       const double mx = *std::max_element(a.begin(), a.end());
       double sum = 0;
-      for (double v : a) sum += std::exp(v - mx);
+      for (std::size_t c = 0; c < k_; ++c) {
+        e[c] = std::exp(a[c] - mx);
+        sum += e[c];
+      }
       llk += mx + std::log(sum);
       if (change_weights)
-        for (std::size_t c = 0; c < k_; ++c) model_.weights[l][c] = std::exp(a[c] - mx) / sum;
+        for (std::size_t c = 0; c < k_; ++c) model_.weights[l][c] = e[c] / sum;
     }
     if (change_weights) {
       std::vector<double> p(k_, 0.0);
@@ -434,6 +488,7 @@ class Em {
   Model model_;
   std::vector<std::vector<double>> mean_prev_, sd_prev_;
   std::vector<double> cv_scores_;
+  std::vector<double> two_ss_, log_sd_, log_prior_;  // cluster_terms()
 };
 
 }  // namespace chat_train::em
