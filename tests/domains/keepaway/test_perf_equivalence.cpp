@@ -6,7 +6,8 @@
 // grid and the pruned GetOpen search pick the point a keeper's own search picks, the whole-degree unit table and
 // the raw-integer pass-cone test equal their Fixed expressions, cycle_info's bounded keeper searches choose the
 // fastest keeper of the full estimates (fixed and double), decide() without the see
-// cadence does not depend on carried beliefs; and the 150 ms see cadence (README, "Perception") is deterministic.
+// cadence does not depend on carried beliefs; facing() is unit(angle) however the angle was set; and the 150 ms see
+// cadence (README, "Perception") is deterministic.
 #include "chatrl/domains/keepaway/agent.hpp"
 #include "chatrl/domains/keepaway/kwy.hpp"
 #include "chatrl/domains/keepaway/players.hpp"
@@ -130,6 +131,35 @@ TEST_CASE("state: unit(a) equals polar(1, a)", "[keepaway][state]") {
     CAPTURE(k);
     REQUIRE(unit(a) == polar(R::one(), a));
   }
+}
+
+TEST_CASE("state: facing(b) is unit(b.angle) however the angle was set; the dash by direction equals the dash by angle",
+          "[keepaway][state]") {
+  using S = Q16_16;
+  CHECK(facing(Body<S>{}) == unit(S{}));  // the defaults are angle 0's pair
+  CHECK(unit_at_zero<S>() == unit(S{}));
+  std::uint64_t s = 6502;
+  for (int i = 0; i < 200000; ++i) {
+    const S a = S::from_raw(raw_in(s, 205887)), b = S::from_raw(raw_in(s, 205887));
+    const S power = S::from_raw(raw_in(s, 100 << 16));
+    Body<S> turned{};
+    turned.face(a);
+    REQUIRE(turned.angle == a);
+    REQUIRE(facing(turned) == unit(a));
+    REQUIRE(dash_accel(power, facing(turned)) == dash_accel(power, a));
+    Body<S> assigned = turned;
+    assigned.angle = b;  // set without face(): facing forms unit(b), not the stale pair
+    REQUIRE(facing(assigned) == unit(b));
+    const Body<S> aggregate{turned.pos, turned.vel, turned.acc, b};  // the dir members at their defaults
+    REQUIRE(facing(aggregate) == unit(b));
+  }
+  using R = Real<double>;
+  CHECK(facing(Body<R>{}) == unit(R{}));
+  Body<R> r{};
+  r.face(R::from_double(2.5));
+  CHECK(facing(r) == unit(R::from_double(2.5)));
+  r.angle = R::from_double(-1.25);
+  CHECK(facing(r) == unit(R::from_double(-1.25)));
 }
 
 TEST_CASE("state: norm_within decides as norm() <= r", "[keepaway][state]") {

@@ -258,7 +258,7 @@ class Players {
       if (most == 3) return true;
       if (formed < 1) {
         formed = 1;
-        dir = unit(p.angle);
+        dir = facing(p);
       }
       const S cb = dot(dir, d) / dd;
       if (cb >= when_to_turn_cos()) return true;
@@ -492,7 +492,7 @@ class Players {
   static Command<S> move_to(const Body<S>& p, Vec2<S> target, S when_to_turn, S dist_back) noexcept {
     const Vec2<S> rolled = p.pos + p.vel * Kin::PLAYER_ROLL[Kin::N - 1] * P::PLAYER_DECAY;
     const S bearing = wrap_angle(heading(target - rolled) - p.angle);
-    const Vec2<S> dir = unit(p.angle);
+    const Vec2<S> dir = facing(p);
     const S fwd = dot(dir, p.vel);
     if (abs(bearing) <= when_to_turn ||
         (dist_back > S{} && abs(wrap_angle(bearing + P::PI)) <= when_to_turn && norm_below(target - p.pos, dist_back))) {
@@ -513,7 +513,7 @@ class Players {
   static Command<S> intercept(const Body<S>& p, const Intercept<S>& ic) noexcept {
     const int roll = ic.cycles < 4 ? ic.cycles : 4;
     const Vec2<S> rolled = p.pos + p.vel * Kin::PLAYER_ROLL[static_cast<std::size_t>(roll)];
-    const Vec2<S> dir = unit(p.angle);
+    const Vec2<S> dir = facing(p);
     const Vec2<S> d = ic.point - rolled;
     const S dd = norm(d);
     const S perp = abs(cross(dir, d));
@@ -536,6 +536,15 @@ class Players {
   /// move (predictCommandToInterceptBall returns CMD_ILLEGAL and intercept turns the body to the player's own
   /// angle 0); else the move toward the interception point. The takers' own angle 0 is global 180 deg (the right
   /// side's world model is mirrored). `w` is the world as player i believes it.
+  /// unit(own0) for the keepers' own angle 0 (global 0) and the takers' (pi): for Fixed, compile-time constants.
+  static Vec2<S> own0_dir(bool taker) noexcept {
+    if constexpr (is_fixed_v<S>) {
+      static constexpr Vec2<S> KEEPER = unit(S{}), TAKER = unit(P::PI);
+      return taker ? TAKER : KEEPER;
+    } else {
+      return unit(taker ? P::PI : S{});
+    }
+  }
   static Command<S> intercept_cmd(const World<S, T>& w, std::size_t i, const Intercept<S>& ic,
                                   const Rules<S>& rules) noexcept {
     const Body<S>& p = w.players[i];
@@ -548,17 +557,17 @@ class Players {
     const int roll = ic.cycles < 4 ? ic.cycles : 4;
     const Vec2<S> rolled = p.pos + p.vel * Kin::PLAYER_ROLL[static_cast<std::size_t>(roll)];
     if (norm_below(rolled - ic.point, K::INTERCEPT_STAND_M))
-      return turn_to(Body<S>{p.pos + p.vel, p.vel, p.acc, p.angle}, p.pos + unit(own0));  // turnBodyToPoint
+      return turn_to(Body<S>{p.pos + p.vel, p.vel, p.acc, p.angle}, p.pos + own0_dir(taker));  // turnBodyToPoint
     return intercept(p, ic);
   }
 
   /// Position after one dash of `power` (no noise), the speed capped at the rules' player_speed_max.
   static Vec2<S> after_dash(const Body<S>& p, S power, const Rules<S>& rules) noexcept {
-    return p.pos + limit(p.vel + dash_accel(power, p.angle), rules.player_speed_max);  // as Sim::step
+    return p.pos + limit(p.vel + dash_accel(power, facing(p)), rules.player_speed_max);  // as Sim::step
   }
   /// getPowerForDash(rel, 1 cycle): the along-body distance (capped at player_speed_max) less the forward speed.
   static S power_for_dash1(const Body<S>& p, Vec2<S> rel, const Rules<S>& rules) noexcept {
-    const Vec2<S> dir = unit(p.angle);
+    const Vec2<S> dir = facing(p);
     S acc = dot(dir, rel);
     if (acc > rules.player_speed_max) acc = rules.player_speed_max;
     acc -= dot(dir, p.vel);
@@ -591,7 +600,7 @@ class Players {
     const S keep = kick_d * K::CLOSE_KEEP_FRACTION;
     Command<S> dash1{};
     {
-      const Vec2<S> dir = unit(p.angle);
+      const Vec2<S> dir = facing(p);
       const Vec2<S> rel = b1 - pred1;
       const S t0 = dot(rel, dir);
       const S perp = cross(dir, rel);
@@ -619,7 +628,8 @@ class Players {
       }
     }
     if (opp_close && dash1.type != CommandType::none) return dash1;
-    const Command<S> turn1 = turn_to(Body<S>{pred1, p.vel, p.acc, p.angle}, pred1 + unit(own0));
+    const Vec2<S> to_own0 = own0_dir(taker);
+    const Command<S> turn1 = turn_to(Body<S>{pred1, p.vel, p.acc, p.angle}, pred1 + to_own0);
     const S body1 = turned_angle(p.angle, turn1.power, norm(p.vel));
     Command<S> can_turn{};
     if (norm_below(pred1 - b1, keep)) {
@@ -638,7 +648,7 @@ class Players {
     if (abs(ang_turn) > thr25) {
       if (norm_within(w.ball.pos - p.pos, ball_speed + rules.player_speed_max)) {  // collideWithBall
         if (norm_below(pred1 - b1, P::BALL_PLAYER_MIN_M))
-          return turn_to(Body<S>{pred1, p.vel, p.acc, p.angle}, p.pos + unit(own0));
+          return turn_to(Body<S>{pred1, p.vel, p.acc, p.angle}, p.pos + to_own0);
         const S pw = power_for_dash1(p, b1 - p.pos, rules);
         if (norm_below(after_dash(p, pw, rules) - b1, P::BALL_PLAYER_MIN_M)) return Command<S>::dash(pw);
       }
@@ -763,7 +773,7 @@ class Players {
 
   static Command<S> reposition(const Body<S>& k, const Body<S>& ball) noexcept {
     const S spot_dist = P::BALL_PLAYER_MIN_M + K::REPOSITION_RATIO * P::KICKABLE_MARGIN_M;
-    return kick_to_spot(k, ball, k.pos + k.vel + polar(spot_dist, k.angle));
+    return kick_to_spot(k, ball, k.pos + k.vel + facing(k) * spot_dist);  // polar(spot_dist, k.angle)
   }
 
   /// The GetOpen grid of one cycle (getOpenForPassFromInRectangle, leastCongestedPointForPassInRectangle): the

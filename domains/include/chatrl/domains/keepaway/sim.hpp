@@ -76,6 +76,11 @@ template <class S>
 constexpr Vec2<S> dash_accel(S power, S angle) noexcept {
   return polar(power * 3 / 500, angle);
 }
+/// dash_accel for a player facing `dir` = unit(angle): the same vector, as polar(r, a) is unit(a) x r.
+template <class S>
+constexpr Vec2<S> dash_accel(S power, Vec2<S> dir) noexcept {
+  return dir * (power * 3 / 500);
+}
 
 /// The acceleration a kick of `power` (in [-100, 100]) at effectiveness `eff` gives the ball in direction `dir`:
 /// kick_power_rate 0.027 as x 27 / 1000, exact. The server's step and the players' kick model share it.
@@ -114,7 +119,7 @@ class Sim {
       : rules_(Rules<S>::make(era)), noise_(seed, PHYSICS_STREAM), reset_rng_(seed, RESET_STREAM) {
     reset_field();
     // Body angles persist across episodes (Player::place keeps them); start every player facing the centre.
-    for (auto& p : world_.players) p.angle = heading(-p.pos);
+    for (auto& p : world_.players) p.face(heading(-p.pos));
   }
 
   const WorldT& world() const noexcept { return world_; }
@@ -189,13 +194,13 @@ class Sim {
         case CommandType::none: break;
         case CommandType::dash: {
           const S power = clamp(c.power, -P::MAX_POWER, P::MAX_POWER);
-          p.acc += dash_accel(power, p.angle);
+          p.acc += dash_accel(power, facing(p));
           break;
         }
         case CommandType::turn: {
           const S moment = clamp(c.power, -P::PI, P::PI);
           const S r = rules_.noise ? noise_.uniform(-P::PLAYER_RAND, P::PLAYER_RAND) : S{};
-          p.angle = turned_angle(p.angle, moment * (S::one() + r), norm(p.vel));
+          p.face(turned_angle(p.angle, moment * (S::one() + r), norm(p.vel)));
           break;
         }
         case CommandType::kick: {

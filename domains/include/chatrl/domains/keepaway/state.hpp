@@ -145,11 +145,41 @@ constexpr Vec2<S> limit(Vec2<S> v, S max_len) noexcept {
   return v;
 }
 
+/// unit(0), the direction a default Body faces (a compile-time constant for Fixed; cos 0 and sin 0 are exact in
+/// floating point).
+template <class S>
+constexpr Vec2<S> unit_at_zero() noexcept {
+  if constexpr (is_fixed_v<S>) {
+    constexpr Vec2<S> u = unit(S{});
+    return u;
+  } else {
+    return {S::one(), S{}};
+  }
+}
+
 template <class S>
 struct Body {
   Vec2<S> pos{}, vel{}, acc{};
   S angle{};  ///< body direction, radians (players only)
+  /// unit(dir_angle): formed once where the simulator sets the angle (face), so the skills and the dash that
+  /// each need the body direction (about ten a cycle) do not form it again. facing() reads it only while
+  /// dir_angle == angle and forms unit(angle) otherwise, so a body whose angle is assigned directly (a test, a
+  /// log, an aggregate that leaves these two at their defaults) is never read stale. The defaults are angle 0's.
+  Vec2<S> dir = unit_at_zero<S>();
+  S dir_angle{};
+  /// Sets the angle and the direction with it.
+  constexpr void face(S a) noexcept {
+    angle = a;
+    dir = unit(a);
+    dir_angle = a;
+  }
 };
+
+/// The direction body b faces: unit(b.angle), from the one formed with the angle when it is current.
+template <class S>
+constexpr Vec2<S> facing(const Body<S>& b) noexcept {
+  return b.dir_angle == b.angle ? b.dir : unit(b.angle);
+}
 
 enum class EndCause : std::uint8_t { none, out, taken };
 
