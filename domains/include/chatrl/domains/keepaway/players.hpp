@@ -515,11 +515,11 @@ class Players {
     const Vec2<S> rolled = p.pos + p.vel * Kin::PLAYER_ROLL[static_cast<std::size_t>(roll)];
     const Vec2<S> dir = facing(p);
     const Vec2<S> d = ic.point - rolled;
-    const S dd = norm(d);
     const S perp = abs(cross(dir, d));
     const S ka = P::KICKABLE_AREA_M;
-    const S thr = dd <= S::from_int(10) ? ka * S::from_ratio(9, 10) : (dd <= S::from_int(20) ? ka * 2 : ka * 3);
-    const bool behind = dot(dir, d) < S{} && dd > S::from_ratio(5, 2);
+    // |d| against 10, 20 and 2.5 m by norm_within (norm(d) <= r without the square root, the same decisions)
+    const S thr = norm_within(d, S::from_int(10)) ? ka * S::from_ratio(9, 10) : (norm_within(d, S::from_int(20)) ? ka * 2 : ka * 3);
+    const bool behind = dot(dir, d) < S{} && !norm_within(d, S::from_ratio(5, 2));
     if (perp > thr || behind) {
       // The bearing (an atan2) only matters for a point off the body line.
       const S bearing = wrap_angle(heading(d) - p.angle);
