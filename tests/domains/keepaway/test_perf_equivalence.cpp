@@ -2,7 +2,7 @@
 // test_perf_equivalence.cpp: the speed-ups of keepaway/state.hpp, sim.hpp and players.hpp give the same numbers
 // as the code they replace: the table-and-Newton isqrt_round equals the bitwise square root, norm_within and
 // norm_below equal norm() <= r and norm() < r, limit's fast path and the raw-integer interception roll-out equal
-// the Fixed code (kept here as the reference), the seen-distance table equals its expression, the shared GetOpen
+// the Fixed code (kept here as the reference), the seen-distance and log-step tables equal their expressions, the shared GetOpen
 // grid and the pruned GetOpen search pick the point a keeper's own search picks, the whole-degree unit table and
 // the raw-integer pass-cone test equal their Fixed expressions, cycle_info's bounded keeper searches choose the
 // fastest keeper of the full estimates (fixed and double), decide() without the see
@@ -355,6 +355,25 @@ TEMPLATE_TEST_CASE("players: cycle_info's bounded searches choose the fastest ke
   REQUIRE(n.equal_tie > 100);
   REQUIRE(n.early_stop > 10000);
   REQUIRE(n.beyond > 100);
+}
+
+TEST_CASE("players: the log-step table equals round(log(d) / 0.1) on every raw distance", "[keepaway][players]") {
+  using Pl = Players<Q16_16>;
+  const std::int32_t lo = Q16_16::from_ratio(1, 100).raw();
+  const std::int32_t hi = std::int32_t{Pl::LOG_STEP_MAX_M} << 16;
+  int last = Pl::seen_log_step_of(Q16_16::from_raw(lo));
+  for (std::int32_t raw = lo; raw < hi + 4096; ++raw) {  // the table's whole range and past its end (the formula)
+    const Q16_16 d = Q16_16::from_raw(raw);
+    const int k = Pl::seen_log_step_of(d);
+    if (Pl::seen_log_step(d) != k || k < last) {  // the table needs the step non-decreasing in d
+      CAPTURE(raw, k, last);
+      REQUIRE(Pl::seen_log_step(d) == k);
+      REQUIRE(k >= last);
+    }
+    last = k;
+  }
+  CHECK(Pl::seen_log_step(Q16_16::from_ratio(1, 100)) == -46);  // round(ln 0.01 / 0.1)
+  CHECK(Pl::seen_log_step(Q16_16::from_int(10)) == 23);        // round(ln 10 / 0.1)
 }
 
 TEST_CASE("players: the seen-distance table equals its expression", "[keepaway][players]") {

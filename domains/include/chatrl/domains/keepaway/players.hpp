@@ -178,8 +178,7 @@ class Players {
   /// exp(round(ln d / 0.1) x 0.1) rounded to 0.1 m along the direction rounded to 1 deg (whose unit vector is
   /// left in `u`).
   static Vec2<S> seen_offset(Vec2<S> rel, S d, Vec2<S>& u) noexcept {
-    const S tenth = S::from_ratio(1, 10);
-    const S dq = seen_distance((log(d) / tenth).round_to_int());
+    const S dq = seen_distance(seen_log_step(d));
     u = unit_at_degree(heading_round(rel, P::DEG_PER_RAD));
     return u * dq;
   }
@@ -205,6 +204,48 @@ class Players {
   }
   static constexpr Vec2<S> unit_at_degree_of(int deg) noexcept {
     return unit(S::from_int(deg) * P::RAD_PER_DEG);
+  }
+
+  /// The log step of a distance d >= 0.01 m, round(ln d / 0.1) as (log(d) / 0.1).round_to_int() in S. For Fixed,
+  /// a distance below LOG_STEP_MAX_M comes from a table of the least raw distance of each step (built at compile
+  /// time from that same expression, by bisection: the step is non-decreasing in d, which the tests check on every
+  /// raw distance the table covers) and a search of seven compares, without log's division and polynomial.
+  static constexpr int LOG_STEP_MAX_M = 64;
+  static int seen_log_step(S d) noexcept {
+    if constexpr (is_fixed_v<S>) {
+      static_assert(S::INT_BITS >= 7 && S::FRAC_BITS >= 7, "the log-step table needs 0.01 m and 64 m in S");
+      constexpr std::int64_t LO = S::from_ratio(1, 100).raw(), HI = std::int64_t{LOG_STEP_MAX_M} << S::FRAC_BITS;
+      static constexpr std::array<std::int32_t, 128> START = [] {
+        // START[n]: the least raw d in [LO, HI) whose step is at least seen_log_step_of(LO) + n (HI past the last)
+        std::array<std::int32_t, 128> t{};
+        const int k0 = seen_log_step_of(S::from_raw(static_cast<typename S::rep>(LO)));
+        for (std::size_t n = 0; n < t.size(); ++n) {
+          std::int64_t lo = LO, hi = HI;  // the answer lies in [lo, hi]
+          while (lo < hi) {
+            const std::int64_t mid = lo + (hi - lo) / 2;
+            if (seen_log_step_of(S::from_raw(static_cast<typename S::rep>(mid))) >= k0 + static_cast<int>(n)) {
+              hi = mid;
+            } else {
+              lo = mid + 1;
+            }
+          }
+          t[n] = static_cast<std::int32_t>(lo);
+        }
+        return t;
+      }();
+      static_assert(START[127] == HI, "128 log steps cover [0.01 m, LOG_STEP_MAX_M)");
+      const std::int64_t raw = d.raw();
+      if (raw >= LO && raw < HI) {
+        static constexpr int K0 = seen_log_step_of(S::from_raw(static_cast<typename S::rep>(LO)));
+        std::size_t n = 0;  // the last n with START[n] <= raw: steps 64, 32, ..., 1, each added by a compare
+        for (std::size_t step = 64; step > 0; step >>= 1) n += START[n + step] <= raw ? step : 0;  // n + step <= 127
+        return K0 + static_cast<int>(n);
+      }
+    }
+    return seen_log_step_of(d);
+  }
+  static constexpr int seen_log_step_of(S d) noexcept {
+    return (log(d) / S::from_ratio(1, 10)).round_to_int();
   }
 
   /// The distance seen at log step k: exp(k x 0.1) rounded to 0.1 m. For Fixed, k in [-64, 63] (0.0017 m to
