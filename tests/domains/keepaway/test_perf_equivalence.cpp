@@ -146,7 +146,7 @@ TEST_CASE("state: facing(b) is unit(b.angle) however the angle was set; the dash
     turned.face(a);
     REQUIRE(turned.angle == a);
     REQUIRE(facing(turned) == unit(a));
-    REQUIRE(dash_accel(power, facing(turned)) == dash_accel(power, a));
+    REQUIRE(dash_accel(power, facing(turned)) == polar(power * 3 / 500, a));  // the dash by angle it replaced
     Body<S> assigned = turned;
     assigned.angle = b;  // set without face(): facing forms unit(b), not the stale pair
     REQUIRE(facing(assigned) == unit(b));

@@ -215,15 +215,15 @@ class Players {
     if constexpr (is_fixed_v<S>) {
       static_assert(S::INT_BITS >= 7 && S::FRAC_BITS >= 7, "the log-step table needs 0.01 m and 64 m in S");
       constexpr std::int64_t LO = S::from_ratio(1, 100).raw(), HI = std::int64_t{LOG_STEP_MAX_M} << S::FRAC_BITS;
+      static constexpr int K0 = seen_log_step_of(S::from_raw(static_cast<typename S::rep>(LO)));  // 0.01 m's step
       static constexpr std::array<std::int32_t, 128> START = [] {
-        // START[n]: the least raw d in [LO, HI) whose step is at least seen_log_step_of(LO) + n (HI past the last)
+        // START[n]: the least raw d in [LO, HI) whose step is at least K0 + n (HI past the last)
         std::array<std::int32_t, 128> t{};
-        const int k0 = seen_log_step_of(S::from_raw(static_cast<typename S::rep>(LO)));
         for (std::size_t n = 0; n < t.size(); ++n) {
           std::int64_t lo = LO, hi = HI;  // the answer lies in [lo, hi]
           while (lo < hi) {
             const std::int64_t mid = lo + (hi - lo) / 2;
-            if (seen_log_step_of(S::from_raw(static_cast<typename S::rep>(mid))) >= k0 + static_cast<int>(n)) {
+            if (seen_log_step_of(S::from_raw(static_cast<typename S::rep>(mid))) >= K0 + static_cast<int>(n)) {
               hi = mid;
             } else {
               lo = mid + 1;
@@ -236,7 +236,6 @@ class Players {
       static_assert(START[127] == HI, "128 log steps cover [0.01 m, LOG_STEP_MAX_M)");
       const std::int64_t raw = d.raw();
       if (raw >= LO && raw < HI) {
-        static constexpr int K0 = seen_log_step_of(S::from_raw(static_cast<typename S::rep>(LO)));
         std::size_t n = 0;  // the last n with START[n] <= raw: steps 64, 32, ..., 1, each added by a compare
         for (std::size_t step = 64; step > 0; step >>= 1) n += START[n + step] <= raw ? step : 0;  // n + step <= 127
         return K0 + static_cast<int>(n);
@@ -572,20 +571,21 @@ class Players {
     return Command<S>::dash(clamp((along - fwd) / P::DASH_POWER_RATE, -P::MAX_POWER, P::MAX_POWER));
   }
 
+  /// unit(own0) for the keepers' own angle 0 (global 0) and the takers' (pi): for Fixed, compile-time constants.
+  static Vec2<S> own0_dir(bool taker) noexcept {
+    if constexpr (is_fixed_v<S>) {
+      static constexpr Vec2<S> TAKER = unit(P::PI);
+      return taker ? TAKER : unit_at_zero<S>();
+    } else {
+      return unit(taker ? P::PI : S{});
+    }
+  }
+
   /// BasicPlayer::intercept: interceptClose when the ball can be reached in under 3 cycles and it finds a
   /// command; else, when the position rolled out min(t, 4) cycles is within 0.5 m of the interception point, no
   /// move (predictCommandToInterceptBall returns CMD_ILLEGAL and intercept turns the body to the player's own
   /// angle 0); else the move toward the interception point. The takers' own angle 0 is global 180 deg (the right
   /// side's world model is mirrored). `w` is the world as player i believes it.
-  /// unit(own0) for the keepers' own angle 0 (global 0) and the takers' (pi): for Fixed, compile-time constants.
-  static Vec2<S> own0_dir(bool taker) noexcept {
-    if constexpr (is_fixed_v<S>) {
-      static constexpr Vec2<S> KEEPER = unit(S{}), TAKER = unit(P::PI);
-      return taker ? TAKER : KEEPER;
-    } else {
-      return unit(taker ? P::PI : S{});
-    }
-  }
   static Command<S> intercept_cmd(const World<S, T>& w, std::size_t i, const Intercept<S>& ic,
                                   const Rules<S>& rules) noexcept {
     const Body<S>& p = w.players[i];

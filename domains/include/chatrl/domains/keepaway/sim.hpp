@@ -69,14 +69,10 @@ constexpr S turned_angle(S angle, S moment, S speed) noexcept {
   return wrap_angle(angle + moment / turn_divisor(speed));
 }
 
-/// The acceleration a dash of `power` (in [-100, 100]) gives a player facing `angle`: dash_power_rate 0.006 as
+/// The acceleration a dash of `power` (in [-100, 100]) gives a player facing `dir`: dash_power_rate 0.006 as
 /// x 3 / 500 (Q16.16's nearest 0.006 is 5.5e-4 off: 1.3 mm lost every 2.4 m); effort 1, stamina never runs out
 /// (notes 2.5). The server's step and the players' one-dash predictions share it.
-template <class S>
-constexpr Vec2<S> dash_accel(S power, S angle) noexcept {
-  return polar(power * 3 / 500, angle);
-}
-/// dash_accel for a player facing `dir` = unit(angle): the same vector, as polar(r, a) is unit(a) x r.
+/// `dir` is the player's facing(): unit(angle) x r is polar(r, angle), the same vector.
 template <class S>
 constexpr Vec2<S> dash_accel(S power, Vec2<S> dir) noexcept {
   return dir * (power * 3 / 500);
