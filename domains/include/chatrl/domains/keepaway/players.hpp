@@ -154,9 +154,9 @@ class Players {
     const Vec2<S> vrel = w.ball.vel - p.vel;
     const S step_r = S::from_ratio(2, 100) * d;
     const S vr = dot(vrel, u), vt = dot(vrel, n);
-    const S vr_q = step_r > S{} ? S::from_int((vr / step_r).round_to_int()) * step_r : vr;
-    const S rate_deg = vt / d * P::DEG_PER_RAD;  // deg per cycle
-    const S vt_q = S::from_int((rate_deg / tenth).round_to_int()) * tenth * P::RAD_PER_DEG * d;
+    const S vr_q = step_r > S{} ? S::from_int(div_positive(vr, step_r).round_to_int()) * step_r : vr;
+    const S rate_deg = div_positive(vt, d) * P::DEG_PER_RAD;  // deg per cycle
+    const S vt_q = S::from_int(div_positive(rate_deg, tenth).round_to_int()) * tenth * P::RAD_PER_DEG * d;
     v.vel = p.vel + u * vr_q + n * vt_q;
     return v;
   }
@@ -292,38 +292,46 @@ class Players {
     Vec2<S> dir{};
     S speed{}, cap1{}, c1{}, c2{};
     int formed = 0;  // 1: dir; 2: and c1; 3: and c2
-    // `most`: the most turns (-1 to 3) after which t - turns >= 1 dashes still cover dd - reach.
-    auto turns_afford = [&](int most, Vec2<S> d, S dd) noexcept {
+    // `most`: the most turns (-1 to 3) after which t - turns >= 1 dashes still cover dd - reach. `cb_at_least(c)`
+    // is cb >= c for cb = dot(dir, d) / dd, called only once dir is formed.
+    auto turns_afford = [&](int most, auto&& cb_at_least) noexcept {
       if (most < 0) return false;
       if (most == 3) return true;
       if (formed < 1) {
         formed = 1;
         dir = facing(p);
       }
-      const S cb = dot(dir, d) / dd;
-      if (cb >= when_to_turn_cos()) return true;
+      if (cb_at_least(when_to_turn_cos())) return true;
       if (most < 1) return false;
       if (formed < 2) {
         formed = 2;
         speed = norm(p.vel);
-        cap1 = P::PI / turn_divisor(speed);  // the most one turn gives, pi / (1 + 5 |v|)
+        cap1 = div_positive(P::PI, turn_divisor(speed));  // the most one turn gives, pi / (1 + 5 |v|)
         c1 = cos(min(cap1, P::PI));
       }
-      if (cb >= c1) return true;
+      if (cb_at_least(c1)) return true;
       if (most < 2) return false;
       if (formed < 3) {
         formed = 3;
         // and two (the second at the decayed speed; 5 |v| x 0.4 rounds once, as (1 + 5 |v| x 0.4) is not
         // turn_divisor(|v| x 0.4) in Fixed)
-        const S cap2 = cap1 + P::PI / (S::one() + P::INERTIA_MOMENT * speed * P::PLAYER_DECAY);
+        const S cap2 = cap1 + div_positive(P::PI, S::one() + P::INERTIA_MOMENT * speed * P::PLAYER_DECAY);
         c2 = cos(min(cap2, P::PI));
       }
-      return cb >= c2;
+      return cb_at_least(c2);
     };
     auto turn_then_dash = [&](int t, Vec2<S> d, S dd) noexcept {
       int most = -1;
       for (int k = 0; k <= 3 && t - k >= 1 && Kin::DASH_DIST[static_cast<std::size_t>(t - k)] >= dd - reach; ++k) most = k;
-      return turns_afford(most, d, dd);
+      bool have_cb = false;
+      S cb{};
+      return turns_afford(most, [&](S c) noexcept {
+        if (!have_cb) {
+          have_cb = true;
+          cb = dot(dir, d) / dd;
+        }
+        return cb >= c;
+      });
     };
     if constexpr (is_fixed_v<S>) {
       if (rollout_fits(w.ball.pos, ball_vel, p.pos, p.vel)) {
@@ -353,8 +361,8 @@ class Players {
           int most = -1;
           for (int k = 0; k <= 3 && t - k >= 1 && d2 <= DASH_REACH2[static_cast<std::size_t>(t - k)]; ++k) most = k;
           if (most == 3) return {t, b};
-          const Vec2<S> d{S::from_raw(static_cast<Rep>(dx)), S::from_raw(static_cast<Rep>(dy))};
-          if (turns_afford(most, d, S::from_wide_raw(static_cast<std::int64_t>(chatrl::detail::isqrt_round(d2))))) return {t, b};
+          const std::int64_t dd = S::from_wide_raw(static_cast<std::int64_t>(chatrl::detail::isqrt_round(d2))).raw();
+          if (turns_afford(most, RawBearing{dir, dx, dy, dd})) return {t, b};
         }
         return no_arrival(w, p, ball_vel, last_t);
       }
@@ -378,6 +386,36 @@ class Players {
     }
     return no_arrival(w, p, ball_vel, last_t);
   }
+
+  /// intercept_of's bearing test cb >= c for cb = dot(dir, d) / dd without the division (Fixed, the raw roll-out;
+  /// dd > reach > 0): dot's two rounded products and its sum on raws, each narrowed by from_wide_raw as Fixed's
+  /// operators narrow them; then for N = dot x 2^F, D = dd and H = floor(D / 2), div_round's quotient to nearest,
+  /// sign(N) floor((|N| + H) / D), is at least c exactly when N + H >= c D (N >= 0) or -N + H <= (1 - c) D - 1
+  /// (N < 0); truncated, floor(N / D) >= c when N >= c D. The quotient needs no narrowing: |dot| <= |dir| dd
+  /// keeps it within 1.001 of 0. The dot is formed at the first test, once dir is.
+  struct RawBearing {
+    const Vec2<S>& dir;
+    std::int64_t dx, dy, dd;
+    std::int64_t n = 0;
+    bool formed = false;
+    bool operator()(S c) noexcept {
+      using Rd = typename S::rounding;
+      constexpr int F = S::FRAC_BITS;
+      if (!formed) {
+        formed = true;
+        const S px = S::from_wide_raw(chatrl::detail::shift_round<Rd>(std::int64_t{dir.x.raw()} * dx, F));
+        const S py = S::from_wide_raw(chatrl::detail::shift_round<Rd>(std::int64_t{dir.y.raw()} * dy, F));
+        n = std::int64_t{(px + py).raw()} * (std::int64_t{1} << F);
+      }
+      const std::int64_t cr = c.raw();
+      if constexpr (std::is_same_v<Rd, round_nearest>) {
+        const std::int64_t h = dd / 2;
+        return n >= 0 ? n + h >= cr * dd : -n + h <= (1 - cr) * dd - 1;
+      } else {
+        return n >= cr * dd;
+      }
+    }
+  };
 
   /// Fixed, raw roll-out of intercept_of: the first t <= last_t (last_t + 1 if none) whose squared-distance test
   /// can pass, by a lower bound on either axis. The loop's dx at t is dx0 + (bvx br - pvx pr) / 2^F to within
@@ -540,7 +578,8 @@ class Players {
       return Command<S>::dash(clamp((along - fwd) / P::DASH_POWER_RATE, -P::MAX_POWER, P::MAX_POWER));
     }
     const S speed = norm(p.vel);
-    const S cap = P::PI / turn_divisor(speed) + P::PI / (S::one() + P::INERTIA_MOMENT * speed * P::PLAYER_DECAY);
+    const S cap = div_positive(P::PI, turn_divisor(speed)) +
+                  div_positive(P::PI, S::one() + P::INERTIA_MOMENT * speed * P::PLAYER_DECAY);
     if (abs(bearing) <= cap) {
       return Command<S>::turn(turn_moment(bearing, speed));
     }
@@ -929,7 +968,7 @@ class Players {
   static constexpr S inv_dist_of(Vec2<S> d) noexcept {
     S dj = norm(d);
     if (dj < S::from_ratio(1, 100)) dj = S::from_ratio(1, 100);
-    return S::one() / dj;
+    return div_positive(S::one(), dj);
   }
 
   /// The least congested open point of the grid for keeper i (congestion = sum of 1/dist over the other

@@ -29,8 +29,12 @@ struct Vec2 {
   constexpr Vec2& operator-=(Vec2 b) noexcept { return *this = *this - b; }
 };
 
+/// a . b. Always inlined: GCC otherwise calls it from intercept_of and perceive_ball, about 30 instructions a call
+/// for two products and a sum.
 template <class S>
-constexpr S dot(Vec2<S> a, Vec2<S> b) noexcept { return a.x * b.x + a.y * b.y; }
+[[gnu::always_inline]] constexpr S dot(Vec2<S> a, Vec2<S> b) noexcept {
+  return a.x * b.x + a.y * b.y;
+}
 template <class S>
 constexpr S cross(Vec2<S> a, Vec2<S> b) noexcept { return a.x * b.y - a.y * b.x; }
 
@@ -39,6 +43,18 @@ namespace detail {
 using chatrl::detail::isqrt_round;
 using chatrl::detail::isqrt_round_bitwise;
 }  // namespace detail
+
+/// a / b for a divisor known to be positive: operator/ without its test for a zero divisor, always inlined, so a
+/// constant divisor becomes a multiply (the same quotient: Fixed's operator/ is this expression for b != 0).
+template <class S>
+[[gnu::always_inline]] constexpr S div_positive(S a, S b) noexcept {
+  if constexpr (is_fixed_v<S>) {
+    return S::from_wide_raw(
+        chatrl::detail::div_round<typename S::rounding>(std::int64_t{a.raw()} * S::ONE_RAW, b.raw()));
+  } else {
+    return a / b;
+  }
+}
 
 /// |v|. For Fixed, from the exact 64-bit sum of raw squares (correctly rounded).
 template <class S>
