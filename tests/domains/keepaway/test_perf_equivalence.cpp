@@ -572,3 +572,60 @@ TEST_CASE("players: point_open on raw integers equals the Fixed cone tests", "[k
     game.cycle(keepers);
   }
 }
+
+TEST_CASE("players: the raw bearing test equals dot(dir, d) / dd >= c", "[keepaway][players]") {
+  using S = Q16_16;
+  using RawBearing = Players<S>::RawBearing;
+  const S reach = Players<S>::reach_m();
+  std::uint64_t s = 2026;
+  std::size_t below = 0, above = 0;
+  for (int n = 0; n < 300000; ++n) {
+    const Vec2<S> dir = unit(S::from_raw(raw_in(s, 205887)));  // |angle| <= pi
+    // d within the roll-out's dash reach (30 m) and beyond the reach radius, as intercept_of calls it
+    const std::int64_t m = n % 3 == 0 ? (std::int64_t{2} << 16) : (std::int64_t{30} << 16);
+    const Vec2<S> d{S::from_raw(raw_in(s, m)), S::from_raw(raw_in(s, m))};
+    const S dd = norm(d);
+    if (!(dd > reach)) continue;
+    const S cb = dot(dir, d) / dd;
+    // thresholds: random in [-1, 1], and cb itself and its neighbours, where a rounding slip would show
+    const S cs[] = {S::from_raw(raw_in(s, 65536)), cb, S::from_raw(cb.raw() - 1), S::from_raw(cb.raw() + 1)};
+    for (const S c : cs) {
+      RawBearing test{dir, d.x.raw(), d.y.raw(), dd.raw()};
+      const bool want = cb >= c;
+      CAPTURE(n, d.x.raw(), d.y.raw(), dir.x.raw(), dir.y.raw(), c.raw());
+      REQUIRE(test(c) == want);
+      REQUIRE(test(c) == want);  // the second test reads the dot formed by the first
+      (want ? above : below) += 1;
+    }
+  }
+  CHECK(below > 100000);
+  CHECK(above > 100000);
+}
+
+TEST_CASE("sim: collide's overlap box holds every overlapping pair", "[keepaway][sim]") {
+  using S = Q16_16;
+  using P = Phys<S>;
+  Sim<S> sim(Era::v19, 3);
+  std::uint64_t s = 77;
+  std::size_t overlapping = 0, boxed = 0;
+  for (int n = 0; n < 200000; ++n) {
+    // bodies within 1.5 m of a common point, so that pairs overlap often; every tenth world spread over the Rep
+    World<S>& w = sim.world_mut();
+    const std::int64_t m = n % 10 == 0 ? std::int64_t{INT32_MAX} / 2 : (std::int64_t{3} << 15);
+    w.ball.pos = {S::from_raw(raw_in(s, m)), S::from_raw(raw_in(s, m))};
+    for (auto& p : w.players) p.pos = {S::from_raw(raw_in(s, m)), S::from_raw(raw_in(s, m))};
+    bool overlap = false;  // collide's own pair test on the Fixed differences
+    for (std::size_t i = 0; i < NUM_PLAYERS; ++i) {
+      overlap = overlap || norm_below(w.players[i].pos - w.ball.pos, P::BALL_PLAYER_MIN_M);
+      for (std::size_t j = i + 1; j < NUM_PLAYERS; ++j)
+        overlap = overlap || norm_below(w.players[j].pos - w.players[i].pos, P::PLAYER_PLAYER_MIN_M);
+    }
+    const bool box = sim.may_overlap();
+    CAPTURE(n);
+    if (overlap) REQUIRE(box);
+    overlapping += overlap ? 1 : 0;
+    boxed += box ? 1 : 0;
+  }
+  CHECK(overlapping > 50000);
+  CHECK(boxed > overlapping);  // the box is wider than the discs: some boxed worlds have no overlap
+}

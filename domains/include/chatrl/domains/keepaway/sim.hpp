@@ -123,6 +123,30 @@ class Sim {
   const Rules<S>& rules() const noexcept { return rules_; }
   /// Rule switches (e.g. quantised_vision) may be changed between cycles.
   Rules<S>& rules_mut() noexcept { return rules_; }
+
+  /// Whether collide's first pass can find an overlapping pair (Fixed; always true otherwise): a pair overlaps only
+  /// if norm_below(d, min_d), which needs |dx| and |dy| at most R = min_d's raw - 1 (else dx^2 > R^2 + R). Tested on
+  /// the exact int64 differences without squares: a difference Fixed's subtraction would saturate is beyond R either
+  /// way. No pair within the box: no pass moves anything and no velocity bounces, so collide returns unchanged.
+  bool may_overlap() const noexcept {
+    if constexpr (is_fixed_v<S>) {
+      constexpr std::int64_t RB = P::BALL_PLAYER_MIN_M.raw() - 1, RP = P::PLAYER_PLAYER_MIN_M.raw() - 1;
+      static_assert(RB >= 0 && RP >= 0, "the overlap distances are positive");
+      const auto mag = [](std::int64_t v) { return v < 0 ? -v : v; };
+      const std::int64_t bx = world_.ball.pos.x.raw(), by = world_.ball.pos.y.raw();
+      bool any = false;  // accumulated without a branch per pair
+      for (std::size_t i = 0; i < static_cast<std::size_t>(NUM_PLAYERS); ++i) {
+        const std::int64_t xi = world_.players[i].pos.x.raw(), yi = world_.players[i].pos.y.raw();
+        any |= (mag(xi - bx) <= RB) & (mag(yi - by) <= RB);
+        for (std::size_t j = i + 1; j < static_cast<std::size_t>(NUM_PLAYERS); ++j)
+          any |= (mag(world_.players[j].pos.x.raw() - xi) <= RP) & (mag(world_.players[j].pos.y.raw() - yi) <= RP);
+      }
+      return any;
+    } else {
+      return true;
+    }
+  }
+
   const EpisodeRecord& last_episode() const noexcept { return last_; }
 
   /// One cycle. Returns the end cause of the episode that ended this cycle (none if play goes on); on an end
@@ -289,29 +313,6 @@ class Sim {
     }
     for (int i = 0; i < N; ++i)
       if (hit[static_cast<std::size_t>(i)]) body(i).vel = body(i).vel * P::COLLISION_BOUNCE;
-  }
-
-  /// Whether collide's first pass can find an overlapping pair (Fixed; always true otherwise): a pair overlaps only
-  /// if norm_below(d, min_d), which needs |dx| and |dy| at most R = min_d's raw - 1 (else dx^2 > R^2 + R). Tested on
-  /// the exact int64 differences without squares: a difference Fixed's subtraction would saturate is beyond R either
-  /// way. No pair within the box: no pass moves anything and no velocity bounces, so collide returns unchanged.
-  bool may_overlap() const noexcept {
-    if constexpr (is_fixed_v<S>) {
-      constexpr std::int64_t RB = P::BALL_PLAYER_MIN_M.raw() - 1, RP = P::PLAYER_PLAYER_MIN_M.raw() - 1;
-      static_assert(RB >= 0 && RP >= 0, "the overlap distances are positive");
-      const auto mag = [](std::int64_t v) { return v < 0 ? -v : v; };
-      const std::int64_t bx = world_.ball.pos.x.raw(), by = world_.ball.pos.y.raw();
-      bool any = false;  // accumulated without a branch per pair
-      for (std::size_t i = 0; i < static_cast<std::size_t>(NUM_PLAYERS); ++i) {
-        const std::int64_t xi = world_.players[i].pos.x.raw(), yi = world_.players[i].pos.y.raw();
-        any |= (mag(xi - bx) <= RB) & (mag(yi - by) <= RB);
-        for (std::size_t j = i + 1; j < static_cast<std::size_t>(NUM_PLAYERS); ++j)
-          any |= (mag(world_.players[j].pos.x.raw() - xi) <= RP) & (mag(world_.players[j].pos.y.raw() - yi) <= RP);
-      }
-      return any;
-    } else {
-      return true;
-    }
   }
 
   Body<S>& body(int i) noexcept { return i == 0 ? world_.ball : world_.players[static_cast<std::size_t>(i - 1)]; }
