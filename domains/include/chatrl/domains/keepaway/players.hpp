@@ -1335,25 +1335,29 @@ class Players {
     bool have_features = false, have_targets = false;
     Features<S, T> f{};
     std::array<Vec2<S>, NUM_KEEPERS> open_target{};
+    // Each player's view is w with the ball it believes in (and, with see_players, the players it sees): one copy
+    // of w, whose ball is set for each player and whose players are put back after perceive_players.
+    World<S, T> view = w;
     for (std::size_t i = 0; i < NUM_KEEPERS; ++i) {
       KeeperMemory& m = mem[i];
       const bool fastest = static_cast<int>(i) == ci.fastest_keeper;
-      World<S, T> view = w;
-      bool near = true;
+      bool near = true, players_seen = false;
       if (rules.see_cadence) {
         update_belief(w, i, rules, beliefs[i]);
         view.ball = beliefs[i].ball;
       } else if (fastest || ci.ball_d2[i] < S::from_ratio(9, 4)) {
         // Without the cadence a keeper 1.5 m or more from the ball cannot see it kickable (the quantised
         // distance is at least 0.95 d - 0.05 > 1.085 m), and only the fastest keeper uses its view otherwise.
-        view = perceive(w, i, rules);
+        view.ball = perceive_ball(w, i, rules);  // perceive(w, i, rules)
       } else {
+        view.ball = w.ball;
         near = false;
       }
       if (near && kickable(view, i)) {
         if (rules.see_players) {
           perceive_players(w, i, view);
           f = features_of(view);
+          players_seen = true;
         } else if (!have_features) {
           f = features_of(w);
           have_features = true;
@@ -1385,14 +1389,14 @@ class Players {
         beliefs[i].own_kick = expected_kick(w.players[i], view.ball, out[i]);
         if (rules.say_passes) announce(w, i, rules, beliefs);
       }
+      if (players_seen) view.players = w.players;
     }
     for (std::size_t i = NUM_KEEPERS; i < NUM_PLAYERS; ++i) {
-      World<S, T> view = w;
       if (rules.see_cadence) {
         update_belief(w, i, rules, beliefs[i]);
         view.ball = beliefs[i].ball;
       } else {
-        view = perceive(w, i, rules);
+        view.ball = perceive_ball(w, i, rules);
       }
       out[i] = taker(w, view, i, ci, rules);
       if (rules.see_cadence) {
