@@ -132,14 +132,17 @@ class Sim {
     if constexpr (is_fixed_v<S>) {
       constexpr std::int64_t RB = P::BALL_PLAYER_MIN_M.raw() - 1, RP = P::PLAYER_PLAYER_MIN_M.raw() - 1;
       static_assert(RB >= 0 && RP >= 0, "the overlap distances are positive");
-      const auto mag = [](std::int64_t v) { return v < 0 ? -v : v; };
+      // |a - b| <= R as one unsigned compare: a - b + R in [0, 2R]
+      const auto within = [](std::int64_t a, std::int64_t b, std::int64_t r) {
+        return static_cast<std::uint64_t>(a - b + r) <= static_cast<std::uint64_t>(2 * r);
+      };
       const std::int64_t bx = world_.ball.pos.x.raw(), by = world_.ball.pos.y.raw();
       bool any = false;  // accumulated without a branch per pair
       for (std::size_t i = 0; i < static_cast<std::size_t>(NUM_PLAYERS); ++i) {
         const std::int64_t xi = world_.players[i].pos.x.raw(), yi = world_.players[i].pos.y.raw();
-        any |= (mag(xi - bx) <= RB) & (mag(yi - by) <= RB);
+        any |= within(xi, bx, RB) & within(yi, by, RB);
         for (std::size_t j = i + 1; j < static_cast<std::size_t>(NUM_PLAYERS); ++j)
-          any |= (mag(world_.players[j].pos.x.raw() - xi) <= RP) & (mag(world_.players[j].pos.y.raw() - yi) <= RP);
+          any |= within(world_.players[j].pos.x.raw(), xi, RP) & within(world_.players[j].pos.y.raw(), yi, RP);
       }
       return any;
     } else {
