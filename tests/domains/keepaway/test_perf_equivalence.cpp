@@ -600,6 +600,33 @@ TEST_CASE("players: the raw bearing test equals dot(dir, d) / dd >= c", "[keepaw
   }
   CHECK(below > 100000);
   CHECK(above > 100000);
+  // Exact ties of div_round (remainder D / 2, D even), where the two sign branches differ from one formula: dot = -1
+  // raw over dd = 2 x 65,536 raw is -0.5 LSB, rounded away from zero to -1 LSB; dot = +1 raw to +1 LSB.
+  const Vec2<S> east{S::one(), S{}};
+  const std::int64_t two_m = std::int64_t{2} << 16;
+  CHECK_FALSE(RawBearing{east, -1, 0, two_m}(S{}));
+  CHECK(RawBearing{east, -1, 0, two_m}(S::from_raw(-1)));
+  CHECK(RawBearing{east, 1, 0, two_m}(S::from_raw(1)));
+  CHECK_FALSE(RawBearing{east, 1, 0, two_m}(S::from_raw(2)));
+  CHECK(S::from_raw(-1) / S::from_int(2) == S::from_raw(-1));  // the quotient the ties stand for
+}
+
+TEST_CASE("players: the raw bearing test equals the quotient in a truncating format", "[keepaway][players]") {
+  using S = Fixed<std::int32_t, 16, saturate, truncate>;
+  using RawBearing = Players<S>::RawBearing;
+  std::uint64_t s = 17;
+  for (int n = 0; n < 100000; ++n) {
+    const Vec2<S> dir{S::from_raw(raw_in(s, 65536)), S::from_raw(raw_in(s, 65536))};
+    const std::int64_t dx = raw_in(s, std::int64_t{30} << 16), dy = raw_in(s, std::int64_t{30} << 16);
+    const std::int64_t dd =
+        (std::int64_t{1} << 16) + static_cast<std::int64_t>(xorshift(s) % (std::uint64_t{40} << 16));
+    const Vec2<S> d{S::from_raw(static_cast<std::int32_t>(dx)), S::from_raw(static_cast<std::int32_t>(dy))};
+    const S cb = dot(dir, d) / S::from_raw(static_cast<std::int32_t>(dd));
+    for (const S c : {S::from_raw(raw_in(s, 65536)), cb, S::from_raw(cb.raw() - 1), S::from_raw(cb.raw() + 1)}) {
+      CAPTURE(n, dx, dy, dd, c.raw());
+      REQUIRE(RawBearing{dir, dx, dy, dd}(c) == (cb >= c));
+    }
+  }
 }
 
 TEST_CASE("sim: collide's overlap box holds every overlapping pair", "[keepaway][sim]") {
@@ -611,7 +638,7 @@ TEST_CASE("sim: collide's overlap box holds every overlapping pair", "[keepaway]
   for (int n = 0; n < 200000; ++n) {
     // bodies within 1.5 m of a common point, so that pairs overlap often; every tenth world spread over the Rep
     World<S>& w = sim.world_mut();
-    const std::int64_t m = n % 10 == 0 ? std::int64_t{INT32_MAX} / 2 : (std::int64_t{3} << 15);
+    const std::int64_t m = n % 10 == 0 ? std::int64_t{INT32_MAX} : (std::int64_t{3} << 15);
     w.ball.pos = {S::from_raw(raw_in(s, m)), S::from_raw(raw_in(s, m))};
     for (auto& p : w.players) p.pos = {S::from_raw(raw_in(s, m)), S::from_raw(raw_in(s, m))};
     bool overlap = false;  // collide's own pair test on the Fixed differences
@@ -628,4 +655,26 @@ TEST_CASE("sim: collide's overlap box holds every overlapping pair", "[keepaway]
   }
   CHECK(overlapping > 50000);
   CHECK(boxed > overlapping);  // the box is wider than the discs: some boxed worlds have no overlap
+  // One pair at the box's edge, every other body far apart: a ball-player pair at dx = R overlaps when dy is 0 (the
+  // test's d^2 <= R^2 + R holds), and at dx = R + 1 nothing is boxed; the same for a player pair.
+  for (const bool ball_pair : {true, false}) {
+    World<S>& w = sim.world_mut();
+    for (std::size_t i = 0; i < NUM_PLAYERS; ++i)
+      w.players[i].pos = {S::from_int(-20 + 8 * static_cast<int>(i)), S::from_int(15)};
+    w.ball.pos = {S::from_int(0), S::from_int(-15)};
+    const S min_d = ball_pair ? P::BALL_PLAYER_MIN_M : P::PLAYER_PLAYER_MIN_M;
+    const std::int32_t r = min_d.raw() - 1;
+    Body<S>& a = ball_pair ? w.ball : w.players[0];
+    const Vec2<S> at = w.players[1].pos;
+    for (const std::int32_t dx : {r, -r}) {
+      a.pos = {S::from_raw(at.x.raw() + dx), at.y};
+      CHECK(norm_below(a.pos - at, min_d));
+      CHECK(sim.may_overlap());
+    }
+    for (const std::int32_t dx : {r + 1, -r - 1}) {
+      a.pos = {S::from_raw(at.x.raw() + dx), at.y};
+      CHECK_FALSE(norm_below(a.pos - at, min_d));
+      CHECK_FALSE(sim.may_overlap());
+    }
+  }
 }

@@ -391,8 +391,8 @@ class Players {
   /// dd > reach > 0): dot's two rounded products and its sum on raws, each narrowed by from_wide_raw as Fixed's
   /// operators narrow them; then for N = dot x 2^F, D = dd and H = floor(D / 2), div_round's quotient to nearest,
   /// sign(N) floor((|N| + H) / D), is at least c exactly when N + H >= c D (N >= 0) or -N + H <= (1 - c) D - 1
-  /// (N < 0); truncated, floor(N / D) >= c when N >= c D. The quotient needs no narrowing: |dot| <= |dir| dd
-  /// keeps it within 1.001 of 0. The dot is formed at the first test, once dir is.
+  /// (N < 0); truncated, floor(N / D) >= c exactly when N >= c D. The quotient needs no narrowing: dd > reach > 1 m,
+  /// so |q| <= |dot|, which fits the Rep. The dot is formed at the first test, once dir is.
   struct RawBearing {
     const Vec2<S>& dir;
     std::int64_t dx, dy, dd;

@@ -124,12 +124,13 @@ class Sim {
   /// Rule switches (e.g. quantised_vision) may be changed between cycles.
   Rules<S>& rules_mut() noexcept { return rules_; }
 
-  /// Whether collide's first pass can find an overlapping pair (Fixed; always true otherwise): a pair overlaps only
-  /// if norm_below(d, min_d), which needs |dx| and |dy| at most R = min_d's raw - 1 (else dx^2 > R^2 + R). Tested on
-  /// the exact int64 differences without squares: a difference Fixed's subtraction would saturate is beyond R either
-  /// way. No pair within the box: no pass moves anything and no velocity bounces, so collide returns unchanged.
+  /// Whether collide's first pass can find an overlapping pair (saturating Fixed; always true otherwise): a pair
+  /// overlaps only if norm_below(d, min_d), which needs |dx| and |dy| at most R = min_d's raw - 1 (else dx^2 > R^2 +
+  /// R). Tested on the exact int64 differences without squares: a difference Fixed's subtraction would saturate is
+  /// beyond R either way (a wrapped one need not be, hence saturate only). No pair within the box: no pass moves
+  /// anything and no velocity bounces, so collide returns unchanged.
   bool may_overlap() const noexcept {
-    if constexpr (is_fixed_v<S>) {
+    if constexpr (is_saturating_fixed<S>()) {
       constexpr std::int64_t RB = P::BALL_PLAYER_MIN_M.raw() - 1, RP = P::PLAYER_PLAYER_MIN_M.raw() - 1;
       static_assert(RB >= 0 && RP >= 0, "the overlap distances are positive");
       // |a - b| <= R as one unsigned compare: a - b + R in [0, 2R]
