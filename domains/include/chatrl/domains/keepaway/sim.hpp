@@ -141,9 +141,13 @@ class Sim {
       bool any = false;  // accumulated without a branch per pair
       for (std::size_t i = 0; i < static_cast<std::size_t>(NUM_PLAYERS); ++i) {
         const std::int64_t xi = world_.players[i].pos.x.raw(), yi = world_.players[i].pos.y.raw();
-        any |= within(xi, bx, RB) & within(yi, by, RB);
-        for (std::size_t j = i + 1; j < static_cast<std::size_t>(NUM_PLAYERS); ++j)
-          any |= within(world_.players[j].pos.x.raw(), xi, RP) & within(world_.players[j].pos.y.raw(), yi, RP);
+        const bool ball_x = within(xi, bx, RB), ball_y = within(yi, by, RB);
+        any |= ball_x & ball_y;
+        for (std::size_t j = i + 1; j < static_cast<std::size_t>(NUM_PLAYERS); ++j) {
+          const bool near_x = within(world_.players[j].pos.x.raw(), xi, RP);
+          const bool near_y = within(world_.players[j].pos.y.raw(), yi, RP);
+          any |= near_x & near_y;
+        }
       }
       return any;
     } else {
