@@ -232,6 +232,14 @@ struct is_fixed<Fixed<R, F, O, Rd>> : std::true_type {};
 template <class T>
 inline constexpr bool is_fixed_v = is_fixed<T>::value;
 
+/// A Fixed format that saturates: the fast paths whose proofs need monotone narrowing (wrapping is not).
+template <class T>
+struct is_saturating_fixed : std::false_type {};
+template <class R, int F, class Rd>
+struct is_saturating_fixed<Fixed<R, F, saturate, Rd>> : std::true_type {};
+template <class T>
+inline constexpr bool is_saturating_fixed_v = is_saturating_fixed<T>::value;
+
 /// The format a scalar type uses for quantities in [-2, 2): probabilities, step sizes, traces, discounts.
 /// For Fixed it is Q1.30 (resolution 9.3e-10, so alpha / 416 tiles = 1.2e-4 keeps 17 significant bits);
 /// host/real.hpp maps Real<T> to itself.

@@ -97,14 +97,7 @@ class QFunction {
   }
 
   /// Saturating Fixed weights: the sums take the plain-add path when no partial sum can reach the clamp.
-  static constexpr bool saturating_fixed() noexcept {
-    if constexpr (is_fixed_v<Weight>) {
-      return std::is_same_v<typename Weight::overflow, saturate>;
-    } else {
-      return false;
-    }
-  }
-  static constexpr bool BOUNDED = saturating_fixed();
+  static constexpr bool BOUNDED = is_saturating_fixed_v<Weight>;
   /// A sum of n weights, each |raw| <= bound_, has every partial sum within [-max, max] (Rep's min is -max - 1):
   /// each saturating add then returns its exact sum, and the plain adds give the same value.
   constexpr bool sums_fit(std::size_t n) const noexcept {

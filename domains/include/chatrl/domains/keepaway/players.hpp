@@ -1112,8 +1112,8 @@ class Players {
   /// open_targets bounds the terms for saturating Fixed with a 32-bit Rep: every narrowing is then monotone
   /// (wrapping is not) and a term fits an int64 sum.
   static constexpr bool prunes_open_grid() noexcept {
-    if constexpr (is_fixed_v<S>) {
-      return std::is_same_v<typename S::overflow, saturate> && std::numeric_limits<typename S::rep>::digits == 31;
+    if constexpr (is_saturating_fixed_v<S>) {
+      return std::numeric_limits<typename S::rep>::digits == 31;
     } else {
       return false;
     }

@@ -130,7 +130,7 @@ class Sim {
   /// beyond R either way (a wrapped one need not be, hence saturate only). No pair within the box: no pass moves
   /// anything and no velocity bounces, so collide returns unchanged.
   bool may_overlap() const noexcept {
-    if constexpr (is_saturating_fixed<S>()) {
+    if constexpr (is_saturating_fixed_v<S>) {
       constexpr std::int64_t RB = P::BALL_PLAYER_MIN_M.raw() - 1, RP = P::PLAYER_PLAYER_MIN_M.raw() - 1;
       static_assert(RB >= 0 && RP >= 0, "the overlap distances are positive");
       // |a - b| <= R as one unsigned compare: a - b + R in [0, 2R]

@@ -44,23 +44,13 @@ using chatrl::detail::isqrt_round;
 using chatrl::detail::isqrt_round_bitwise;
 }  // namespace detail
 
-/// Whether S is a Fixed format that saturates (the fast paths whose proofs need monotone narrowing).
-template <class S>
-constexpr bool is_saturating_fixed() noexcept {
-  if constexpr (is_fixed_v<S>) {
-    return std::is_same_v<typename S::overflow, saturate>;
-  } else {
-    return false;
-  }
-}
-
 /// a / b where the callers' saturating arithmetic keeps b positive (a constant, a clamped distance, 1 + 5 |v|):
 /// for saturating Fixed, operator/ without its test for a zero divisor, always inlined, so a constant divisor becomes
 /// a multiply (the same quotient: operator/ is this expression for b != 0). Other formats divide by operator/: under
 /// wrap, 1 + 5 |v| can wrap to 0.
 template <class S>
 [[gnu::always_inline]] constexpr S div_positive(S a, S b) noexcept {
-  if constexpr (is_saturating_fixed<S>()) {
+  if constexpr (is_saturating_fixed_v<S>) {
     return S::from_wide_raw(
         chatrl::detail::div_round<typename S::rounding>(std::int64_t{a.raw()} * S::ONE_RAW, b.raw()));
   } else {
