@@ -33,6 +33,11 @@ if(CHATRL_BUILD_TESTS)
            COMMAND ${CMAKE_COMMAND} -E env sh -c "rm -rf compare-check && mkdir compare-check && cd compare-check && sh '${CMAKE_CURRENT_SOURCE_DIR}/compare_check.sh' '$<TARGET_FILE:chat-bench>' '${PROJECT_SOURCE_DIR}/tests/bench/data/keepaway-real-mini'"
            WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(bench:compare PROPERTIES TIMEOUT 120 LABELS bench FAIL_REGULAR_EXPRESSION "FAIL:")
+  # Outputs that cannot be written, and demonstrations no model fits, refused before anything runs.
+  add_test(NAME bench:outputs
+           COMMAND ${CMAKE_COMMAND} -E env sh -c "rm -rf outputs-check && mkdir outputs-check && cd outputs-check && sh '${CMAKE_CURRENT_SOURCE_DIR}/outputs_check.sh' '$<TARGET_FILE:chat-bench>' '${PROJECT_SOURCE_DIR}/tests/models/data/keepaway_simple_response.csv'"
+           WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(bench:outputs PROPERTIES TIMEOUT 120 LABELS bench FAIL_REGULAR_EXPRESSION "FAIL:")
   # `chat-bench soak` on 1e5 cycles (about 1 s): no weight saturates, the report is written.
   add_test(NAME bench:soak-small
            COMMAND ${CMAKE_COMMAND} -E env sh -c "'$<TARGET_FILE:chat-bench>' soak --domain keepaway --steps 100000 --json soak-small.json && grep -q '\"ok\": true' soak-small.json"

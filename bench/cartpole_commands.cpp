@@ -102,8 +102,8 @@ struct CartpoleLearn {
     o.epsilon = args.real("epsilon", 0.05, 0.0, 1.0);
     o.fixed = args.choice("scalar", "fixed", {"fixed", "double"}) == "fixed";
     o.json = args.flag("json");
-    o.csv_path = args.str("csv", "");
-    o.svg_path = args.str("svg", "");
+    o.csv_path = args.output("csv");
+    o.svg_path = args.output("svg");
     args.reject_unused();
     return o;
   }

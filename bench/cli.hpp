@@ -4,14 +4,17 @@
 // the program with a one-line error and exit code 2 (UsageError, caught in main).
 #pragma once
 
+#include "chatrl/train/atomic_file.hpp"
+
+#include <cerrno>
 #include <cmath>
 #include <cstdint>
-#include <cerrno>
 #include <cstdlib>
 #include <map>
 #include <set>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace chatrl::bench {
@@ -41,6 +44,7 @@ class Args {
       }
       if (i + 1 >= argc) throw UsageError("option --" + key + " needs a value");
       if (values_.count(key) != 0) throw UsageError("option --" + key + " given twice");
+      if (argv[i + 1][0] == '\0') throw UsageError("option --" + key + " needs a value, got ''");
       values_[key] = argv[++i];
     }
   }
@@ -89,6 +93,20 @@ class Args {
                        it->second);
     return v;
   }
+  /// An output file's path ("" if the option is absent), refused at once if it cannot be written
+  /// (host_io::output_path_problem) or names the same file as another output read before it, so a command never
+  /// runs to fail at its end.
+  std::string output(const std::string& key) const {
+    const std::string path = str(key, "");
+    if (path.empty()) return path;
+    const std::string why = chatrl::host_io::output_path_problem(path);
+    if (!why.empty()) throw UsageError(path + ": error: " + why + " (--" + key + ")");
+    for (const auto& o : outputs_)
+      if (chatrl::host_io::same_output(o.second, path))
+        throw UsageError(path + ": error: named by both --" + o.first + " and --" + key);
+    outputs_.emplace_back(key, path);
+    return path;
+  }
   bool flag(const std::string& key) const { return has(key); }
   const std::vector<std::string>& positional() const { return positional_; }
 
@@ -102,6 +120,7 @@ class Args {
   std::set<std::string> flags_;
   std::map<std::string, std::string> values_;
   std::vector<std::string> positional_;
+  mutable std::vector<std::pair<std::string, std::string>> outputs_;  ///< (option, path) read by output()
   mutable std::set<std::string> used_;
 };
 

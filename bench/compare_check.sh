@@ -63,4 +63,9 @@ refuse "cut/v19-hold-log.rcg.gz:" cut
 grep -q "error: truncated log (last line has no newline)" bad.err || fail "cut: not the truncated-log message: $(cat bad.err)"
 copy badgz && head -c 20000 "$MINI/v19-hold-log.rcg.gz" > badgz/v19-hold-log.rcg.gz
 refuse "badgz/v19-hold-log.rcg.gz: error: truncated gzip data" badgz
+copy norows && head -n 1 "$MINI/runs.csv" > norows/runs.csv
+refuse "norows/runs.csv: error: no runs (a header and no rows)" norows
+copy nokwy && grep '^#' "$MINI/v19-hand-log.kwy" > nokwy/v19-hand-log.kwy
+refuse "nokwy/v19-hand-log.kwy:" nokwy
+grep -q "error: no episodes (the header and no episode lines)" bad.err || fail "nokwy: not the no-episodes message: $(cat bad.err)"
 echo "compare_check: ok"

@@ -309,10 +309,10 @@ struct Episodic {
     o.t_gp = args.real("threshold-gp", Task::DEFAULT_T_GP, 0, 1);
     o.t_nn = args.real("threshold-nn", Task::DEFAULT_T_NN, 0, 1);
     o.t_dt = args.real("threshold-dt", Task::DEFAULT_T_DT, 0, 1);
-    o.json_path = args.str("json", "");
-    o.csv_path = args.str("csv", "");
-    o.svg_path = args.str("svg", "");
-    o.md_path = args.str("md", "");
+    o.json_path = args.output("json");
+    o.csv_path = args.output("csv");
+    o.svg_path = args.output("svg");
+    o.md_path = args.output("md");
     args.reject_unused();
     return o;
   }

@@ -362,9 +362,9 @@ struct KeepawayLearn {
     o.tables = args.choice("tables", "per-keeper", {"per-keeper", "shared"}) == "shared" ? ka::KeeperTables::shared
                                                                                           : ka::KeeperTables::per_keeper;
     o.memory = static_cast<std::size_t>(std::stoull(args.choice("memory", "16384", {"16384", "4096", "1024", "256"})));
-    o.kwy_path = args.str("kwy", "");
-    o.rcg_path = args.str("rcg", "");
-    o.svg_path = args.str("svg", "");
+    o.kwy_path = args.output("kwy");
+    o.rcg_path = args.output("rcg");
+    o.svg_path = args.output("svg");
     o.real_dir = args.str("real", "");
     o.json = args.flag("json");
     o.team = parse_team(args);
@@ -563,8 +563,8 @@ struct KeepawayEval {
     o.era = parse_era(args);
     o.perception = parse_perception(args);
     o.fixed = args.choice("scalar", "fixed", {"fixed", "double"}) == "fixed";
-    o.kwy_path = args.str("kwy", "");
-    o.rcg_path = args.str("rcg", "");
+    o.kwy_path = args.output("kwy");
+    o.rcg_path = args.output("rcg");
     o.json = args.flag("json");
     o.team = parse_team(args);
     check_rcg(o.rcg_path, o.team);

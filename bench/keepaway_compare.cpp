@@ -70,6 +70,7 @@ struct RealPolicy {
 /// The optimised-build runs of every benchmark policy in episodes.csv, each run's first episode left out.
 std::vector<RealPolicy> read_real_episodes(const std::string& dir) {
   const Csv runs = read_csv(dir + "/runs.csv");
+  if (runs.rows.empty()) throw UsageError(runs.path + ": error: no runs (a header and no rows)");
   const std::size_t r_run = runs.col("run"), r_build = runs.col("build"), r_log = runs.col("game_log_published");
   std::map<std::string, bool> logged;
   for (std::size_t i = 0; i < runs.rows.size(); ++i)
@@ -581,8 +582,18 @@ int keepaway_compare(const Args& args) {
   const std::int64_t threads = args.integer("threads", 2, 1, 256);
   const bool held = args.choice("held-ball-belief", "off", {"off", "on"}) == "on";
   const std::vector<std::uint64_t> seeds = parse_seed_range(args.str("spread-seeds", ""));
-  const std::string md_path = args.str("md", ""), json_path = args.str("json", ""), svg_prefix = args.str("svg", "");
+  const std::string md_path = args.output("md"), json_path = args.output("json"), svg_prefix = args.str("svg", "");
   args.reject_unused();
+  if (!svg_prefix.empty()) {  // PREFIX_<policy>.svg: PREFIX's directory must take them, and none may be -md or -json
+    for (const char* policy : {"hand", "random", "hold"}) {
+      const std::string svg = svg_prefix + "_" + policy + ".svg";
+      const std::string why = chatrl::host_io::output_path_problem(svg);
+      if (!why.empty()) throw UsageError(svg + ": error: " + why + " (--svg)");
+      for (const std::string& other : {md_path, json_path})
+        if (!other.empty() && chatrl::host_io::same_output(other, svg))
+          throw UsageError(svg + ": error: named by both --svg and another output");
+    }
+  }
   if (dir.empty()) throw UsageError("compare: --real DIR is required (the real server's data folder)");
   if (!std::filesystem::is_directory(dir)) throw UsageError(dir + ": error: not a directory");
 

@@ -409,14 +409,14 @@ Options parse_options(const Args& args) {
   const std::string gpc = args.choice("gp-confidence", "posterior-cluster", {"posterior-cluster", "posterior-action"});
   o.gp_mode = gpc == "posterior-action" ? confidence::GaussianConfidence::posterior_action
                                         : confidence::GaussianConfidence::posterior_cluster;
-  o.json_path = args.str("json", "");
-  o.csv_path = args.str("csv", "");
-  o.svg_path = args.str("svg", "");
-  o.ask_log = args.str("ask-log", "");
+  o.json_path = args.output("json");
+  o.csv_path = args.output("csv");
+  o.svg_path = args.output("svg");
+  o.ask_log = args.output("ask-log");
   if (!o.ask_log.empty() && std::none_of(o.methods.begin(), o.methods.end(),
                                          [](const std::string& m) { return ex::drop_method(m).ask; }))
     throw UsageError("--ask-log FILE needs a drop-*-ask method in --methods");
-  o.md_path = args.str("md", "");
+  o.md_path = args.output("md");
   args.reject_unused();
   return o;
 }
@@ -648,6 +648,13 @@ struct KeepawayExperiment {
     if (o.demo_path.empty()) return 0;
     try {
       o.demo = std::make_shared<const Demonstration>(load_demo(o.demo_path));
+      // What every model's fit refuses, refused before any run: no rows, or one action only.
+      const Demonstration& d = *o.demo;
+      if (d.rows() == 0) throw chat_train::Error(o.demo_path, 1, 1, "no demonstration rows to fit");
+      if (std::all_of(d.action.begin(), d.action.end(), [&](int a) { return a == d.action.front(); }))
+        throw chat_train::Error(o.demo_path, 1, 1,
+                                "every row is action " + std::to_string(d.action.front()) +
+                                    ": a confidence model needs at least two actions");
     } catch (const chat_train::Error& e) {
       std::fprintf(stderr, "%s\n", e.what());
       return chat_train::EXIT_BAD_INPUT;
@@ -667,7 +674,11 @@ struct KeepawayExperiment {
       chat_train::Demo d = fit_data(j.asked_log).demo;
       d.extra_meta = {{"source", "ask-log"}, {"method", j.method}, {"trial", std::to_string(j.trial)},
                       {"seed", std::to_string(o.seed)}};
-      chat_train::write_demo(d, o.ask_log);
+      try {
+        chat_train::write_demo(d, o.ask_log);
+      } catch (const chat_train::Error& e) {
+        throw UsageError(e.what());  // exit 2, like every other output's failure
+      }
     }
   }
   static Job job(std::int64_t t, const std::string& m) {

@@ -26,6 +26,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <exception>
+#include <filesystem>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -329,6 +330,8 @@ struct KwyEpisode {
 /// A .kwy episode log: '#' header lines (Keepers/Takers/Region checked against `keepers`, `takers`, `region`
 /// when present), then "episode start end duration o|t" lines, tab- or space-separated.
 inline std::vector<KwyEpisode> read_kwy(const std::string& path, int keepers = 3, int takers = 2, int region = 20) {
+  if (std::error_code ec; std::filesystem::is_directory(path, ec))
+    throw UsageError(path + ": error: is a directory, not a file");
   std::FILE* f = std::fopen(path.c_str(), "rb");
   if (f == nullptr) throw UsageError(path + ": error: cannot open: " + std::strerror(errno));
   std::unique_ptr<std::FILE, int (*)(std::FILE*)> guard(f, std::fclose);
@@ -387,6 +390,10 @@ inline std::vector<KwyEpisode> read_kwy(const std::string& path, int keepers = 3
     out.push_back({e, s, t, cause});
   }
   if (std::ferror(f)) fail(std::string("read error: ") + std::strerror(errno));
+  if (out.empty()) {
+    lineno = lineno == 0 ? 1 : lineno;  // an empty file: its first line
+    fail("no episodes (the header and no episode lines)");
+  }
   return out;
 }
 

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <string>
 #include <vector>
@@ -56,6 +57,8 @@ inline std::vector<std::string> split_csv_line(const std::string& line) {
 }
 
 inline Csv read_csv(const std::string& path) {
+  if (std::error_code ec; std::filesystem::is_directory(path, ec))
+    throw UsageError(path + ": error: is a directory, not a file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw UsageError(path + ": error: cannot open: " + std::strerror(errno));
   Csv c;

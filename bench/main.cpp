@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <cstring>
 #include <exception>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -67,6 +68,8 @@ int paper(const Args& args) {
   scale.threads = std::to_string(args.integer("threads", 2, 1, 256));
   args.reject_unused();
   if (out.empty()) throw chatrl::bench::UsageError("paper: --out DIR is required");
+  if (!std::filesystem::is_directory(out))
+    throw chatrl::bench::UsageError(out + ": error: not a directory (paper writes into an existing --out DIR)");
   std::vector<chatrl::bench::runner::PaperRun> runs;
   for (auto domain_runs : {chatrl::bench::keepaway_paper_runs, chatrl::bench::mario_paper_runs,
                            chatrl::bench::cartpole_paper_runs}) {

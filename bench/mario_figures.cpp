@@ -411,10 +411,10 @@ int mario_figure(const Args& args) {
     o.train_episodes = args.integer("train-episodes", 3000, 0, 10000000);
     o.thresholds = parse_list("thresholds", args.str("thresholds", "0.1,0.2,0.3,0.4,0.5,0.6,0.7,0.8,0.9,0.95,0.99"));
   }
-  o.json_path = args.str("json", "");
-  o.csv_path = args.str("csv", "");
-  o.svg_path = args.str("svg", "");
-  o.md_path = args.str("md", "");
+  o.json_path = args.output("json");
+  o.csv_path = args.output("csv");
+  o.svg_path = args.output("svg");
+  o.md_path = args.output("md");
   args.reject_unused();
 
   auto level = std::make_unique<mario::Level>();

@@ -26,10 +26,10 @@ int merge(const Args& args) {
     return 0;
   }
   MergeOutputs paths;
-  paths.json = args.str("json", "");
-  paths.csv = args.str("csv", "");
-  paths.svg = args.str("svg", "");
-  paths.md = args.str("md", "");
+  paths.json = args.output("json");
+  paths.csv = args.output("csv");
+  paths.svg = args.output("svg");
+  paths.md = args.output("md");
   args.reject_unused();
   if (paths.json.empty()) throw UsageError("merge: --json OUT.json is required");
   const std::vector<std::string>& files = args.positional();

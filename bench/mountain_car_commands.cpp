@@ -107,8 +107,8 @@ struct MountainCarLearn {
     o.epsilon = args.real("epsilon", 0.0, 0.0, 1.0);
     o.scalar = args.choice("scalar", "both", {"fixed", "float", "both"});
     o.json = args.flag("json");
-    o.csv_path = args.str("csv", "");
-    o.svg_path = args.str("svg", "");
+    o.csv_path = args.output("csv");
+    o.svg_path = args.output("svg");
     args.reject_unused();
     return o;
   }

@@ -48,15 +48,16 @@ namespace chatrl::bench::runner {
 
 namespace ex = experiment;
 
-/// The tables on stdout, and the files asked for: all of them published, or none (OutputFiles).
+/// The files asked for, all of them published or none (OutputFiles), then the tables on stdout: a failure
+/// prints no results.
 inline void write_outputs(const MergeOutputs& paths, const MergeOutputs& out) {
-  std::fputs(out.md.c_str(), stdout);
   OutputFiles files;
   if (!paths.md.empty()) files.add(paths.md, out.md);
   if (!paths.json.empty()) files.add(paths.json, out.json);
   if (!paths.csv.empty()) files.add(paths.csv, out.csv);
   if (!paths.svg.empty()) files.add(paths.svg, out.svg);
   files.commit();
+  std::fputs(out.md.c_str(), stdout);
 }
 
 /// Whether D writes outputs of its own from the finished jobs (`static void after_jobs(const Options&, const

@@ -148,7 +148,7 @@ int keepaway_soak(const Args& args) {
   }
   const std::int64_t steps = args.integer("steps", 100000000, 1, 2000000000);
   const auto seed = static_cast<std::uint64_t>(args.integer("seed", 1, 0, INT64_MAX));
-  const std::string json_path = args.str("json", "");
+  const std::string json_path = args.output("json");
   args.reject_unused();
 
   const auto params = Keepers::params_of(ka::ParamSet::paper);

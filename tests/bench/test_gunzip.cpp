@@ -718,8 +718,7 @@ TEST_CASE("gunzip: read_file_maybe_gzip decodes gzip files and passes others thr
     chatrl::bench::read_file_maybe_gzip(dir);
     FAIL("no error");
   } catch (const UsageError& e) {
-    CHECK(std::string(e.what()).rfind(dir + ": error: cannot ", 0) == 0);
-    CHECK(std::string(e.what()).find(std::strerror(EISDIR)) != std::string::npos);
+    CHECK(std::string(e.what()) == dir + ": error: is a directory, not a file");
   }
 }
 

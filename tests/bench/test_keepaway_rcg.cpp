@@ -302,4 +302,14 @@ TEST_CASE("rcg: malformed and truncated logs give file:line errors", "[rcg]") {
   }
   spit(s.path("long.kwy"), "# Keepers: 30000000000\n");
   CHECK_THROWS_WITH(rcg::read_kwy(s.path("long.kwy")), s.path("long.kwy") + ":1: error: a header number is too long");
+  // A header and no episodes, an empty file and a directory: errors, not an empty list (compare used to drop the
+  // per-episode statistics without a word).
+  spit(s.path("header.kwy"), "# Keepers: 3\n# Takers:  2\n# Region:  20 x 20\n#\n");
+  CHECK_THROWS_WITH(rcg::read_kwy(s.path("header.kwy")),
+                    s.path("header.kwy") + ":4: error: no episodes (the header and no episode lines)");
+  spit(s.path("empty.kwy"), "");
+  CHECK_THROWS_WITH(rcg::read_kwy(s.path("empty.kwy")),
+                    s.path("empty.kwy") + ":1: error: no episodes (the header and no episode lines)");
+  std::filesystem::create_directory(s.path("dir.kwy"));
+  CHECK_THROWS_WITH(rcg::read_kwy(s.path("dir.kwy")), s.path("dir.kwy") + ": error: is a directory, not a file");
 }

@@ -33,7 +33,7 @@ fit() { "$tool" fit --model tree --in demo.csv --name t --out "$@"; }
 touch afile
 fit afile/out.hpp > out1.txt 2> err1.txt
 rc=$?
-if [ $rc -eq 2 ] && grep -q "^afile/out.hpp:1:1: error: cannot create afile/out.hpp.tmp: Not a directory$" err1.txt &&
+if [ $rc -eq 2 ] && grep -q "^afile/out.hpp:1:1: error: not a directory: afile$" err1.txt &&
    [ ! -s out1.txt ] && [ ! -e afile.tmp ]; then pass "1 directory is a file: $(cat err1.txt)"; else fail "1 rc=$rc $(cat err1.txt)"; fi
 
 # 2. EFBIG: the header (about 35 KB) exceeds a 4 KiB limit

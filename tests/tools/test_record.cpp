@@ -333,6 +333,19 @@ TEST_CASE("record: bad options are one line, exit 2, nothing written, old output
   const std::string nowhere = s.path("no-such-dir/d.csv");
   const auto r = run({"record", "--domain", "keepaway", "--source", "novice", "--episodes", "1", "--out", nowhere});
   CHECK(r.status == chat_train::EXIT_BAD_INPUT);
-  CHECK(r.err == nowhere + ":1:1: error: cannot write file: No such file or directory\n");
+  CHECK(r.err == nowhere + ":1:1: error: no such directory: " + s.path("no-such-dir") + "\n");
   CHECK_FALSE(std::filesystem::exists(nowhere));
+  // An output that is a directory is refused before the recording runs: one line, nothing on stdout, no PATH.tmp.
+  const std::string dir = s.path("a-dir");
+  std::filesystem::create_directory(dir);
+  const auto d = run({"record", "--domain", "cartpole", "--source", "pd", "--episodes", "3", "--out", dir});
+  CHECK(d.status == chat_train::EXIT_BAD_INPUT);
+  CHECK(d.err == dir + ":1:1: error: is a directory, not a file\n");
+  CHECK(d.out.empty());
+  CHECK_FALSE(std::filesystem::exists(dir + ".tmp"));
+  // An empty value is not a path (it used to write ".tmp" and exit 0).
+  const auto e = run({"record", "--domain", "cartpole", "--source", "pd", "--episodes", "1", "--out", ""});
+  CHECK(e.status == chat_train::EXIT_BAD_INPUT);
+  CHECK(e.err == "chat-train: error: option '--out' needs a value, got ''\n");
+  CHECK_FALSE(std::filesystem::exists(".tmp"));
 }

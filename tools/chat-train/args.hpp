@@ -47,6 +47,7 @@ class Args {
         if (i + 1 >= argv.size()) throw Error("option '--" + name + "' needs a value");
         value = argv[++i];
       }
+      if (!spec->flag && value.empty()) throw Error("option '--" + name + "' needs a value, got ''");
       if (values_.count(name) != 0) throw Error("option '--" + name + "' given twice");
       values_[name] = value;
     }

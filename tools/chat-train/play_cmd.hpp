@@ -397,6 +397,7 @@ inline int label_command(const Args& args, const std::string& domain, const std:
                          std::ostream& out, std::ostream& err) {
   const std::string states_path = args.get("label");
   const Demo states = read_domain_demo(states_path, domain);
+  if (states.rows() == 0) throw Error(states_path, 1, 1, "no states to label (a header and no rows)");
   Demo d = record::empty_demo(domain, {{"source", "human-label"}, {"states", states_path}});
   long long episode = 0;
   if (args.has("base")) {

@@ -376,6 +376,7 @@ inline ka::Era parse_era(const std::string& v) {
 
 /// Fails early (before minutes of simulation and any progress line) when OUT.tmp cannot be created.
 inline void check_writable(const std::string& path) {
+  if (const std::string why = chatrl::host_io::output_path_problem(path); !why.empty()) throw Error(path, 1, 1, why);
   const std::string tmp = path + ".tmp";
   errno = 0;
   {

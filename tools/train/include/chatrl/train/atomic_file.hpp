@@ -11,16 +11,20 @@
 // PATH.tmp it leaves is replaced by the next run. Host only (POSIX signals and fsync where available).
 // A command with several outputs stages each one (StagedFile: PATH.tmp written, fsync'ed and closed) and publishes
 // them together (publish_all) once every one is written, so a failure in any of them leaves every PATH as it was.
+// output_path_problem() says, before any work, why PATH could not be written (an empty path, a directory, a
+// missing or unwritable directory), so a command refuses a bad output before it runs rather than after.
 #pragma once
 
+#include <atomic>
 #include <cerrno>
 #include <csignal>
 #include <cstdio>
-#include <atomic>
 #include <cstring>
+#include <filesystem>
 #include <memory>
 #include <mutex>
 #include <string>
+#include <system_error>
 #include <vector>
 
 #if defined(__unix__) || defined(__APPLE__)
@@ -126,6 +130,34 @@ inline int close_checked(std::FILE* f, int err) {
 
 }  // namespace detail
 
+/// Why `path` cannot take an output, or "" if it can: an empty path, an existing directory, a parent that is
+/// missing or not a directory, or one this process cannot write in (PATH.tmp is created there). Checked before a
+/// command runs, and again by stage_file and publish_all.
+inline std::string output_path_problem(const std::string& path) {
+  namespace fs = std::filesystem;
+  if (path.empty()) return "an empty output path";
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) return "is a directory, not a file";
+  const fs::path parent = fs::path(path).parent_path();
+  const std::string dir = parent.empty() ? std::string(".") : parent.string();
+  if (!fs::exists(dir, ec)) return "no such directory: " + dir;
+  if (!fs::is_directory(dir, ec)) return "not a directory: " + dir;
+#if CHATRL_HAVE_POSIX_IO
+  if (::access(dir.c_str(), W_OK) != 0) return "cannot write in " + dir + ": " + std::strerror(errno);
+#endif
+  return {};
+}
+
+/// Whether two output paths name the same file (the same path once made absolute and normalised, or one file
+/// through two links).
+inline bool same_output(const std::string& a, const std::string& b) {
+  namespace fs = std::filesystem;
+  std::error_code ea, eb;
+  if (fs::equivalent(a, b, ea)) return true;
+  const fs::path ca = fs::weakly_canonical(fs::absolute(a, ea), ea), cb = fs::weakly_canonical(fs::absolute(b, eb), eb);
+  return !ea && !eb && ca == cb;
+}
+
 /// An output written in full to PATH.tmp (fsync'ed and closed) and not yet renamed over PATH. publish() renames
 /// it; a StagedFile destroyed unpublished removes PATH.tmp, and PATH is untouched. Move-only.
 class StagedFile {
@@ -180,6 +212,8 @@ class StagedFile {
 /// untouched)"), path.tmp is removed and the StagedFile returned is empty. `program` prefixes the interrupt message.
 inline StagedFile stage_file(const std::string& path, const std::string& content, const std::string& program,
                              std::string& why) {
+  why = output_path_problem(path);
+  if (!why.empty()) return {};
   const std::string tmp = path + ".tmp";
   auto guard = std::make_unique<detail::InterruptGuard>(tmp, program, path);
   errno = 0;
@@ -200,11 +234,25 @@ inline StagedFile stage_file(const std::string& path, const std::string& content
   return StagedFile(path, std::move(guard));
 }
 
-/// Publishes every staged file, in order: "" on success, else the reason for the first that failed, whose PATH
-/// goes to `failed` (the ones after it are removed unpublished). Only a rename can fail here, after every file
-/// was written in full.
+/// Publishes every staged file, in order: "" on success, else the reason, whose PATH goes to `failed`. First every
+/// PATH is checked (none a directory, no two the same file): a failure there publishes nothing and removes every
+/// PATH.tmp. Past that only a rename can fail, after every file was written in full; the files after it are then
+/// removed unpublished (the ones before it are already in place: rename(2) offers no transaction across files).
 inline std::string publish_all(std::vector<StagedFile>& files, std::string& failed) {
   std::string why;
+  for (std::size_t i = 0; i < files.size() && why.empty(); ++i) {
+    const std::string& p = files[i].path();
+    if (p.empty()) continue;
+    std::error_code ec;
+    if (std::filesystem::is_directory(p, ec)) why = "is a directory, not a file";
+    for (std::size_t j = 0; j < i && why.empty(); ++j)
+      if (!files[j].path().empty() && same_output(files[j].path(), p)) why = "named twice as an output";
+    if (!why.empty()) failed = p;
+  }
+  if (!why.empty()) {
+    files.clear();
+    return why;
+  }
   for (StagedFile& f : files) {
     if (!why.empty()) {
       f = StagedFile{};

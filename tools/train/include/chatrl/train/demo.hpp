@@ -21,6 +21,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <string>
 #include <string_view>
@@ -61,6 +62,8 @@ namespace detail {
 class LineReader {
  public:
   explicit LineReader(const std::string& path) : path_(path) {
+    if (std::error_code ec; std::filesystem::is_directory(path, ec))
+      throw Error(path, 1, 1, "is a directory, not a file");
     errno = 0;
     in_.open(path, std::ios::binary);
     if (!in_) {
