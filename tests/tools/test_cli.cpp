@@ -123,6 +123,16 @@ TEST_CASE("cli: bad options are one-line errors with exit 2", "[tools][cli]") {
                  "chat-train: error: --model must be tree, gaussian or mlp, got 'forest'");
   check_rejected(run({"fit", "--model", "tree", "--in", in, "--name", "m"}),
                  "chat-train: error: missing required option '--out' (see --help)");
+  // Another model's options, and empty values, are refused rather than ignored.
+  check_rejected(run({"fit", "--model", "tree", "--in", in, "--out", out, "--name", "m", "--epochs", "5"}),
+                 "chat-train: error: option '--epochs' applies to --model mlp, not tree");
+  check_rejected(run({"fit", "--model", "tree", "--in", in, "--out", out, "--name", "m", "--seed", "3"}),
+                 "chat-train: error: option '--seed' applies to --model gaussian or mlp, not tree");
+  check_rejected(run({"fit", "--model", "mlp", "--in", in, "--out", out, "--name", "m", "--covariance", "full"}),
+                 "chat-train: error: option '--covariance' applies to --model gaussian, not mlp");
+  check_rejected(run({"fit", "--model", "gaussian", "--in", in, "--out", out, "--name", "m", "--actions", ""}),
+                 "chat-train: error: option '--actions' needs a value, got ''");
+  check_rejected(run({"convert", "--in", in, "--out", ""}), "chat-train: error: option '--out' needs a value, got ''");
   check_rejected(run({"convert", "--in", in, "--out", out, "--bogus", "1"}),
                  "chat-train: error: unknown option '--bogus' (see --help)");
   check_rejected(run({"frobnicate"}), "chat-train: error: unknown command 'frobnicate' (commands: convert, fit, report, record, play)");

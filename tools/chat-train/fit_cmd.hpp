@@ -126,6 +126,19 @@ inline int cmd_fit(const std::vector<std::string>& argv, std::ostream& out, std:
   std::string warning;         // likewise (stderr): a failed fit or write prints its one error line only
   if (model != "tree" && model != "gaussian" && model != "mlp")
     throw Error("--model must be tree, gaussian or mlp, got '" + model + "'");
+  // An option of another model is a mistake, not a no-op: its help names the models it applies to ("tree: ...",
+  // "gaussian: ...; mlp: ...").
+  for (const OptionSpec& o : fit_options()) {
+    if (!args.has(o.name)) continue;
+    const auto tagged = [&](const std::string& m) {
+      return o.help.rfind(m + ": ", 0) == 0 || o.help.find("; " + m + ": ") != std::string::npos;
+    };
+    std::string models;
+    for (const char* m : {"tree", "gaussian", "mlp"})
+      if (tagged(m)) models += (models.empty() ? "" : " or ") + std::string(m);
+    if (!models.empty() && !tagged(model))
+      throw Error("option '--" + o.name + "' applies to --model " + models + ", not " + model);
+  }
   const auto checks = static_cast<std::size_t>(args.integer("checks", 0, 0, 10000000));
   const FitData f = prepare_fit_data(in);
   HeaderContext h;
