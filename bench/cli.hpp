@@ -102,8 +102,9 @@ class Args {
     const std::string why = chatrl::host_io::output_path_problem(path);
     if (!why.empty()) throw UsageError(path + ": error: " + why + " (--" + key + ")");
     for (const auto& o : outputs_)
-      if (chatrl::host_io::same_output(o.second, path))
-        throw UsageError(path + ": error: named by both --" + o.first + " and --" + key);
+      if (chatrl::host_io::outputs_collide(o.second, path))
+        throw UsageError(path + ": error: named by both --" + o.first + " and --" + key +
+                         (chatrl::host_io::same_output(o.second, path) ? "" : " (one is the other's .tmp)"));
     outputs_.emplace_back(key, path);
     return path;
   }

@@ -35,6 +35,7 @@
 #include <map>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace chatrl::bench {
@@ -584,18 +585,19 @@ int keepaway_compare(const Args& args) {
   const std::vector<std::uint64_t> seeds = parse_seed_range(args.str("spread-seeds", ""));
   const std::string md_path = args.output("md"), json_path = args.output("json"), svg_prefix = args.str("svg", "");
   args.reject_unused();
-  if (!svg_prefix.empty()) {  // PREFIX_<policy>.svg: PREFIX's directory must take them, and none may be -md or -json
+  if (!svg_prefix.empty()) {  // PREFIX_<policy>.svg for every policy that may be written: each must be writable
     for (const char* policy : {"hand", "random", "hold"}) {
       const std::string svg = svg_prefix + "_" + policy + ".svg";
       const std::string why = chatrl::host_io::output_path_problem(svg);
       if (!why.empty()) throw UsageError(svg + ": error: " + why + " (--svg)");
-      for (const std::string& other : {md_path, json_path})
-        if (!other.empty() && chatrl::host_io::same_output(other, svg))
-          throw UsageError(svg + ": error: named by both --svg and another output");
+      for (const auto& [flag, other] :
+           {std::pair<const char*, const std::string&>{"--md", md_path}, {"--json", json_path}})
+        if (!other.empty() && chatrl::host_io::outputs_collide(other, svg))
+          throw UsageError(svg + ": error: named by both " + std::string(flag) + " and --svg");
     }
   }
   if (dir.empty()) throw UsageError("compare: --real DIR is required (the real server's data folder)");
-  if (!std::filesystem::is_directory(dir)) throw UsageError(dir + ": error: not a directory");
+  if (std::error_code ec; !std::filesystem::is_directory(dir, ec)) throw UsageError(dir + ": error: not a directory");
 
   const auto t0 = std::chrono::steady_clock::now();
   // Everything of the real side is read and checked before chatrl runs.

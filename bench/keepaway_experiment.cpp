@@ -648,8 +648,11 @@ struct KeepawayExperiment {
     if (o.demo_path.empty()) return 0;
     try {
       o.demo = std::make_shared<const Demonstration>(load_demo(o.demo_path));
-      // What every model's fit refuses, refused before any run: no rows, or one action only.
+      // What every model's fit refuses, refused before any run that fits one: no rows, or one action only.
       const Demonstration& d = *o.demo;
+      const bool fits =
+          std::any_of(o.methods.begin(), o.methods.end(), [](const std::string& m) { return m != "no-prior"; });
+      if (!fits) return 0;
       if (d.rows() == 0) throw chat_train::Error(o.demo_path, 1, 1, "no demonstration rows to fit");
       if (std::all_of(d.action.begin(), d.action.end(), [&](int a) { return a == d.action.front(); }))
         throw chat_train::Error(o.demo_path, 1, 1,
@@ -662,8 +665,8 @@ struct KeepawayExperiment {
     return 0;
   }
   static const Options* context(const Options& o) { return &o; }  // every job reads only the options
-  /// --ask-log: the logged job's asked states and the scripted answers, written whole (a temporary, renamed).
-  static void after_jobs(const Options& o, const std::vector<Job>& jobs) {
+  /// --ask-log: the logged job's asked states and the scripted answers, published with the run's other outputs.
+  static void stage_outputs(const Options& o, const std::vector<Job>& jobs, OutputFiles& files) {
     for (const Job& j : jobs) {
       if (!logs_asks(o, j)) continue;
       if (j.asked_log.rows() == 0) {
@@ -674,11 +677,8 @@ struct KeepawayExperiment {
       chat_train::Demo d = fit_data(j.asked_log).demo;
       d.extra_meta = {{"source", "ask-log"}, {"method", j.method}, {"trial", std::to_string(j.trial)},
                       {"seed", std::to_string(o.seed)}};
-      try {
-        chat_train::write_demo(d, o.ask_log);
-      } catch (const chat_train::Error& e) {
-        throw UsageError(e.what());  // exit 2, like every other output's failure
-      }
+      files.add(o.ask_log,
+                chat_train::detail::ends_with(o.ask_log, ".arff") ? chat_train::to_arff(d) : chat_train::to_csv(d));
     }
   }
   static Job job(std::int64_t t, const std::string& m) {

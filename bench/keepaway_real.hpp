@@ -69,6 +69,7 @@ inline Csv read_csv(const std::string& path) {
     ++n;
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (n == 1) {
+      if (line.compare(0, 3, "\xEF\xBB\xBF") == 0) line.erase(0, 3);  // a UTF-8 byte-order mark
       c.header = split_csv_line(line);
       continue;
     }

@@ -68,7 +68,7 @@ int paper(const Args& args) {
   scale.threads = std::to_string(args.integer("threads", 2, 1, 256));
   args.reject_unused();
   if (out.empty()) throw chatrl::bench::UsageError("paper: --out DIR is required");
-  if (!std::filesystem::is_directory(out))
+  if (std::error_code ec; !std::filesystem::is_directory(out, ec))
     throw chatrl::bench::UsageError(out + ": error: not a directory (paper writes into an existing --out DIR)");
   std::vector<chatrl::bench::runner::PaperRun> runs;
   for (auto domain_runs : {chatrl::bench::keepaway_paper_runs, chatrl::bench::mario_paper_runs,

@@ -66,13 +66,13 @@ struct Outputs {
 };
 
 void write(const Options& o, const Outputs& out) {
-  std::fputs(out.md.c_str(), stdout);
-  OutputFiles files;  // every file published, or none
+  OutputFiles files;  // every file published, or none; then the table
   if (!o.md_path.empty()) files.add(o.md_path, out.md);
   if (!o.json_path.empty()) files.add(o.json_path, out.json);
   if (!o.csv_path.empty()) files.add(o.csv_path, out.csv);
   if (!o.svg_path.empty()) files.add(o.svg_path, render_svg(out.plot));
   files.commit();
+  std::fputs(out.md.c_str(), stdout);
 }
 
 std::string header_json(const Options& o, double wall) {

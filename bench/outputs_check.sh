@@ -23,7 +23,7 @@ refuse() {
   [ "$(cat err.txt)" = "$expect" ] || fail "$*: expected '$expect', got '$(cat err.txt)'"
   [ ! -s out.txt ] || fail "$*: wrote to stdout"
   for f in keep.json keep.csv; do [ "$(cat $f)" = precious ] || fail "$*: $f changed"; done
-  [ -z "$(find . -name '*.tmp')" ] || fail "$*: left $(find . -name '*.tmp')"
+  [ -z "$(find . -name '*.tmp' -type f)" ] || fail "$*: left $(find . -name '*.tmp' -type f)"
 }
 X="experiment --domain cartpole --methods no-prior,hat1 --trials 2 --episodes 20 --block 10 --demo-episodes 1 --threads 1"
 # shellcheck disable=SC2086
@@ -46,6 +46,20 @@ refuse "chat-bench: error: adir: error: is a directory, not a file (--json)" soa
 refuse "chat-bench: error: nodir/x.svg: error: no such directory: nodir (--svg)" demo --trials 1 --hours 0.01 --svg nodir/x.svg
 refuse "chat-bench: error: keep.json: error: not a directory (paper writes into an existing --out DIR)" paper --out keep.json --quick --threads 1
 refuse "chat-bench: error: nodir/x.kwy: error: no such directory: nodir (--kwy)" eval --domain keepaway --policy hand --episodes 10 --kwy nodir/x.kwy
+L="learn --domain cartpole --episodes 20 --trials 1 --block 10 --threads 1"
+# shellcheck disable=SC2086
+refuse "chat-bench: error: out: error: named by both --csv and --svg (one is the other's .tmp)" $L --csv out.tmp --svg out
+mkfifo fifo
+# shellcheck disable=SC2086
+refuse "chat-bench: error: fifo: error: not a regular file (a device, FIFO or socket) (--csv)" $L --csv fifo
+[ -p fifo ] || fail "fifo was replaced"
+mkdir ask.csv.tmp
+# shellcheck disable=SC2086
+refuse "chat-bench: error: ask.csv: error: ask.csv.tmp is a directory, in the way (--ask-log)" $K --json keep.json --ask-log ask.csv
+rmdir ask.csv.tmp
+# paper checks every run's outputs before its first run (the last one's would otherwise fail after minutes).
+mkdir -p pdir/cartpole.json
+refuse "chat-bench: error: pdir/cartpole.json: error: is a directory, not a file" paper --out pdir --quick --threads 1
 # A demonstration no model can be fitted to (one action only, or no rows) is refused before any run, naming it.
 SR=$2
 grep -v ',[12]$' "$SR" > one.csv
@@ -54,4 +68,7 @@ refuse "one.csv:1:1: error: every row is action 0: a confidence model needs at l
 grep '^#\|^[a-z]' "$SR" > rows0.csv
 refuse "rows0.csv:1:1: error: no demonstration rows to fit" \
   experiment --domain keepaway --methods dthat --trials 1 --hours 0.05 --threads 1 --demo rows0.csv --json keep.json
+# A run that fits no model takes such a demonstration (no-prior reads only its episodes).
+"$B" experiment --domain keepaway --methods no-prior --trials 1 --hours 0.05 --threads 1 --demo one.csv > /dev/null 2> err.txt ||
+  fail "no-prior with a one-action demonstration: exit $?, $(cat err.txt)"
 echo "outputs_check: ok"

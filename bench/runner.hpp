@@ -48,26 +48,31 @@ namespace chatrl::bench::runner {
 
 namespace ex = experiment;
 
-/// The files asked for, all of them published or none (OutputFiles), then the tables on stdout: a failure
-/// prints no results.
-inline void write_outputs(const MergeOutputs& paths, const MergeOutputs& out) {
+/// The files asked for and any the caller's `more(files)` stages (a domain's own outputs), all of them published
+/// or none (OutputFiles), then the tables on stdout: a failure prints no results and replaces no file.
+template <class More>
+void write_outputs(const MergeOutputs& paths, const MergeOutputs& out, More&& more) {
   OutputFiles files;
   if (!paths.md.empty()) files.add(paths.md, out.md);
   if (!paths.json.empty()) files.add(paths.json, out.json);
   if (!paths.csv.empty()) files.add(paths.csv, out.csv);
   if (!paths.svg.empty()) files.add(paths.svg, out.svg);
+  more(files);
   files.commit();
   std::fputs(out.md.c_str(), stdout);
 }
+inline void write_outputs(const MergeOutputs& paths, const MergeOutputs& out) {
+  write_outputs(paths, out, [](OutputFiles&) {});
+}
 
-/// Whether D writes outputs of its own from the finished jobs (`static void after_jobs(const Options&, const
-/// std::vector<Job>&)`), after the tables are written (a failure there cannot cost the run's results).
+/// Whether D stages outputs of its own from the finished jobs (`static void stage_outputs(const Options&, const
+/// std::vector<Job>&, OutputFiles&)`), published with the run's tables or not at all.
 template <class D, class = void>
-struct has_after_jobs : std::false_type {};
+struct has_stage_outputs : std::false_type {};
 template <class D>
-struct has_after_jobs<D, std::void_t<decltype(D::after_jobs(std::declval<const typename D::Options&>(),
-                                                            std::declval<const std::vector<typename D::Job>&>()))>>
-    : std::true_type {};
+struct has_stage_outputs<D, std::void_t<decltype(D::stage_outputs(std::declval<const typename D::Options&>(),
+                                                                  std::declval<const std::vector<typename D::Job>&>(),
+                                                                  std::declval<OutputFiles&>()))>> : std::true_type {};
 
 /// `chat-bench experiment --domain D`.
 template <class D>
@@ -87,8 +92,9 @@ int experiment(const Args& args) {
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::vector<typename D::Row> rows;
   for (const auto& j : jobs) rows.push_back(D::row_of(o, j));
-  write_outputs({o.json_path, o.csv_path, o.svg_path, o.md_path}, D::summarize(o, rows, wall));
-  if constexpr (has_after_jobs<D>::value) D::after_jobs(o, jobs);  // a domain's own outputs (Keepaway: --ask-log)
+  write_outputs({o.json_path, o.csv_path, o.svg_path, o.md_path}, D::summarize(o, rows, wall), [&](OutputFiles& f) {
+    if constexpr (has_stage_outputs<D>::value) D::stage_outputs(o, jobs, f);  // a domain's own (Keepaway: --ask-log)
+  });
   return 0;
 }
 
@@ -214,6 +220,14 @@ inline std::vector<std::string> paper_outputs(const std::string& out, const std:
 
 /// Runs every domain's paper runs in order; the first that fails stops the rest with its exit code.
 inline int run_paper(const std::vector<PaperRun>& runs, const std::string& out) {
+  // Every run's outputs checked before the first run: a bad one found at the last would leave the others written.
+  for (const PaperRun& r : runs)
+    for (std::size_t i = 0; i + 1 < r.words.size(); ++i) {
+      const std::string& w = r.words[i];
+      if (w != "--json" && w != "--csv" && w != "--svg" && w != "--md") continue;
+      const std::string why = chatrl::host_io::output_path_problem(r.words[i + 1]);
+      if (!why.empty()) throw UsageError(r.words[i + 1] + ": error: " + why);
+    }
   for (const PaperRun& r : runs) {
     std::fprintf(stderr, "paper: %s -> %s/%s.md\n", r.what.c_str(), out.c_str(), r.file.c_str());
     if (const int rc = run_words(r.command, r.words); rc != 0) return rc;

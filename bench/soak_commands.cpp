@@ -234,6 +234,7 @@ int keepaway_soak(const Args& args) {
       "},\n \"per_1e7_cycles\": " + win_json + ",\n \"wall_s\": " + json_number(wall) +
       ", \"cycles_per_s\": " + json_number(static_cast<double>(elapsed) / wall) +
       ", \"ok\": " + (failed ? "false" : "true") + "}\n";
+  if (!json_path.empty()) write_file_atomic(json_path, json);  // the file first: a failure prints no report
   std::printf("Keepaway soak: %lld cycles (%.0f simulated h), %lld episodes, %.1f s wall (%.0f cycles/s)\n"
               "weights: %llu saturated (scans), %llu saturated after updates, max |w| %.4f of %.4f\n"
               "Q: %llu evaluated, max |Q| %.2f cycles, bound (longest episode) %d cycles, max/bound %.3f, %llu above\n"
@@ -250,7 +251,6 @@ int keepaway_soak(const Args& args) {
     std::printf("  cycles %lld..: %lld episodes, mean %.2f s\n", static_cast<long long>(i) * WINDOW_CYCLES,
                 static_cast<long long>(windows[i].episodes),
                 windows[i].episodes ? windows[i].cycles / static_cast<double>(windows[i].episodes) / 10.0 : 0.0);
-  if (!json_path.empty()) write_file_atomic(json_path, json);
   if (failed) {
     std::fprintf(stderr, "chat-bench: error: soak: a Q16.16 weight saturated\n");
     return 1;

@@ -12,6 +12,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <system_error>
 #include <vector>
 
 namespace {
@@ -95,9 +96,20 @@ TEST_CASE("io: output_path_problem refuses what no write could take, before any 
   CHECK(output_path_problem("chatrl_paths/dir/x.json").empty());
   CHECK(output_path_problem("chatrl_paths/file").empty());  // an existing file is replaced, atomically
   CHECK(output_path_problem("x.json").empty());             // the current directory
+  CHECK(output_path_problem("/dev/null") == "not a regular file (a device, FIFO or socket)");
+  fs::create_directory("chatrl_paths/dir/y.json.tmp");
+  CHECK(output_path_problem("chatrl_paths/dir/y.json") == "chatrl_paths/dir/y.json.tmp is a directory, in the way");
+  CHECK(output_path_problem("chatrl_paths/file/../x.json") ==
+        "cannot reach chatrl_paths/file/..: " + std::make_error_code(std::errc::not_a_directory).message());
   CHECK(chatrl::host_io::same_output("chatrl_paths/dir/x.json", "chatrl_paths/./dir/../dir/x.json"));
   CHECK(chatrl::host_io::same_output("chatrl_paths/file", fs::absolute("chatrl_paths/file").string()));
   CHECK_FALSE(chatrl::host_io::same_output("chatrl_paths/dir/x.json", "chatrl_paths/dir/y.json"));
+  // rename(2) replaces a symlink, not its target: a link and its target are two outputs.
+  fs::create_symlink("file", "chatrl_paths/link");
+  CHECK_FALSE(chatrl::host_io::same_output("chatrl_paths/link", "chatrl_paths/file"));
+  CHECK(chatrl::host_io::outputs_collide("chatrl_paths/out", "chatrl_paths/out.tmp"));  // x and x.tmp
+  CHECK(chatrl::host_io::outputs_collide("./chatrl_paths/out.tmp", "chatrl_paths/out"));
+  CHECK_FALSE(chatrl::host_io::outputs_collide("chatrl_paths/out", "chatrl_paths/out.csv"));
   fs::remove_all("chatrl_paths");
 }
 
@@ -122,7 +134,7 @@ TEST_CASE("io: OutputFiles publishes none when a path became a directory or is n
     chatrl::bench::OutputFiles out;
     out.add(a, "a new\n");
     out.add("./" + a, "a other\n");
-    CHECK_THROWS_WITH(out.commit(), "./chatrl_pub_a.txt: error: named twice as an output");
+    CHECK_THROWS_WITH(out.commit(), "./chatrl_pub_a.txt: error: named twice as an output (or as one's PATH.tmp)");
     CHECK(slurp(a) == "a old\n");
     CHECK_FALSE(fs::exists(a + ".tmp"));
   }
@@ -155,6 +167,12 @@ TEST_CASE("cli: Args::output checks an output path when it is read, before the c
     const auto a = args({"--json", "chatrl_args/dir/r.json", "--ask-log", "chatrl_args/dir/../dir/r.json"});
     CHECK(a.output("json") == "chatrl_args/dir/r.json");
     CHECK_THROWS_WITH(a.output("ask-log"), "chatrl_args/dir/../dir/r.json: error: named by both --json and --ask-log");
+  }
+  {
+    const auto a = args({"--svg", "chatrl_args/dir/out", "--csv", "chatrl_args/dir/out.tmp"});
+    CHECK(a.output("svg") == "chatrl_args/dir/out");
+    CHECK_THROWS_WITH(a.output("csv"),
+                      "chatrl_args/dir/out.tmp: error: named by both --svg and --csv (one is the other's .tmp)");
   }
   CHECK_THROWS_WITH(args({"--json", ""}), "option --json needs a value, got ''");
   CHECK(fs::is_empty("chatrl_args/dir"));  // nothing was written by any check

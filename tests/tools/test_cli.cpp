@@ -180,3 +180,14 @@ TEST_CASE("cli: every subcommand has --help", "[tools][cli]") {
   CHECK(r.status == 0);
   CHECK(r.out.find("commands:") != std::string::npos);
 }
+
+TEST_CASE("cli: a UTF-8 byte-order mark before the first line is skipped", "[tools][cli]") {
+  tools_test::Scratch s("cli-bom");
+  const std::string plain = data("good/crlf.csv"), bom = s.path("bom.csv");
+  tools_test::spit(bom, "\xEF\xBB\xBF" + tools_test::slurp(plain));
+  const auto a = run({"convert", "--in", plain, "--out", s.path("a.csv")});
+  const auto b = run({"convert", "--in", bom, "--out", s.path("b.csv")});
+  CHECK(a.status == 0);
+  CHECK(b.status == 0);
+  CHECK(tools_test::slurp(s.path("b.csv")) == tools_test::slurp(s.path("a.csv")));
+}

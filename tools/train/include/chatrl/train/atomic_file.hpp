@@ -130,32 +130,49 @@ inline int close_checked(std::FILE* f, int err) {
 
 }  // namespace detail
 
-/// Why `path` cannot take an output, or "" if it can: an empty path, an existing directory, a parent that is
-/// missing or not a directory, or one this process cannot write in (PATH.tmp is created there). Checked before a
-/// command runs, and again by stage_file and publish_all.
+/// Why `path` cannot take an output, or "" if it can: an empty path; an existing directory, device, FIFO or socket
+/// (rename(2) would replace it with a regular file); PATH.tmp in the way as a directory; a parent directory that is
+/// missing, not a directory, unreachable, or not writable and searchable by this process (access(2): root passes).
+/// Checked before a command runs, and again by stage_file and publish_all.
 inline std::string output_path_problem(const std::string& path) {
   namespace fs = std::filesystem;
   if (path.empty()) return "an empty output path";
   std::error_code ec;
-  if (fs::is_directory(path, ec)) return "is a directory, not a file";
+  const fs::file_status target = fs::symlink_status(path, ec);  // a symlink itself is replaced, as rename does
+  if (fs::is_directory(target)) return "is a directory, not a file";
+  if (fs::exists(target) && !fs::is_regular_file(target) && !fs::is_symlink(target))
+    return "not a regular file (a device, FIFO or socket)";
+  if (fs::is_directory(fs::symlink_status(path + ".tmp", ec))) return path + ".tmp is a directory, in the way";
   const fs::path parent = fs::path(path).parent_path();
   const std::string dir = parent.empty() ? std::string(".") : parent.string();
-  if (!fs::exists(dir, ec)) return "no such directory: " + dir;
-  if (!fs::is_directory(dir, ec)) return "not a directory: " + dir;
+  const fs::file_status d = fs::status(dir, ec);
+  if (!fs::exists(d)) {
+    if (ec && ec != std::errc::no_such_file_or_directory) return "cannot reach " + dir + ": " + ec.message();
+    return "no such directory: " + dir;
+  }
+  if (!fs::is_directory(d)) return "not a directory: " + dir;
 #if CHATRL_HAVE_POSIX_IO
-  if (::access(dir.c_str(), W_OK) != 0) return "cannot write in " + dir + ": " + std::strerror(errno);
+  if (::access(dir.c_str(), W_OK | X_OK) != 0) return "cannot write in " + dir + ": " + std::strerror(errno);
 #endif
   return {};
 }
 
-/// Whether two output paths name the same file (the same path once made absolute and normalised, or one file
-/// through two links).
+/// Whether two output paths name one directory entry (rename(2)'s view: the parent directories resolved, the
+/// last component not followed, so a symlink and its target are two outputs).
 inline bool same_output(const std::string& a, const std::string& b) {
   namespace fs = std::filesystem;
+  const auto entry = [](const std::string& p, std::error_code& ec) {
+    const fs::path abs = fs::absolute(p, ec);
+    return fs::weakly_canonical(abs.parent_path(), ec) / abs.filename();
+  };
   std::error_code ea, eb;
-  if (fs::equivalent(a, b, ea)) return true;
-  const fs::path ca = fs::weakly_canonical(fs::absolute(a, ea), ea), cb = fs::weakly_canonical(fs::absolute(b, eb), eb);
+  const fs::path ca = entry(a, ea), cb = entry(b, eb);
   return !ea && !eb && ca == cb;
+}
+
+/// Whether two outputs would overwrite each other: the same file, or one is the other's PATH.tmp.
+inline bool outputs_collide(const std::string& a, const std::string& b) {
+  return same_output(a, b) || same_output(a + ".tmp", b) || same_output(a, b + ".tmp");
 }
 
 /// An output written in full to PATH.tmp (fsync'ed and closed) and not yet renamed over PATH. publish() renames
@@ -246,7 +263,8 @@ inline std::string publish_all(std::vector<StagedFile>& files, std::string& fail
     std::error_code ec;
     if (std::filesystem::is_directory(p, ec)) why = "is a directory, not a file";
     for (std::size_t j = 0; j < i && why.empty(); ++j)
-      if (!files[j].path().empty() && same_output(files[j].path(), p)) why = "named twice as an output";
+      if (!files[j].path().empty() && outputs_collide(files[j].path(), p))
+        why = "named twice as an output (or as one's PATH.tmp)";
     if (!why.empty()) failed = p;
   }
   if (!why.empty()) {

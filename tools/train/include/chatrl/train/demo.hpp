@@ -57,8 +57,8 @@ struct Demo {
 
 namespace detail {
 
-/// Streams a file line by line (LF; one trailing CR is dropped) and never holds more than one line, so a
-/// 1 GB line costs 1 MiB of memory before it is rejected.
+/// Streams a file line by line (LF; one trailing CR is dropped; a UTF-8 byte-order mark before the first line is
+/// skipped) and never holds more than one line, so a 1 GB line costs 1 MiB of memory before it is rejected.
 class LineReader {
  public:
   explicit LineReader(const std::string& path) : path_(path) {
@@ -107,6 +107,7 @@ class LineReader {
     }
     total_ += out.size();
     if (!out.empty() && out.back() == '\r') out.pop_back();
+    if (line_ == 1 && out.compare(0, 3, "\xEF\xBB\xBF") == 0) out.erase(0, 3);  // a UTF-8 byte-order mark
     return true;
   }
   std::size_t line_number() const { return line_; }
