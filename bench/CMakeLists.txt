@@ -38,6 +38,12 @@ if(CHATRL_BUILD_TESTS)
            COMMAND ${CMAKE_COMMAND} -E env sh -c "rm -rf outputs-check && mkdir outputs-check && cd outputs-check && sh '${CMAKE_CURRENT_SOURCE_DIR}/outputs_check.sh' '$<TARGET_FILE:chat-bench>' '${PROJECT_SOURCE_DIR}/tests/models/data/keepaway_simple_response.csv'"
            WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(bench:outputs PROPERTIES TIMEOUT 120 LABELS bench FAIL_REGULAR_EXPRESSION "FAIL:")
+  # keepaway_distribution_check.sh and `chat-bench ks`: one build against itself gives D = 0 (the same episodes);
+  # two seed sets of one build do not differ at 5 %; a missing log is one located error, exit 2.
+  add_test(NAME bench:distribution-check
+           COMMAND ${CMAKE_COMMAND} -E env sh -c "rm -rf distribution-check && mkdir distribution-check && cd distribution-check && sh '${CMAKE_CURRENT_SOURCE_DIR}/distribution_check_test.sh' '$<TARGET_FILE:chat-bench>' '${CMAKE_CURRENT_SOURCE_DIR}/keepaway_distribution_check.sh'"
+           WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(bench:distribution-check PROPERTIES TIMEOUT 120 LABELS bench FAIL_REGULAR_EXPRESSION "FAIL:")
   # `chat-bench soak` on 1e5 cycles (about 1 s): no weight saturates, the report is written.
   add_test(NAME bench:soak-small
            COMMAND ${CMAKE_COMMAND} -E env sh -c "'$<TARGET_FILE:chat-bench>' soak --domain keepaway --steps 100000 --json soak-small.json && grep -q '\"ok\": true' soak-small.json"

@@ -19,6 +19,7 @@ int keepaway_eval(const Args& args);       // keepaway_commands.cpp
 int keepaway_learn(const Args& args);      // keepaway_commands.cpp
 int keepaway_experiment(const Args& args);  // keepaway_experiment.cpp
 int keepaway_compare(const Args& args);    // keepaway_compare.cpp
+int keepaway_ks(const Args& args);         // keepaway_compare.cpp
 int mario_eval(const Args& args);          // mario_commands.cpp
 int mario_learn(const Args& args);         // mario_commands.cpp
 int mario_experiment(const Args& args);    // mario_experiment.cpp

@@ -23,6 +23,7 @@
 #include "chatrl/domains/keepaway/policies.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cerrno>
 #include <chrono>
 #include <cmath>
@@ -675,6 +676,86 @@ int keepaway_compare(const Args& args) {
   out.commit();
   std::fputs(md.c_str(), stdout);
   std::fprintf(stderr, "compare: %.1f s wall\n", wall);
+  return 0;
+}
+
+}  // namespace chatrl::bench
+
+namespace chatrl::bench {
+
+namespace {
+
+const char* KS_HELP =
+    "usage: chat-bench ks --domain keepaway --a F.kwy[,F.kwy...] --b G.kwy[,G.kwy...] [--label-a A=a] [--label-b B=b]\n"
+    "         [--json FILE]\n"
+    "Two sets of Keepaway episode logs (.kwy: the real server's, or chatrl's `eval --kwy`), each set's durations\n"
+    "pooled: episodes, mean, takeover share, and the two-sample KS D and p between the sets with the 5 % critical D.\n"
+    "Whether two builds give the same distribution: bench/keepaway_distribution_check.sh runs both and calls this.\n";
+
+struct KwySet {
+  std::string label;
+  std::vector<std::string> files;
+  std::vector<double> durations_s;
+  std::size_t taken = 0;
+};
+
+KwySet read_kwy_set(const std::string& label, const std::string& list) {
+  KwySet s;
+  s.label = label;
+  std::stringstream ss(list);
+  for (std::string f; std::getline(ss, f, ',');) {
+    if (f.empty()) throw UsageError("ks: an empty file name in '" + list + "'");
+    s.files.push_back(f);
+  }
+  if (s.files.empty()) throw UsageError("ks: --a and --b each need at least one .kwy file");
+  for (const std::string& f : s.files)  // every file read and checked before anything is printed
+    for (const rcg::KwyEpisode& e : rcg::read_kwy(f)) {
+      s.durations_s.push_back(static_cast<double>(e.end - e.start) / 10.0);
+      if (e.cause == 't') ++s.taken;
+    }
+  return s;
+}
+
+}  // namespace
+
+int keepaway_ks(const Args& args) {
+  if (args.flag("help")) {
+    std::fputs(KS_HELP, stdout);
+    return 0;
+  }
+  const std::string a_list = args.str("a", ""), b_list = args.str("b", "");
+  const std::string la = args.str("label-a", "a"), lb = args.str("label-b", "b");
+  const std::string json_path = args.output("json");
+  args.reject_unused();
+  if (a_list.empty() || b_list.empty()) throw UsageError("ks: --a and --b are required (comma-separated .kwy files)");
+  const std::array<KwySet, 2> sets = {read_kwy_set(la, a_list), read_kwy_set(lb, b_list)};
+  const std::size_t n = sets[0].durations_s.size(), m = sets[1].durations_s.size();
+  const double d = stats::ks_d(sets[0].durations_s, sets[1].durations_s), p = stats::ks_p(d, n, m);
+  const double crit = 1.36 * std::sqrt(static_cast<double>(n + m) / (static_cast<double>(n) * static_cast<double>(m)));
+  std::string md = "| set | logs | episodes | mean (s) | takeover |\n|---|---|---|---|---|\n";
+  std::string js = "{\"sets\": [";
+  for (std::size_t k = 0; k < sets.size(); ++k) {
+    const KwySet& s = sets[k];
+    const double mean = stats::mean(s.durations_s);
+    const double share = static_cast<double>(s.taken) / static_cast<double>(s.durations_s.size());
+    char row[256];
+    std::snprintf(row, sizeof row, "| %s | %zu | %zu | %.3f | %.1f %% |\n", s.label.c_str(), s.files.size(),
+                  s.durations_s.size(), mean, 100 * share);
+    md += row;
+    js += std::string(k ? ", " : "") + "{\"label\": " + json_string(s.label) +
+          ", \"logs\": " + std::to_string(s.files.size()) + ", \"episodes\": " + std::to_string(s.durations_s.size()) +
+          ", \"mean_s\": " + json_number(mean) + ", \"takeover\": " + json_number(share) + "}";
+  }
+  char line[256];
+  std::snprintf(line, sizeof line, "\nKS D %.4f, p %.3g; 5 %% critical D %.4f: %s at 5 %%\n", d, p, crit,
+                d > crit ? "the distributions differ" : "no difference");
+  md += line;
+  js += "], \"ks_d\": " + json_number(d) + ", \"ks_p\": " + json_number(p) +
+        ", \"critical_d_05\": " + json_number(crit) + ", \"differ_05\": " + (d > crit ? "true" : "false") + "}\n";
+  OutputFiles out;
+  if (!json_path.empty()) out.add(json_path, js);
+  out.commit();
+  std::fputs(md.c_str(), stdout);
   return 0;
 }
 

@@ -101,6 +101,8 @@ const Command COMMANDS[] = {
      chatrl::bench::keepaway_experiment},
     {"compare", "keepaway", "chatrl's Keepaway beside the real soccer server's logs (--real DIR)", {},
      chatrl::bench::keepaway_compare},
+    {"ks", "keepaway", "two sets of episode logs (.kwy): pooled durations, KS D and p (does a build move them?)", {},
+     chatrl::bench::keepaway_ks},
     {"eval", "mario", "Mario baseline policies (noop, random, forward-jumper)", {"json", "engine-speed"},
      chatrl::bench::mario_eval},
     {"experiment", "mario", "CHAT section 5: no-prior, HAT, GPHAT, NNHAT, DTHAT, ensemble on Mario", {},
