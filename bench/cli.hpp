@@ -6,6 +6,7 @@
 
 #include "chatrl/train/atomic_file.hpp"
 
+#include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstdint>
@@ -73,7 +74,8 @@ class Args {
     char* end = nullptr;
     errno = 0;
     const long long v = std::strtoll(it->second.c_str(), &end, 10);
-    if (end == it->second.c_str() || *end != '\0' || errno != 0)
+    if (end == it->second.c_str() || *end != '\0' || errno != 0 ||
+        std::isspace(static_cast<unsigned char>(it->second[0])))
       throw UsageError("--" + key + " expects an integer, got '" + it->second + "'");
     if (v < lo || v > hi)
       throw UsageError("--" + key + " must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " +
@@ -86,7 +88,8 @@ class Args {
     if (it == values_.end()) return fallback;
     char* end = nullptr;
     const double v = std::strtod(it->second.c_str(), &end);
-    if (end == it->second.c_str() || *end != '\0' || !std::isfinite(v))
+    if (end == it->second.c_str() || *end != '\0' || !std::isfinite(v) ||
+        std::isspace(static_cast<unsigned char>(it->second[0])))
       throw UsageError("--" + key + " expects a finite number, got '" + it->second + "'");
     if (v < lo || v > hi)
       throw UsageError("--" + key + " must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " +

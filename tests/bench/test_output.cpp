@@ -175,6 +175,9 @@ TEST_CASE("cli: Args::output checks an output path when it is read, before the c
                       "chatrl_args/dir/out.tmp: error: named by both --svg and --csv (one is the other's .tmp)");
   }
   CHECK_THROWS_WITH(args({"--json", ""}), "option --json needs a value, got ''");
+  CHECK_THROWS_WITH(args({"--n", " 1"}).integer("n", 0, 0, 9), "--n expects an integer, got ' 1'");
+  CHECK_THROWS_WITH(args({"--x", " 0.5"}).real("x", 0, 0, 1), "--x expects a finite number, got ' 0.5'");
+  CHECK(args({"--n", "7"}).integer("n", 0, 0, 9) == 7);
   CHECK(fs::is_empty("chatrl_args/dir"));  // nothing was written by any check
   fs::remove_all("chatrl_args");
 }

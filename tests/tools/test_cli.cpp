@@ -133,6 +133,10 @@ TEST_CASE("cli: bad options are one-line errors with exit 2", "[tools][cli]") {
   check_rejected(run({"fit", "--model", "gaussian", "--in", in, "--out", out, "--name", "m", "--actions", ""}),
                  "chat-train: error: option '--actions' needs a value, got ''");
   check_rejected(run({"convert", "--in", in, "--out", ""}), "chat-train: error: option '--out' needs a value, got ''");
+  check_rejected(run({"fit", "--model", "tree", "--in", in, "--out", out, "--name", "m", "--checks", " 1"}),
+                 "chat-train: error: option '--checks' needs an integer, got ' 1'");
+  check_rejected(run({"fit", "--model", "tree", "--in", in, "--out", out, "--name", "m", "--threshold", " 0.5"}),
+                 "chat-train: error: option '--threshold' needs a number, got ' 0.5'");
   check_rejected(run({"convert", "--in", in, "--out", out, "--bogus", "1"}),
                  "chat-train: error: unknown option '--bogus' (see --help)");
   check_rejected(run({"frobnicate"}), "chat-train: error: unknown command 'frobnicate' (commands: convert, fit, report, record, play)");
@@ -190,4 +194,15 @@ TEST_CASE("cli: a UTF-8 byte-order mark before the first line is skipped", "[too
   CHECK(a.status == 0);
   CHECK(b.status == 0);
   CHECK(tools_test::slurp(s.path("b.csv")) == tools_test::slurp(s.path("a.csv")));
+}
+
+TEST_CASE("cli: convert refuses a demonstration with no rows, as fit and report do", "[tools][cli]") {
+  tools_test::Scratch s("cli-no-rows");
+  const std::string in = s.path("head.csv"), out = s.path("out.csv");
+  tools_test::spit(in, "# chatrl-demo v1 domain=x features=1 actions=2\nf,action\n");
+  tools_test::spit(out, "precious\n");
+  const auto r = run({"convert", "--in", in, "--out", out});
+  CHECK(r.status == chat_train::EXIT_BAD_INPUT);
+  CHECK(r.err == in + ":1:1: error: no demonstration rows to convert\n");
+  CHECK(tools_test::slurp(out) == "precious\n");
 }

@@ -5,6 +5,7 @@
 
 #include "chatrl/train/error.hpp"
 
+#include <cctype>
 #include <cstddef>
 #include <map>
 #include <string>
@@ -72,7 +73,8 @@ class Args {
     } catch (...) {
       used = 0;
     }
-    if (used != v.size() || v.empty() || !(d == d)) throw Error("option '--" + name + "' needs a number, got '" + v + "'");
+    if (used != v.size() || v.empty() || !(d == d) || std::isspace(static_cast<unsigned char>(v[0])))
+      throw Error("option '--" + name + "' needs a number, got '" + v + "'");
     return d;
   }
   long long integer(const std::string& name, long long fallback, long long lo, long long hi) const {
@@ -85,7 +87,8 @@ class Args {
     } catch (...) {
       used = 0;
     }
-    if (used != v.size() || v.empty()) throw Error("option '--" + name + "' needs an integer, got '" + v + "'");
+    if (used != v.size() || v.empty() || std::isspace(static_cast<unsigned char>(v[0])))
+      throw Error("option '--" + name + "' needs an integer, got '" + v + "'");
     if (n < lo || n > hi)
       throw Error("option '--" + name + "' must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
     return n;

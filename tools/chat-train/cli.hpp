@@ -36,7 +36,9 @@ inline int cmd_convert(const std::vector<std::string>& argv, std::ostream& out) 
                       convert_options());
     return 0;
   }
-  const Demo d = read_demo(args.required("in"));
+  const std::string in = args.required("in");
+  const Demo d = read_demo(in);
+  if (d.rows() == 0) throw Error(in, 1, 1, "no demonstration rows to convert");
   write_demo(d, args.required("out"));
   return 0;
 }
