@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
+#include <filesystem>
 #include <map>
 #include <set>
 #include <stdexcept>
@@ -101,7 +102,11 @@ class Args {
   /// runs to fail at its end.
   std::string output(const std::string& key) const {
     const std::string path = str(key, "");
-    if (path.empty()) return path;
+    if (!path.empty()) check_output(key, path);
+    return path;
+  }
+  /// output()'s checks for a path the command derives from option `key` (compare's --svg PREFIX_<policy>.svg).
+  void check_output(const std::string& key, const std::string& path) const {
     const std::string why = chatrl::host_io::output_path_problem(path);
     if (!why.empty()) throw UsageError(path + ": error: " + why + " (--" + key + ")");
     for (const auto& o : outputs_)
@@ -109,8 +114,8 @@ class Args {
         throw UsageError(path + ": error: named by both --" + o.first + " and --" + key +
                          (chatrl::host_io::same_output(o.second, path) ? "" : " (one is the other's .tmp)"));
     outputs_.emplace_back(key, path);
-    return path;
   }
+
   bool flag(const std::string& key) const { return has(key); }
   const std::vector<std::string>& positional() const { return positional_; }
 
@@ -127,5 +132,11 @@ class Args {
   mutable std::vector<std::pair<std::string, std::string>> outputs_;  ///< (option, path) read by output()
   mutable std::set<std::string> used_;
 };
+
+/// An input file that is a directory: the error every reader gives, instead of "empty file" or a read error.
+inline void refuse_directory(const std::string& path) {
+  if (std::error_code ec; std::filesystem::is_directory(path, ec))
+    throw UsageError(path + ": error: is a directory, not a file");
+}
 
 }  // namespace chatrl::bench

@@ -17,7 +17,6 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
-#include <filesystem>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -561,8 +560,7 @@ inline std::string gunzip(std::string_view bytes, const std::string& name) {
 
 /// The file's bytes, decoded first if they are gzip.
 inline std::string read_file_maybe_gzip(const std::string& path) {
-  if (std::error_code ec; std::filesystem::is_directory(path, ec))
-    throw UsageError(path + ": error: is a directory, not a file");
+  refuse_directory(path);
   std::FILE* f = std::fopen(path.c_str(), "rb");
   if (f == nullptr) throw UsageError(path + ": error: cannot open: " + std::strerror(errno));
   std::string bytes;

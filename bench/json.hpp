@@ -10,7 +10,6 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <filesystem>
 #include <string>
 #include <utility>
 #include <vector>
@@ -202,8 +201,7 @@ inline Value parse(const std::string& text, const std::string& name) { return de
 
 /// Reads and parses a file; a missing or unreadable file is a UsageError naming it.
 inline Value parse_file(const std::string& path) {
-  if (std::error_code ec; std::filesystem::is_directory(path, ec))
-    throw UsageError(path + ": error: is a directory, not a file");
+  refuse_directory(path);
   std::FILE* f = std::fopen(path.c_str(), "rb");
   if (f == nullptr) throw UsageError(path + ": error: cannot read");
   std::string text;

@@ -586,17 +586,8 @@ int keepaway_compare(const Args& args) {
   const std::vector<std::uint64_t> seeds = parse_seed_range(args.str("spread-seeds", ""));
   const std::string md_path = args.output("md"), json_path = args.output("json"), svg_prefix = args.str("svg", "");
   args.reject_unused();
-  if (!svg_prefix.empty()) {  // PREFIX_<policy>.svg for every policy that may be written: each must be writable
-    for (const char* policy : {"hand", "random", "hold"}) {
-      const std::string svg = svg_prefix + "_" + policy + ".svg";
-      const std::string why = chatrl::host_io::output_path_problem(svg);
-      if (!why.empty()) throw UsageError(svg + ": error: " + why + " (--svg)");
-      for (const auto& [flag, other] :
-           {std::pair<const char*, const std::string&>{"--md", md_path}, {"--json", json_path}})
-        if (!other.empty() && chatrl::host_io::outputs_collide(other, svg))
-          throw UsageError(svg + ": error: named by both " + std::string(flag) + " and --svg");
-    }
-  }
+  if (!svg_prefix.empty())  // PREFIX_<policy>.svg for every policy that may be written
+    for (const char* policy : {"hand", "random", "hold"}) args.check_output("svg", svg_prefix + "_" + policy + ".svg");
   if (dir.empty()) throw UsageError("compare: --real DIR is required (the real server's data folder)");
   if (std::error_code ec; !std::filesystem::is_directory(dir, ec)) throw UsageError(dir + ": error: not a directory");
 

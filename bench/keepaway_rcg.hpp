@@ -26,7 +26,6 @@
 #include <cstdlib>
 #include <cstring>
 #include <exception>
-#include <filesystem>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -330,8 +329,7 @@ struct KwyEpisode {
 /// A .kwy episode log: '#' header lines (Keepers/Takers/Region checked against `keepers`, `takers`, `region`
 /// when present), then "episode start end duration o|t" lines, tab- or space-separated.
 inline std::vector<KwyEpisode> read_kwy(const std::string& path, int keepers = 3, int takers = 2, int region = 20) {
-  if (std::error_code ec; std::filesystem::is_directory(path, ec))
-    throw UsageError(path + ": error: is a directory, not a file");
+  refuse_directory(path);
   std::FILE* f = std::fopen(path.c_str(), "rb");
   if (f == nullptr) throw UsageError(path + ": error: cannot open: " + std::strerror(errno));
   std::unique_ptr<std::FILE, int (*)(std::FILE*)> guard(f, std::fclose);

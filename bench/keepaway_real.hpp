@@ -10,7 +10,6 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
-#include <filesystem>
 #include <fstream>
 #include <string>
 #include <vector>
@@ -57,8 +56,7 @@ inline std::vector<std::string> split_csv_line(const std::string& line) {
 }
 
 inline Csv read_csv(const std::string& path) {
-  if (std::error_code ec; std::filesystem::is_directory(path, ec))
-    throw UsageError(path + ": error: is a directory, not a file");
+  refuse_directory(path);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw UsageError(path + ": error: cannot open: " + std::strerror(errno));
   Csv c;

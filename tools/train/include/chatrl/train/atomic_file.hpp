@@ -252,7 +252,7 @@ inline StagedFile stage_file(const std::string& path, const std::string& content
 }
 
 /// Publishes every staged file, in order: "" on success, else the reason, whose PATH goes to `failed`. First every
-/// PATH is checked (none a directory, no two the same file): a failure there publishes nothing and removes every
+/// PATH is checked (output_path_problem, and no two the same file): a failure there publishes nothing and removes every
 /// PATH.tmp. Past that only a rename can fail, after every file was written in full; the files after it are then
 /// removed unpublished (the ones before it are already in place: rename(2) offers no transaction across files).
 inline std::string publish_all(std::vector<StagedFile>& files, std::string& failed) {
@@ -260,8 +260,7 @@ inline std::string publish_all(std::vector<StagedFile>& files, std::string& fail
   for (std::size_t i = 0; i < files.size() && why.empty(); ++i) {
     const std::string& p = files[i].path();
     if (p.empty()) continue;
-    std::error_code ec;
-    if (std::filesystem::is_directory(p, ec)) why = "is a directory, not a file";
+    why = output_path_problem(p);  // a path that became a directory (or the like) since it was staged
     for (std::size_t j = 0; j < i && why.empty(); ++j)
       if (!files[j].path().empty() && outputs_collide(files[j].path(), p))
         why = "named twice as an output (or as one's PATH.tmp)";
